@@ -1,0 +1,33 @@
+#include "body_output.hpp"
+
+#include "vfit/render/renderer.hpp"
+
+#include <cstdio>
+
+namespace vfit::app {
+
+std::string format_measurements(const body::Measurements& m) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "height %.1f  bust %.1f  underbust %.1f  waist %.1f  hips %.1f  shoulders %.1f  arm %.1f  inseam %.1f (cm)",
+                100 * m.height, 100 * m.bust, 100 * m.underbust, 100 * m.waist, 100 * m.hips, 100 * m.shoulder_width,
+                100 * m.arm_length, 100 * m.inseam);
+  return buf;
+}
+
+std::vector<render::Image> body_views(const body::Body& b, int h) {
+  render::RenderOptions opt;
+  opt.height = h;
+  opt.width = h / 2;
+  opt.box_min = Eigen::Vector3d(-0.5, 0.0, -0.5);
+  opt.box_max = Eigen::Vector3d(0.5, 1.9, 0.5);
+  const std::vector<render::RenderItem> items = {{&b.skin, {222, 190, 170}, {}}};
+  std::vector<render::Image> out;
+  opt.view = render::View::Front;
+  out.push_back(render::render(items, opt));
+  opt.view = render::View::Side;
+  out.push_back(render::render(items, opt));
+  return out;
+}
+
+}  // namespace vfit::app

@@ -1,0 +1,29 @@
+// The `vfit` command line: one subcommand per pipeline stage.
+#include "commands.hpp"
+
+#include "vfit/core/error.hpp"
+#include "vfit/core/paths.hpp"
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App app{"vfit — learned garment simulation for virtual fitting.\n"
+               "Bodies, sewing patterns, cloth simulation, learned deformation rules and refinement."};
+  app.set_version_flag("--version", vfit::version_string());
+  app.require_subcommand(1);
+  vfit::app::add_body_command(app);
+  vfit::app::add_bodies_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const vfit::Error& e) {
+    std::fprintf(stderr, "vfit: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vfit: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

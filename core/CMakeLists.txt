@@ -1,0 +1,23 @@
+# vfit::core — mesh value type, geometry helpers, mesh I/O (assimp), atomic files, sidecars,
+# progress bars. Depends on nothing else in vfit.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE VFIT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VFIT_GIT_REVISION)
+  set(VFIT_GIT_REVISION unknown)
+endif()
+
+add_library(vfit_core
+  src/atomic_file.cpp
+  src/mesh.cpp
+  src/mesh_io.cpp
+  src/paths.cpp
+  src/progress.cpp
+  src/sidecar.cpp)
+add_library(vfit::core ALIAS vfit_core)
+target_include_directories(vfit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vfit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE assimp::assimp vfit_warnings)
+target_compile_definitions(vfit_core PRIVATE
+  VFIT_DEFAULT_DATA_DIR="${VFIT_DATA_DIR}"
+  VFIT_DEFAULT_PATTERN_DIR="${VFIT_PATTERN_DIR}"
+  VFIT_VERSION="${PROJECT_VERSION}"
+  VFIT_GIT_REVISION="${VFIT_GIT_REVISION}")

@@ -1,0 +1,140 @@
+#include "vfit/core/mesh_io.hpp"
+
+#include "vfit/core/atomic_file.hpp"
+#include "vfit/core/error.hpp"
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <cctype>
+#include <memory>
+#include <sstream>
+
+namespace vfit {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_extension(const fs::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+void require_known_extension(const fs::path& file) {
+  const std::string ext = lower_extension(file);
+  if (ext != ".obj" && ext != ".ply" && ext != ".glb")
+    throw InputError(file, "unsupported mesh format '" + ext + "' (use .obj, .ply or .glb)");
+}
+
+}  // namespace
+
+TriMesh read_mesh(const fs::path& file) {
+  require_known_extension(file);
+  if (!fs::exists(file)) throw InputError(file, "no such file");
+  Assimp::Importer importer;
+  // Drop normals/UVs before joining so that vertices are joined by position alone.
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS |
+                                                          aiComponent_COLORS | aiComponent_TANGENTS_AND_BITANGENTS);
+  const aiScene* scene = importer.ReadFile(
+      file.string(), aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (!scene) throw InputError(file, std::string("cannot read mesh: ") + importer.GetErrorString());
+  TriMesh mesh;
+  Eigen::Index nv = 0, nf = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    nv += scene->mMeshes[m]->mNumVertices;
+    nf += scene->mMeshes[m]->mNumFaces;
+  }
+  if (nv == 0 || nf == 0) throw InputError(file, "the file holds no triangles");
+  mesh.V.resize(nv, 3);
+  mesh.F.resize(nf, 3);
+  Eigen::Index v0 = 0, f0 = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    for (unsigned i = 0; i < am->mNumVertices; ++i)
+      mesh.V.row(v0 + i) << am->mVertices[i].x, am->mVertices[i].y, am->mVertices[i].z;
+    Eigen::Index kept = 0;
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      for (int k = 0; k < 3; ++k) mesh.F(f0 + kept, k) = static_cast<int>(v0 + face.mIndices[k]);
+      ++kept;
+    }
+    v0 += am->mNumVertices;
+    f0 += kept;
+  }
+  mesh.F.conservativeResize(f0, 3);
+  if (f0 == 0) throw InputError(file, "the file holds no triangles");
+  check_mesh(mesh, file.string());
+  return mesh;
+}
+
+TriMesh read_mesh_like(const fs::path& file, const RowMatrixX3i& ref, int num_vertices, const std::string& what) {
+  const TriMesh raw = read_mesh(file);
+  if (raw.F.rows() != ref.rows()) {
+    std::ostringstream msg;
+    msg << "wrong topology: " << raw.F.rows() << " triangles, " << raw.V.rows() << " vertices; "
+        << what << " has " << ref.rows() << " triangles, " << num_vertices << " vertices";
+    throw InputError(file, msg.str());
+  }
+  TriMesh out;
+  out.F = ref;
+  out.V.resize(num_vertices, 3);
+  std::vector<int> source(num_vertices, -1);
+  for (Eigen::Index f = 0; f < ref.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int r = ref(f, k), s = raw.F(f, k);
+      if (source[r] < 0) {
+        source[r] = s;
+        out.V.row(r) = raw.V.row(s);
+      } else if (source[r] != s && (raw.V.row(source[r]) - raw.V.row(s)).norm() > 1e-9) {
+        std::ostringstream msg;
+        msg << "wrong topology: the faces do not match " << what << " (face " << f << " corner " << k << ")";
+        throw InputError(file, msg.str());
+      }
+    }
+  for (int i = 0; i < num_vertices; ++i)
+    if (source[i] < 0) throw InputError(file, "wrong topology: vertex " + std::to_string(i) + " of " + what + " is unused");
+  return out;
+}
+
+void write_mesh(const fs::path& file, const TriMesh& mesh) {
+  require_known_extension(file);
+  check_mesh(mesh, "mesh to write to " + file.string());
+  const std::string ext = lower_extension(file);
+  const char* format = ext == ".obj" ? "objnomtl" : ext == ".ply" ? "plyb" : "glb2";
+
+  aiScene scene;
+  scene.mRootNode = new aiNode();
+  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mNumMaterials = 1;
+  scene.mMeshes = new aiMesh*[1]{new aiMesh()};
+  scene.mNumMeshes = 1;
+  scene.mRootNode->mMeshes = new unsigned[1]{0};
+  scene.mRootNode->mNumMeshes = 1;
+  aiMesh* am = scene.mMeshes[0];
+  am->mMaterialIndex = 0;
+  am->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  am->mNumVertices = static_cast<unsigned>(mesh.V.rows());
+  am->mVertices = new aiVector3D[am->mNumVertices];
+  for (unsigned i = 0; i < am->mNumVertices; ++i)
+    am->mVertices[i] = aiVector3D(static_cast<ai_real>(mesh.V(i, 0)), static_cast<ai_real>(mesh.V(i, 1)),
+                                  static_cast<ai_real>(mesh.V(i, 2)));
+  am->mNumFaces = static_cast<unsigned>(mesh.F.rows());
+  am->mFaces = new aiFace[am->mNumFaces];
+  for (unsigned f = 0; f < am->mNumFaces; ++f) {
+    am->mFaces[f].mNumIndices = 3;
+    am->mFaces[f].mIndices = new unsigned[3];
+    for (int k = 0; k < 3; ++k) am->mFaces[f].mIndices[k] = static_cast<unsigned>(mesh.F(f, k));
+  }
+  atomic_write(file, [&](const fs::path& tmp) {
+    Assimp::Exporter exporter;
+    if (exporter.Export(&scene, format, tmp.string()) != AI_SUCCESS)
+      throw IoError(file, std::string("cannot write mesh: ") + exporter.GetErrorString());
+  });
+}
+
+}  // namespace vfit

@@ -1,0 +1,46 @@
+#pragma once
+/// \file renderer.hpp
+/// Headless shaded rendering of triangle meshes with Mesa's OSMesa (software OpenGL, no display
+/// or GPU needed): orthographic views, two directional lights, smooth shading, optional
+/// per-vertex colours (e.g. an error colour map).
+#include "vfit/core/mesh.hpp"
+#include "vfit/render/image.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace vfit::render {
+
+enum class View { Front, Side, Back };
+
+struct RenderItem {
+  const TriMesh* mesh = nullptr;
+  Rgb color{200, 200, 200};
+  std::vector<Rgb> vertex_colors;  ///< optional, one per vertex
+};
+
+struct RenderOptions {
+  int width = 256, height = 512;  ///< pixels
+  View view = View::Front;
+  /// World-space box to frame (min, max corners); when empty, the items' bounding box.
+  Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();
+  Rgb background{255, 255, 255};
+};
+
+/// Renders the items; throws Error if no OSMesa context can be created.
+Image render(const std::vector<RenderItem>& items, const RenderOptions& options);
+
+/// A blue→red colour map of `values` over [0, vmax].
+std::vector<Rgb> colormap(const Eigen::VectorXd& values, double vmax);
+
+/// A labelled grid: each entry is a list of images drawn side by side in one cell, with the
+/// label underneath.
+struct SheetCell {
+  std::vector<Image> images;
+  std::string label;
+  Rgb label_color{0, 0, 0};
+};
+Image contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title);
+
+}  // namespace vfit::render
