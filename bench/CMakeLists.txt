@@ -1,1 +1,4 @@
-
+# Micro-benchmarks (Google Benchmark), named BM_<Stage>_<What>. Figures are printed, never
+# asserted: run them with `build/bench/bench_body` etc.
+add_executable(bench_body bench_body.cpp)
+target_link_libraries(bench_body PRIVATE vfit::body benchmark::benchmark vfit_warnings)

@@ -1,1 +1,15 @@
+# One test executable per module, mirroring the source tree. Tests labelled "slow" may be
+# excluded with `ctest -LE slow`.
+include(GoogleTest)
 
+function(vfit_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main vfit_warnings)
+  target_compile_definitions(${name} PRIVATE VFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp LIBS vfit::core)
+vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp body/test_measurements.cpp
+              body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render)

@@ -32,7 +32,7 @@ public:
   SectionLoop central_loop(double y) const;
 
 private:
-  const TriMesh& m_mesh;
+  TriMesh m_mesh;  // a copy: the slicer may outlive its argument
   std::vector<int> m_faces;  // faces sorted by their min y
   std::vector<double> m_ymin, m_ymax;
   double m_max_extent = 0;
