@@ -36,6 +36,7 @@ set(VFIT_PATTERN_DIR "${CMAKE_CURRENT_SOURCE_DIR}/patterns" CACHE PATH "vfit pat
 add_subdirectory(core)
 add_subdirectory(render)
 add_subdirectory(body)
+add_subdirectory(patterns)
 add_subdirectory(apps)
 
 if(VFIT_BUILD_TESTS)

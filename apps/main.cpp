@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vfit::app::add_body_command(app);
   vfit::app::add_bodies_command(app);
+  vfit::app::add_pattern_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
