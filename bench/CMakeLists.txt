@@ -2,3 +2,5 @@
 # asserted: run them with `build/bench/bench_body` etc.
 add_executable(bench_body bench_body.cpp)
 target_link_libraries(bench_body PRIVATE vfit::body benchmark::benchmark vfit_warnings)
+add_executable(bench_patterns bench_patterns.cpp)
+target_link_libraries(bench_patterns PRIVATE vfit::patterns benchmark::benchmark vfit_warnings)

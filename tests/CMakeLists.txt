@@ -13,3 +13,4 @@ endfunction()
 vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp LIBS vfit::core)
 vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp body/test_measurements.cpp
               body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render)
+vfit_add_test(test_patterns SOURCES patterns/test_pattern.cpp patterns/test_panel_mesh.cpp LIBS vfit::patterns)
