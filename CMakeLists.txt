@@ -37,6 +37,7 @@ add_subdirectory(core)
 add_subdirectory(render)
 add_subdirectory(body)
 add_subdirectory(patterns)
+add_subdirectory(sim)
 add_subdirectory(apps)
 
 if(VFIT_BUILD_TESTS)

@@ -9,5 +9,6 @@ namespace vfit::app {
 void add_body_command(CLI::App& app);
 void add_bodies_command(CLI::App& app);
 void add_pattern_command(CLI::App& app);
+void add_sim_command(CLI::App& app);
 
 }  // namespace vfit::app

@@ -1,0 +1,62 @@
+// `vfit sim SCENE.json`: the cloth simulator on a general scene.
+#include "commands.hpp"
+
+#include "vfit/core/mesh_io.hpp"
+#include "vfit/core/progress.hpp"
+#include "vfit/core/sidecar.hpp"
+#include "vfit/sim/scene.hpp"
+
+#include <cstdio>
+#include <memory>
+
+namespace vfit::app {
+
+void add_sim_command(CLI::App& app) {
+  struct Args {
+    std::string scene, output, frames;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("sim", "Run the cloth simulator on a scene file (cloth, obstacles, pins, fabric).");
+  cmd->footer("Scene format: sim/include/vfit/sim/scene.hpp; examples in sim/scenes/.");
+  cmd->add_option("SCENE", a->scene, "scene JSON")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", a->output, "final cloth mesh (.obj, .ply, .glb)")->required();
+  cmd->add_option("--frames", a->frames, "folder for intermediate frames (frame_NNNN.ply, every 0.1 s)");
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
+  cmd->callback([a] {
+    sim::Scene scene = sim::load_scene(a->scene);
+    sim::ClothModel model = sim::make_cloth_model(scene.rest, scene.faces, scene.fabric);
+    std::vector<const sim::Collider*> colliders;
+    for (const auto& o : scene.obstacles) colliders.push_back(o.get());
+    sim::ClothSimulator simulator(std::move(model), scene.start, colliders, scene.options);
+    for (int p : scene.pinned) simulator.pin(p);
+    if (!scene.stop_at_rest) scene.rule.rest_speed = -1;
+    ProgressBar bar("simulating", static_cast<long>(scene.rule.max_time * 1000), !a->quiet);
+    double next_frame = 0;
+    int frame = 0;
+    const auto stats = sim::run_to_rest(simulator, scene.rule, [&](const sim::ClothSimulator& s) {
+      bar.advance(static_cast<long>(s.time() * 1000) - 0, "");
+      if (!a->frames.empty() && s.time() >= next_frame) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%04d.ply", frame++);
+        write_mesh(a->frames + name, TriMesh{s.positions(), s.model().faces});
+        next_frame += 0.1;
+      }
+      return true;
+    });
+    bar.finish();
+    write_mesh(a->output, TriMesh{simulator.positions(), simulator.model().faces});
+    nlohmann::json side = sim::to_json(stats);
+    side["scene"] = a->scene;
+    side["vertices"] = simulator.model().num_vertices;
+    side["max_strain"] = simulator.strain().first;
+    side["mean_strain"] = simulator.strain().second;
+    write_sidecar(a->output, side);
+    std::printf("%s after %.2f s simulated (%d steps, %d rollbacks) in %.2f s wall; max speed %.2g m/s\n",
+                stats.converged ? "at rest" : "not converged", stats.simulated_time, stats.steps, stats.rollbacks,
+                stats.wall_time, stats.max_speed);
+    std::printf("wrote %s\n", a->output.c_str());
+  });
+}
+
+}  // namespace vfit::app

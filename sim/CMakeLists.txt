@@ -1,0 +1,15 @@
+# vfit::sim — the implicit mass-spring cloth simulator: fabric presets, energies, cloth model,
+# CHOLMOD SPD solver, colliders (CGAL AABB tree), integrator, placement, sewing and draping.
+add_library(vfit_sim
+  src/block_sparsity.cpp
+  src/cloth_model.cpp
+  src/cloth_sim.cpp
+  src/collider.cpp
+  src/energies.cpp
+  src/fabric.cpp
+  src/scene.cpp
+  src/sim_loop.cpp
+  src/spd_solver.cpp)
+add_library(vfit::sim ALIAS vfit_sim)
+target_include_directories(vfit_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vfit_sim PUBLIC vfit::core vfit::patterns vfit::body PRIVATE CHOLMOD::CHOLMOD CGAL::CGAL TBB::tbb vfit_warnings)

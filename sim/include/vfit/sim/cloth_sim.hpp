@@ -1,0 +1,106 @@
+#pragma once
+/// \file cloth_sim.hpp
+/// Implicit (backward) Euler integration of the mass-spring cloth after Baraff & Witkin 1998,
+/// "Large steps in cloth simulation", one Newton step per time step:
+///
+///     (M + h·α·M + h²·H) Δv = h·(f0 − h·H·v0),   v1 = v0 + Δv,   x1 = x0 + h·v1,
+///
+/// with H = ∂²E/∂x² of springs, stitches, bending and contact penalties (springs projected to
+/// positive semi-definite), f0 = −∇E + M·g − α·M·v0 (Rayleigh mass damping α) and M the lumped
+/// masses. The sparsity pattern is fixed, so CHOLMOD analyses it once and factorises per step.
+///
+/// Contacts: constraint filtering (Baraff & Witkin 1998, section 5.3) applied to the matrix, so
+/// the direct solver still applies: a vertex near an obstacle that would end the step inside
+/// the collision thickness has its normal velocity prescribed so that it ends exactly at the
+/// thickness; an active-set pass adds vertices that still end inside and releases constraints
+/// whose reaction pulls. Coulomb friction then reduces the tangential velocity of each
+/// constrained vertex by at most μ·|Δv_n| before positions are advanced. A vertex that still
+/// ends inside half the thickness is projected out (a safety net, rarely active).
+///
+/// Strain limiting (Provot 1995): after the step, springs stretched beyond `strain_limit` are
+/// shortened by a few mass-weighted Gauss–Seidel sweeps and the velocities follow the positions,
+/// the usual stand-in for the steep stiffening of real fabric beyond a few percent.
+///
+/// Adaptive step: a step with non-finite values or a spring stretched beyond `max_strain` is
+/// rolled back and retried at half the step; the step grows back after successes.
+#include "vfit/sim/cloth_model.hpp"
+#include "vfit/sim/collider.hpp"
+#include "vfit/sim/spd_solver.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace vfit::sim {
+
+struct SimOptions {
+  double dt = 1.0 / 30.0;          ///< s, largest step
+  double dt_min = 1.0 / 4000.0;    ///< s, below this a failing step throws
+  Eigen::Vector3d gravity{0, -9.81, 0};  ///< m/s²
+  double damping = 0.5;            ///< α, 1/s (mass-proportional)
+  double thickness = 0.003;        ///< m, collision thickness
+  double contact_stiffness = 0;    ///< N/m per vertex; 0 = automatic (from masses and dt)
+  double friction = 0.5;           ///< Coulomb coefficient
+  double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
+  double strain_limit = 0.0;       ///< stretch above which springs are shortened after the step (0 = off)
+  int strain_iterations = 30;      ///< Gauss–Seidel sweeps of the strain limiting
+  /// Linear solver: CHOLMOD below `pcg_above` vertices, Jacobi-PCG above (measured by
+  /// bench_sim: PCG wins on the full-size garments).
+  int pcg_above = 1 << 30;
+  int active_set_passes = 3;       ///< solves per step at most while the contact set changes
+  double pcg_tolerance = 1e-5;     ///< relative residual of the PCG solve
+};
+
+/// Wall-time split of the work so far, seconds.
+struct SimTimers {
+  double assembly = 0, factorization = 0, solve = 0, collision = 0;
+};
+
+class ClothSimulator {
+public:
+  ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::vector<const Collider*> colliders,
+                 const SimOptions& options = {});
+  ~ClothSimulator();
+
+  /// Advances by one (adaptive) step; returns the step length taken, s.
+  double step();
+  void pin(int vertex);
+  /// Scales gravity (0 while sewing) and stitch stiffness.
+  void set_gravity_scale(double s) { m_gravity_scale = s; }
+
+  const RowMatrixX3d& positions() const { return m_x; }
+  const RowMatrixX3d& velocities() const { return m_v; }
+  void set_velocities(const RowMatrixX3d& v) { m_v = v; }
+  const ClothModel& model() const { return m_model; }
+  double time() const { return m_time; }
+  int steps() const { return m_steps; }
+  int rollbacks() const { return m_rollbacks; }
+  const SimTimers& timers() const { return m_timers; }
+
+  double max_speed() const;             ///< m/s
+  double max_stitch_gap() const;        ///< m
+  double kinetic_energy() const;        ///< J
+  double potential_energy() const;      ///< J (elastic + gravity, no contact)
+  /// Largest and mean stretch max(0, l − L)/L over springs (compression is buckling, not strain).
+  std::pair<double, double> strain() const;
+
+private:
+  bool try_step(double h);
+  void gather_contacts(double h);
+  void resolve_contacts(const RowMatrixX3d& x_before);
+  void limit_strain(const RowMatrixX3d& x_before, double h);
+  void apply_friction();
+
+  ClothModel m_model;
+  RowMatrixX3d m_x, m_v;
+  std::vector<const Collider*> m_colliders;
+  SimOptions m_opt;
+  double m_gravity_scale = 1.0;
+  double m_time = 0, m_h;
+  int m_steps = 0, m_rollbacks = 0, m_good_steps = 0;
+  std::vector<bool> m_pinned;
+  SimTimers m_timers;
+  struct Assembly;
+  std::unique_ptr<Assembly> m_asm;
+};
+
+}  // namespace vfit::sim

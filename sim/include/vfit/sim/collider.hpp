@@ -1,0 +1,67 @@
+#pragma once
+/// \file collider.hpp
+/// Static obstacles for cloth: closest-point / signed-distance queries. The body is a static
+/// triangle mesh queried through a CGAL AABB tree; signs come from the interpolated vertex
+/// normal at the closest point (the body skin is closed and smooth).
+#include "vfit/core/mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+namespace vfit::sim {
+
+/// The nearest obstacle point to a query: signed distance (negative inside), the outward
+/// normal there and the closest point (m).
+struct Contact {
+  double distance = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+class Collider {
+public:
+  virtual ~Collider() = default;
+  /// The contact of point p; implementations may return false when p is farther than
+  /// `max_distance` from the obstacle (no contact reported).
+  virtual bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const = 0;
+};
+
+class SphereCollider : public Collider {
+public:
+  SphereCollider(const Eigen::Vector3d& centre, double radius) : m_c(centre), m_r(radius) {}
+  bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const override;
+
+private:
+  Eigen::Vector3d m_c;
+  double m_r;
+};
+
+/// An axis-aligned box.
+class BoxCollider : public Collider {
+public:
+  BoxCollider(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) : m_lo(lo), m_hi(hi) {}
+  bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const override;
+
+private:
+  Eigen::Vector3d m_lo, m_hi;
+};
+
+/// A closed triangle mesh (the body).
+class MeshCollider : public Collider {
+public:
+  explicit MeshCollider(const TriMesh& mesh);
+  ~MeshCollider() override;
+  bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const override;
+  /// Generalised winding number of the surface around p (≈1 inside, ≈0 outside): an independent
+  /// inside test (Jacobson et al. 2013), used by tests and the penetration count.
+  double winding_number(const Eigen::Vector3d& p) const;
+  const TriMesh& mesh() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace vfit::sim

@@ -1,0 +1,55 @@
+#pragma once
+/// \file energies.hpp
+/// The elastic and contact energies of the mass-spring cloth, each as a value / gradient /
+/// Hessian triple on fixed-size stencils (positions in m, energies in J). Tests compare every
+/// gradient and Hessian with finite differences.
+///
+/// - Spring (stretch, shear, stitches): E = ½ k (|xi − xj| − L)², k in N/m, L in m. Its Hessian
+///   can be projected to positive semi-definite by dropping the negative transverse term of a
+///   compressed spring (Choi & Ko 2002), which keeps the implicit system SPD.
+/// - Quadratic bending (Bergou, Wardetzky, Harmon, Zorin & Grinspun 2006, "A quadratic bending
+///   model for inextensible surfaces"): for each interior edge with vertices (x0, x1) and
+///   opposite vertices x2, x3, E = ½ · B · 3/(A0 + A1) · |Σ_i K_i x_i|² with cotangent weights K
+///   from the flat rest state. The Hessian is constant; Σ K_i x_i = 0 for any flat state.
+/// - Contact penalty against a plane (n, c) at thickness δ: E = ½ k (δ − n·(x − c))² when the
+///   vertex is closer than δ, else 0.
+#include <Eigen/Core>
+
+namespace vfit::sim {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector12d = Eigen::Matrix<double, 12, 1>;
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
+
+/// Spring energies take an optional stiffening: beyond a stretch of `limit` (a fraction of the
+/// rest length) the stiffness grows by k2, E += ½·k2·(|xi − xj| − (1 + limit)·L)², a biphasic
+/// law that mimics the steep rise of measured fabric stretch curves (Wang et al. 2011).
+double spring_energy(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2 = 0,
+                     double limit = 0);
+/// dE/d(xi, xj), stacked.
+Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2 = 0,
+                         double limit = 0);
+/// d²E/d(xi, xj)², optionally projected to positive semi-definite.
+Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, bool project,
+                        double k2 = 0, double limit = 0);
+/// The 3×3 block H such that the spring Hessian is [H −H; −H H].
+Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
+                                     bool project, double k2 = 0, double limit = 0);
+
+/// Quadratic-bending weights of an edge stencil from rest positions (2D material space or 3D):
+/// returns K (length 4) scaled so that E = ½ · |Σ K_i x_i|² already includes B·3/(A0+A1).
+Eigen::Vector4d bending_weights(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                                const Eigen::Vector3d& x3, double bending_stiffness);
+double bending_energy(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& K);
+Vector12d bending_gradient(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& K);
+Matrix12d bending_hessian(const Eigen::Vector4d& K);
+
+double contact_energy(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double thickness,
+                      double k);
+Eigen::Vector3d contact_gradient(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c,
+                                 double thickness, double k);
+Eigen::Matrix3d contact_hessian(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c,
+                                double thickness, double k);
+
+}  // namespace vfit::sim

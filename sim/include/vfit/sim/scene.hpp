@@ -1,0 +1,45 @@
+#pragma once
+/// \file scene.hpp
+/// General simulation scenes (`vfit sim SCENE.json`): a cloth (an OBJ, or a generated rectangle
+/// or disc), static obstacles (sphere, box, mesh), pinned vertices, a fabric, gravity and a
+/// duration. The validation scenes (free fall, pinned sheet, sphere drop, Cusick drape test)
+/// are such files.
+///
+/// ```json
+/// {"cloth": {"type": "rectangle", "size": [0.5, 0.5], "edge_length": 0.02, "height": 1.0},
+///  "fabric": "cotton_jersey",
+///  "obstacles": [{"type": "sphere", "centre": [0, 0.6, 0], "radius": 0.2}],
+///  "pin": "corners" | [vertex, …], "pin_count": 2, "pin_radius": 0.015, "gravity": [0, -9.81, 0],
+///  "duration": 3.0, "stop_at_rest": true, "rest_speed": 0.001, "dt": 0.0333, "thickness": 0.003,
+///  "damping": 0.5, "friction": 0.5, "solver": "cholmod" | "pcg"}
+/// ```
+/// Generated cloths lie horizontally (in the x–z plane) at `height`, centred on x = z = 0;
+/// `"type": "disc"` takes `"radius"`; `"type": "obj"` takes `"file"` (its positions are the rest
+/// shape and the start). Lengths in m, time in s.
+#include "vfit/sim/cloth_sim.hpp"
+#include "vfit/sim/sim_loop.hpp"
+
+#include <filesystem>
+#include <memory>
+
+namespace vfit::sim {
+
+struct Scene {
+  RowMatrixX3d rest;   ///< rest shape (m)
+  RowMatrixX3d start;  ///< initial positions (m)
+  RowMatrixX3i faces;
+  Fabric fabric;
+  std::vector<std::unique_ptr<Collider>> obstacles;
+  std::vector<int> pinned;
+  SimOptions options;
+  RestRule rule;
+  bool stop_at_rest = true;
+};
+
+/// Throws InputError naming the file and key for a malformed scene.
+Scene load_scene(const std::filesystem::path& file);
+/// A horizontal rectangle (w along x, d along z) or disc meshed with CGAL at `edge_length`.
+void make_rectangle(double w, double d, double edge_length, RowMatrixX3d& V, RowMatrixX3i& F);
+void make_disc(double radius, double edge_length, RowMatrixX3d& V, RowMatrixX3i& F);
+
+}  // namespace vfit::sim

@@ -1,0 +1,405 @@
+#include "vfit/sim/cloth_sim.hpp"
+
+#include "vfit/core/error.hpp"
+#include "vfit/sim/block_sparsity.hpp"
+#include "vfit/sim/energies.hpp"
+#include "vfit/sim/spd_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace vfit::sim {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+struct ClothSimulator::Assembly {
+  std::unique_ptr<BlockSparsity> sparsity;
+  std::vector<int> spring_blk, stitch_blk;            // off-diagonal block per spring / stitch
+  std::vector<std::array<int, 10>> bend_blk;          // 4 diagonal + 6 off-diagonal blocks
+  std::vector<int> diag_blk;
+  Eigen::SparseMatrix<double> A;
+  std::vector<double> constant_values;  // M(1 + hα) + h²·H_bend for `constant_h`
+  double constant_h = -1, constant_alpha = -1;
+  SpdSolver solver;
+  // Contacts of the current step.
+  std::vector<int> contact_vertex;
+  std::vector<Contact> contact;
+  std::vector<double> safe;  // per vertex: lower bound of its distance to every obstacle
+  std::vector<double> normal_dv;  // per vertex: normal velocity change from its contact this step
+  std::vector<char> released;     // per vertex: its contact pulled last step, so it is free now
+  std::vector<Eigen::Vector3d> constraint_normal;
+  Eigen::VectorXd last_y;  // previous solution, warm start for PCG
+};
+
+ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::vector<const Collider*> colliders,
+                               const SimOptions& opt)
+    : m_model(std::move(model)), m_x(x0), m_v(RowMatrixX3d::Zero(x0.rows(), 3)), m_colliders(std::move(colliders)),
+      m_opt(opt), m_h(opt.dt), m_pinned(x0.rows(), false), m_asm(std::make_unique<Assembly>()) {
+  if (x0.rows() != m_model.num_vertices) throw Error("cloth simulator: positions do not match the model");
+  check_finite(x0, "cloth simulator initial positions");
+  const int n = m_model.num_vertices;
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& s : m_model.springs) pairs.emplace_back(s.i, s.j);
+  for (const auto& s : m_model.stitches) pairs.emplace_back(s.i, s.j);
+  for (const auto& b : m_model.bends)
+    for (int a = 0; a < 4; ++a)
+      for (int c = a + 1; c < 4; ++c) pairs.emplace_back(b.v[a], b.v[c]);
+  auto& A = *m_asm;
+  A.sparsity = std::make_unique<BlockSparsity>(n, pairs);
+  for (const auto& s : m_model.springs) A.spring_blk.push_back(A.sparsity->block(s.i, s.j));
+  for (const auto& s : m_model.stitches) A.stitch_blk.push_back(s.i == s.j ? -1 : A.sparsity->block(s.i, s.j));
+  for (const auto& b : m_model.bends) {
+    std::array<int, 10> blk{};
+    int k = 0;
+    for (int a = 0; a < 4; ++a) blk[k++] = A.sparsity->block(b.v[a], b.v[a]);
+    for (int a = 0; a < 4; ++a)
+      for (int c = a + 1; c < 4; ++c) blk[k++] = A.sparsity->block(b.v[a], b.v[c]);
+    A.bend_blk.push_back(blk);
+  }
+  for (int i = 0; i < n; ++i) A.diag_blk.push_back(A.sparsity->block(i, i));
+  A.A = A.sparsity->pattern();
+  A.solver = SpdSolver(n > opt.pcg_above ? SolverKind::Pcg : SolverKind::Cholmod, opt.pcg_tolerance);
+  A.solver.analyze(A.A);
+  A.safe.assign(n, -1.0);
+  A.normal_dv.assign(n, 0.0);
+  A.released.assign(n, 0);
+}
+
+ClothSimulator::~ClothSimulator() = default;
+
+void ClothSimulator::pin(int v) {
+  m_pinned.at(v) = true;
+  m_v.row(v).setZero();
+}
+
+void ClothSimulator::gather_contacts(double h) {
+  const auto t0 = Clock::now();
+  auto& A = *m_asm;
+  A.contact_vertex.clear();
+  A.contact.clear();
+  const double reach = m_opt.thickness + 0.01;  // query vertices within 1 cm of the contact band
+  for (int i = 0; i < m_model.num_vertices; ++i) {
+    if (m_pinned[i]) continue;
+    const double travel = m_v.row(i).norm() * h;
+    if (A.safe[i] > reach + travel) continue;
+    double nearest = 1.0;  // m, the farthest distance worth remembering
+    Contact best;
+    bool found = false;
+    for (const Collider* c : m_colliders) {
+      Contact ct;
+      if (c->query(m_x.row(i).transpose(), nearest, ct) && ct.distance < nearest) {
+        nearest = ct.distance;
+        best = ct;
+        found = true;
+      }
+    }
+    A.safe[i] = found ? nearest : 1.0;
+    if (found && best.distance < m_opt.thickness + travel) {
+      A.contact_vertex.push_back(i);
+      A.contact.push_back(best);
+    }
+  }
+  m_timers.collision += since(t0);
+}
+
+bool ClothSimulator::try_step(double h) {
+  auto& A = *m_asm;
+  const int n = m_model.num_vertices;
+  const double alpha = m_opt.damping;
+  gather_contacts(h);
+  const auto t_asm = Clock::now();
+  // Constant part of the matrix: masses and bending.
+  if (A.constant_h != h || A.constant_alpha != alpha) {
+    A.constant_values.assign(A.A.nonZeros(), 0.0);
+    for (int i = 0; i < n; ++i)
+      A.sparsity->add(A.constant_values, A.diag_blk[i], (1 + h * alpha) * m_model.mass(i) * Eigen::Matrix3d::Identity());
+    for (size_t e = 0; e < m_model.bends.size(); ++e) {
+      const auto& b = m_model.bends[e];
+      int k = 4;
+      for (int a = 0; a < 4; ++a) A.sparsity->add(A.constant_values, A.bend_blk[e][a], h * h * b.K(a) * b.K(a) * Eigen::Matrix3d::Identity());
+      for (int a = 0; a < 4; ++a)
+        for (int c = a + 1; c < 4; ++c) A.sparsity->add(A.constant_values, A.bend_blk[e][k++], h * h * b.K(a) * b.K(c) * Eigen::Matrix3d::Identity());
+    }
+    A.constant_h = h;
+    A.constant_alpha = alpha;
+  }
+  std::vector<double> values = A.constant_values;
+  // Forces f (as #V×3) and H·v0.
+  RowMatrixX3d f = RowMatrixX3d::Zero(n, 3), Hv = RowMatrixX3d::Zero(n, 3);
+  const Eigen::RowVector3d g = m_gravity_scale * m_opt.gravity.transpose();
+  for (int i = 0; i < n; ++i) f.row(i) = m_model.mass(i) * (g - alpha * m_v.row(i));
+  auto add_spring = [&](const Spring& s, int blk) {
+    const Eigen::Vector3d xi = m_x.row(s.i), xj = m_x.row(s.j);
+    const Vector6d gr = spring_gradient(xi, xj, s.rest, s.k, s.k2, s.limit);
+    f.row(s.i) -= gr.head<3>().transpose();
+    f.row(s.j) -= gr.tail<3>().transpose();
+    const Eigen::Matrix3d H = spring_hessian_block(xi, xj, s.rest, s.k, true, s.k2, s.limit);
+    const Eigen::RowVector3d dv = (H * (m_v.row(s.i) - m_v.row(s.j)).transpose()).transpose();
+    Hv.row(s.i) += dv;
+    Hv.row(s.j) -= dv;
+    A.sparsity->add(values, A.diag_blk[s.i], h * h * H);
+    A.sparsity->add(values, A.diag_blk[s.j], h * h * H);
+    if (blk >= 0) A.sparsity->add(values, blk, -h * h * H);
+  };
+  for (size_t e = 0; e < m_model.springs.size(); ++e) add_spring(m_model.springs[e], A.spring_blk[e]);
+  for (size_t e = 0; e < m_model.stitches.size(); ++e) add_spring(m_model.stitches[e], A.stitch_blk[e]);
+  for (const auto& b : m_model.bends) {
+    Eigen::Matrix<double, 4, 3> X, Vv;
+    for (int a = 0; a < 4; ++a) {
+      X.row(a) = m_x.row(b.v[a]);
+      Vv.row(a) = m_v.row(b.v[a]);
+    }
+    const Eigen::RowVector3d s = b.K.transpose() * X, sv = b.K.transpose() * Vv;
+    for (int a = 0; a < 4; ++a) {
+      f.row(b.v[a]) -= b.K(a) * s;
+      Hv.row(b.v[a]) += b.K(a) * sv;
+    }
+  }
+  // Right-hand side of the unconstrained system.
+  Eigen::VectorXd b(3 * n);
+  for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
+  // Constraints by filtering (Baraff & Witkin 1998, section 5.3, applied to the matrix so that a
+  // direct solver can be used): a constrained vertex has its velocity change prescribed along
+  // its constraint directions. For contacts the direction is the obstacle normal and the vertex
+  // ends the step at the collision thickness; for pinned vertices all three are fixed. With S the
+  // per-vertex filter (I - n n^T, or 0 when pinned) and z the prescribed part:
+  //     (S A S + P) y = S (b - A z),   dv = y + z,   P = m n n^T (or m I) on constrained vertices.
+  // Active set: contacts predicted to end inside the band start constrained; after a solve, a
+  // free contact that ends inside the band is added and a constrained one that pulls (negative
+  // reaction) is dropped, and the system is solved again (at most `active_set_passes` solves).
+  std::vector<char> constrained(n, 0);
+  std::vector<int> contact_of(n, -1);
+  for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
+    const int i = A.contact_vertex[c];
+    contact_of[i] = static_cast<int>(c);
+    const Contact& ct = A.contact[c];
+    const double v0n = m_v.row(i).dot(ct.normal);
+    const double target = (m_opt.thickness - ct.distance) / h;  // normal speed that ends at the band
+    const double v_pred = v0n + h * f.row(i).dot(ct.normal) / m_model.mass(i);  // explicit estimate
+    if (v_pred < target && !A.released[i]) constrained[i] = 1;
+  }
+  for (int i = 0; i < n; ++i)
+    if (m_pinned[i]) constrained[i] = 2;
+  std::copy(values.begin(), values.end(), A.A.valuePtr());
+  const Eigen::VectorXd b_full = b;
+  const std::vector<double> values_full = values;
+  m_timers.assembly += since(t_asm);
+  Eigen::VectorXd dv, reaction;
+  for (int pass = 0; pass < m_opt.active_set_passes; ++pass) {
+    const auto t_filter = Clock::now();
+    std::vector<Eigen::Matrix3d> S(n, Eigen::Matrix3d::Identity());
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(3 * n);
+    for (int i = 0; i < n; ++i) {
+      if (constrained[i] == 1) {
+        const Contact& ct = A.contact[contact_of[i]];
+        S[i] -= ct.normal * ct.normal.transpose();
+        z.segment<3>(3 * i) = ((m_opt.thickness - ct.distance) / h - m_v.row(i).dot(ct.normal)) * ct.normal;
+      } else if (constrained[i] == 2) {
+        S[i].setZero();
+        z.segment<3>(3 * i) = -m_v.row(i).transpose();
+      }
+    }
+    values = values_full;
+    std::copy(values_full.begin(), values_full.end(), A.A.valuePtr());
+    const Eigen::VectorXd Az = A.A.selfadjointView<Eigen::Lower>() * z;
+    b = b_full - Az;
+    for (int i = 0; i < n; ++i) {
+      if (!constrained[i]) continue;
+      b.segment<3>(3 * i) = S[i] * b.segment<3>(3 * i);
+      for (int blk : A.sparsity->blocks_of(i)) {
+        const auto [r, col] = A.sparsity->vertices(blk);
+        const int other = r == i ? col : r;
+        if (other != i && constrained[other] && other < i) continue;  // done from the other vertex
+        Eigen::Matrix3d H = S[r] * A.sparsity->get(values_full, blk) * S[col];
+        if (r == col) H += m_model.mass(i) * (Eigen::Matrix3d::Identity() - S[i]);
+        A.sparsity->set(values, blk, H);
+      }
+    }
+    std::copy(values.begin(), values.end(), A.A.valuePtr());
+    m_timers.assembly += since(t_filter);
+    const auto t_fac = Clock::now();
+    const bool ok = A.solver.factorize(A.A);
+    m_timers.factorization += since(t_fac);
+    if (!ok) return false;
+    const auto t_sol = Clock::now();
+    dv = A.solver.solve(b, A.last_y) + z;
+    A.last_y = dv - z;
+    m_timers.solve += since(t_sol);
+    if (!dv.allFinite()) return false;
+    // Reactions (momentum along the normal; > 0 pushes the cloth out).
+    std::copy(values_full.begin(), values_full.end(), A.A.valuePtr());
+    reaction = A.A.selfadjointView<Eigen::Lower>() * dv - b_full;
+    bool changed = false;
+    for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
+      const int i = A.contact_vertex[c];
+      if (constrained[i] == 2) continue;
+      const Contact& ct = A.contact[c];
+      if (constrained[i] == 1 && ct.normal.dot(reaction.segment<3>(3 * i)) < 0) {
+        constrained[i] = 0;
+        changed = true;
+      } else if (!constrained[i]) {
+        const double d1 = ct.distance + h * (m_v.row(i).dot(ct.normal) + ct.normal.dot(dv.segment<3>(3 * i)));
+        if (d1 < 0.5 * m_opt.thickness) {
+          constrained[i] = 1;
+          changed = true;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  for (int i = 0; i < n; ++i) {
+    A.released[i] = 0;
+    A.normal_dv[i] = 0;
+    if (constrained[i] != 1) continue;
+    const double lambda = A.contact[contact_of[i]].normal.dot(reaction.segment<3>(3 * i));
+    if (lambda < 0)
+      A.released[i] = 1;
+    else
+      A.normal_dv[i] = lambda / m_model.mass(i);
+  }
+  const RowMatrixX3d x_before = m_x, v_before = m_v;
+  m_v += Eigen::Map<const RowMatrixX3d>(dv.data(), n, 3);
+  apply_friction();
+  m_x += h * m_v;
+  for (int i = 0; i < n; ++i)
+    if (m_pinned[i]) {
+      m_v.row(i).setZero();
+      m_x.row(i) = x_before.row(i);
+    }
+  if (m_opt.strain_limit > 0) limit_strain(x_before, h);
+  if (!m_x.allFinite() || strain().first > m_opt.max_strain) {
+    m_x = x_before;
+    m_v = v_before;
+    return false;
+  }
+  resolve_contacts(x_before);
+  for (int i = 0; i < n; ++i) A.safe[i] -= (m_x.row(i) - x_before.row(i)).norm();
+  return true;
+}
+
+void ClothSimulator::limit_strain(const RowMatrixX3d& x_before, double h) {
+  const double lim = 1.0 + m_opt.strain_limit;
+  bool changed = false;
+  for (int it = 0; it < m_opt.strain_iterations; ++it) {
+    bool any = false;
+    for (const auto& s : m_model.springs) {
+      const Eigen::Vector3d d = m_x.row(s.j) - m_x.row(s.i);
+      const double l = d.norm();
+      if (l <= lim * s.rest) continue;
+      const double wi = m_pinned[s.i] ? 0.0 : 1.0 / m_model.mass(s.i), wj = m_pinned[s.j] ? 0.0 : 1.0 / m_model.mass(s.j);
+      if (wi + wj == 0) continue;
+      const Eigen::Vector3d corr = (l - lim * s.rest) / l * d / (wi + wj);
+      m_x.row(s.i) += wi * corr.transpose();
+      m_x.row(s.j) -= wj * corr.transpose();
+      any = true;
+    }
+    changed = changed || any;
+    if (!any) break;
+  }
+  if (changed) m_v = (m_x - x_before) / h;
+}
+
+void ClothSimulator::apply_friction() {
+  auto& A = *m_asm;
+  // Coulomb friction on the constrained contacts: the tangential velocity drops by at most
+  // μ·|Δv_n|, with Δv_n the normal velocity change the contact imposed.
+  for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
+    const int i = A.contact_vertex[c];
+    if (A.normal_dv[i] <= 0) continue;
+    const Eigen::Vector3d n = A.contact[c].normal;
+    Eigen::Vector3d v = m_v.row(i).transpose();
+    const Eigen::Vector3d vt = v - v.dot(n) * n;
+    const double vtn = vt.norm();
+    if (vtn > 0) v -= vt * std::min(1.0, m_opt.friction * A.normal_dv[i] / vtn);
+    m_v.row(i) = v.transpose();
+  }
+}
+
+void ClothSimulator::resolve_contacts(const RowMatrixX3d& x_before) {
+  const auto t0 = Clock::now();
+  auto& A = *m_asm;
+  // Safety net: a vertex that still ends inside half the thickness is projected out and its
+  // inward normal velocity removed.
+  const double band = 0.5 * m_opt.thickness;
+  const double reach = band + 0.002;
+  for (int i = 0; i < m_model.num_vertices; ++i) {
+    A.normal_dv[i] = 0.0;
+    if (m_pinned[i] || A.safe[i] - (m_x.row(i) - x_before.row(i)).norm() > reach) continue;
+    for (const Collider* c : m_colliders) {
+      Contact ct;
+      if (!c->query(m_x.row(i).transpose(), reach, ct) || ct.distance >= band) continue;
+      m_x.row(i) += (band - ct.distance) * ct.normal.transpose();
+      const double vn = m_v.row(i).dot(ct.normal);
+      if (vn < 0) m_v.row(i) -= vn * ct.normal.transpose();
+    }
+  }
+  m_timers.collision += since(t0);
+}
+
+double ClothSimulator::step() {
+  while (true) {
+    if (try_step(m_h)) {
+      m_time += m_h;
+      ++m_steps;
+      const double taken = m_h;
+      if (++m_good_steps >= 4 && m_h < m_opt.dt) {
+        m_h = std::min(m_opt.dt, 2 * m_h);
+        m_good_steps = 0;
+      }
+      return taken;
+    }
+    ++m_rollbacks;
+    m_good_steps = 0;
+    m_h *= 0.5;
+    if (m_h < m_opt.dt_min)
+      throw Error("cloth simulator: step failed even at " + std::to_string(m_h * 2) + " s (non-finite values or excessive stretch)");
+  }
+}
+
+double ClothSimulator::max_speed() const {
+  double v = 0;
+  for (int i = 0; i < m_v.rows(); ++i) v = std::max(v, m_v.row(i).norm());
+  return v;
+}
+
+double ClothSimulator::max_stitch_gap() const {
+  double g = 0;
+  for (const auto& s : m_model.stitches) g = std::max(g, (m_x.row(s.i) - m_x.row(s.j)).norm());
+  return g;
+}
+
+double ClothSimulator::kinetic_energy() const {
+  double e = 0;
+  for (int i = 0; i < m_v.rows(); ++i) e += 0.5 * m_model.mass(i) * m_v.row(i).squaredNorm();
+  return e;
+}
+
+double ClothSimulator::potential_energy() const {
+  double e = 0;
+  for (const auto& s : m_model.springs) e += spring_energy(m_x.row(s.i), m_x.row(s.j), s.rest, s.k, s.k2, s.limit);
+  for (const auto& s : m_model.stitches) e += spring_energy(m_x.row(s.i), m_x.row(s.j), 0.0, s.k);
+  for (const auto& b : m_model.bends) {
+    Eigen::Matrix<double, 4, 3> X;
+    for (int a = 0; a < 4; ++a) X.row(a) = m_x.row(b.v[a]);
+    e += bending_energy(X, b.K);
+  }
+  const Eigen::Vector3d g = m_gravity_scale * m_opt.gravity;
+  for (int i = 0; i < m_x.rows(); ++i) e -= m_model.mass(i) * g.dot(m_x.row(i).transpose());
+  return e;
+}
+
+std::pair<double, double> ClothSimulator::strain() const {
+  double mx = 0, sum = 0;
+  for (const auto& s : m_model.springs) {
+    const double e = std::max(0.0, (m_x.row(s.i) - m_x.row(s.j)).norm() - s.rest) / s.rest;
+    mx = std::max(mx, e);
+    sum += e;
+  }
+  return {mx, m_model.springs.empty() ? 0.0 : sum / m_model.springs.size()};
+}
+
+}  // namespace vfit::sim

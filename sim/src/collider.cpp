@@ -1,0 +1,121 @@
+#include "vfit/sim/collider.hpp"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace vfit::sim {
+
+bool SphereCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
+  const Eigen::Vector3d d = p - m_c;
+  const double l = d.norm();
+  out.distance = l - m_r;
+  if (out.distance > max_distance) return false;
+  out.normal = l > 0 ? Eigen::Vector3d(d / l) : Eigen::Vector3d::UnitY();
+  out.point = m_c + m_r * out.normal;
+  return true;
+}
+
+bool BoxCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
+  const Eigen::Vector3d c = 0.5 * (m_lo + m_hi), half = 0.5 * (m_hi - m_lo);
+  const Eigen::Vector3d q = (p - c).cwiseAbs() - half;
+  if (q.maxCoeff() > 0) {  // outside
+    const Eigen::Vector3d closest = p.cwiseMax(m_lo).cwiseMin(m_hi);
+    out.distance = (p - closest).norm();
+    if (out.distance > max_distance) return false;
+    out.point = closest;
+    out.normal = out.distance > 0 ? Eigen::Vector3d((p - closest) / out.distance) : Eigen::Vector3d::UnitY();
+  } else {  // inside: nearest face
+    int axis;
+    q.maxCoeff(&axis);
+    out.distance = q(axis);
+    out.normal = Eigen::Vector3d::Zero();
+    out.normal(axis) = p(axis) > c(axis) ? 1 : -1;
+    out.point = p;
+    out.point(axis) = c(axis) + out.normal(axis) * half(axis);
+  }
+  return true;
+}
+
+struct MeshCollider::Impl {
+  using K = CGAL::Simple_cartesian<double>;
+  using Triangle = K::Triangle_3;
+  using Iterator = std::vector<Triangle>::const_iterator;
+  using Primitive = CGAL::AABB_triangle_primitive<K, Iterator>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  TriMesh mesh;
+  RowMatrixX3d vertex_normals;
+  std::vector<Triangle> triangles;
+  Tree tree;
+};
+
+MeshCollider::MeshCollider(const TriMesh& mesh) : m_impl(std::make_unique<Impl>()) {
+  m_impl->mesh = mesh;
+  m_impl->vertex_normals = vfit::vertex_normals(mesh.V, mesh.F);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    auto P = [&](int k) { return Impl::K::Point_3(mesh.V(mesh.F(f, k), 0), mesh.V(mesh.F(f, k), 1), mesh.V(mesh.F(f, k), 2)); };
+    m_impl->triangles.emplace_back(P(0), P(1), P(2));
+  }
+  m_impl->tree.insert(m_impl->triangles.begin(), m_impl->triangles.end());
+  m_impl->tree.build();
+  m_impl->tree.accelerate_distance_queries();
+}
+
+MeshCollider::~MeshCollider() = default;
+
+const TriMesh& MeshCollider::mesh() const { return m_impl->mesh; }
+
+bool MeshCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
+  const Impl::K::Point_3 q(p.x(), p.y(), p.z());
+  const auto [cp, prim] = m_impl->tree.closest_point_and_primitive(q);
+  const Eigen::Vector3d c(cp.x(), cp.y(), cp.z());
+  const double dist = (p - c).norm();
+  if (dist > max_distance) return false;
+  const int f = static_cast<int>(prim - m_impl->triangles.begin());
+  const auto& V = m_impl->mesh.V;
+  const auto& F = m_impl->mesh.F;
+  // Barycentric coordinates of c, to interpolate the vertex normals.
+  const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+  const Eigen::Vector3d n_face = (b - a).cross(d - a);
+  const double area2 = n_face.squaredNorm();
+  Eigen::Vector3d bary(1.0 / 3, 1.0 / 3, 1.0 / 3);
+  if (area2 > 0) {
+    bary(0) = (b - c).cross(d - c).dot(n_face) / area2;
+    bary(1) = (d - c).cross(a - c).dot(n_face) / area2;
+    bary(2) = 1 - bary(0) - bary(1);
+  }
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) n += bary(k) * m_impl->vertex_normals.row(F(f, k)).transpose();
+  n.normalize();
+  out.point = c;
+  out.normal = n;
+  const double side = (p - c).dot(n);
+  out.distance = side < 0 ? -dist : dist;
+  // When p is off the surface, the direction to p is the better normal on the outside.
+  if (dist > 1e-6 && side > 0) out.normal = (p - c) / dist;
+  if (dist > 1e-6 && side < 0) out.normal = (c - p) / dist;
+  return true;
+}
+
+double MeshCollider::winding_number(const Eigen::Vector3d& p) const {
+  // Solid angle of each triangle (Van Oosterom & Strackee 1983), summed and divided by 4π.
+  const auto& V = m_impl->mesh.V;
+  const auto& F = m_impl->mesh.F;
+  double total = 0;
+  for (int f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)).transpose() - p, b = V.row(F(f, 1)).transpose() - p,
+                          c = V.row(F(f, 2)).transpose() - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double num = a.dot(b.cross(c));
+    const double den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+    total += 2.0 * std::atan2(num, den);
+  }
+  return total / (4.0 * M_PI);
+}
+
+}  // namespace vfit::sim

@@ -1,0 +1,105 @@
+#include "vfit/sim/energies.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace vfit::sim {
+
+double spring_energy(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2,
+                     double limit) {
+  const double l = (xi - xj).norm();
+  const double s = l - rest, s2 = std::max(0.0, l - (1 + limit) * rest);
+  return 0.5 * k * s * s + (k2 > 0 ? 0.5 * k2 * s2 * s2 : 0.0);
+}
+
+Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2,
+                         double limit) {
+  const Eigen::Vector3d d = xi - xj;
+  const double l = d.norm();
+  Eigen::Vector3d gi = Eigen::Vector3d::Zero();
+  if (rest == 0.0) {
+    gi = k * d;  // zero rest length: well defined at l = 0
+  } else if (l > 0) {
+    const double s2 = std::max(0.0, l - (1 + limit) * rest);
+    gi = (k * (l - rest) + k2 * s2) / l * d;
+  }
+  Vector6d g;
+  g << gi, -gi;
+  return g;
+}
+
+Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
+                                     bool project, double k2, double limit) {
+  const Eigen::Vector3d d = xi - xj;
+  const double l = d.norm();
+  if (rest == 0.0 || l == 0.0) return k * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d u = d / l;
+  const Eigen::Matrix3d uu = u * u.transpose();
+  const double L2 = (1 + limit) * rest;
+  const bool stiff = k2 > 0 && l > L2;
+  double axial = k + (stiff ? k2 : 0.0);
+  double transverse = k * (1.0 - rest / l) + (stiff ? k2 * (1.0 - L2 / l) : 0.0);
+  if (project) transverse = std::max(0.0, transverse);
+  return axial * uu + transverse * (Eigen::Matrix3d::Identity() - uu);
+}
+
+Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, bool project,
+                        double k2, double limit) {
+  const Eigen::Matrix3d H = spring_hessian_block(xi, xj, rest, k, project, k2, limit);
+  Matrix6d out;
+  out << H, -H, -H, H;
+  return out;
+}
+
+Eigen::Vector4d bending_weights(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                                const Eigen::Vector3d& x3, double B) {
+  // Edges as in Bergou et al. 2006: e0 = x1 − x0, e1 = x2 − x0, e2 = x3 − x0, e3 = x2 − x1,
+  // e4 = x3 − x1; c_ij = cot of the angle between e_i and e_j.
+  const Eigen::Vector3d e0 = x1 - x0, e1 = x2 - x0, e2 = x3 - x0, e3 = x2 - x1, e4 = x3 - x1;
+  auto cot = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return a.dot(b) / std::max(a.cross(b).norm(), 1e-300);
+  };
+  const double c01 = cot(e0, e1), c02 = cot(e0, e2), c03 = cot(-e0, e3), c04 = cot(-e0, e4);
+  const double A0 = 0.5 * e0.cross(e1).norm(), A1 = 0.5 * e0.cross(e2).norm();
+  Eigen::Vector4d K(c03 + c04, c01 + c02, -c01 - c03, -c02 - c04);
+  return K * std::sqrt(B * 3.0 / (A0 + A1));
+}
+
+double bending_energy(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& K) {
+  return 0.5 * (K.transpose() * X).squaredNorm();
+}
+
+Vector12d bending_gradient(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& K) {
+  const Eigen::RowVector3d s = K.transpose() * X;
+  Vector12d g;
+  for (int i = 0; i < 4; ++i) g.segment<3>(3 * i) = K(i) * s.transpose();
+  return g;
+}
+
+Matrix12d bending_hessian(const Eigen::Vector4d& K) {
+  Matrix12d H;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) H.block<3, 3>(3 * i, 3 * j) = K(i) * K(j) * Eigen::Matrix3d::Identity();
+  return H;
+}
+
+double contact_energy(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double t, double k) {
+  const double gap = t - n.dot(x - c);
+  return gap > 0 ? 0.5 * k * gap * gap : 0.0;
+}
+
+Eigen::Vector3d contact_gradient(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double t,
+                                 double k) {
+  const double gap = t - n.dot(x - c);
+  return gap > 0 ? Eigen::Vector3d(-k * gap * n) : Eigen::Vector3d::Zero();
+}
+
+Eigen::Matrix3d contact_hessian(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double t,
+                                double k) {
+  const double gap = t - n.dot(x - c);
+  return gap > 0 ? Eigen::Matrix3d(k * n * n.transpose()) : Eigen::Matrix3d::Zero();
+}
+
+}  // namespace vfit::sim

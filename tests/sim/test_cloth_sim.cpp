@@ -1,0 +1,160 @@
+#include "vfit/core/error.hpp"
+#include "vfit/sim/cloth_sim.hpp"
+#include "vfit/sim/scene.hpp"
+#include "vfit/sim/sim_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+using namespace vfit;
+using namespace vfit::sim;
+
+namespace {
+struct Sheet {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+};
+Sheet sheet(double w, double h) {
+  Sheet s;
+  make_rectangle(w, w, h, s.V, s.F);
+  return s;
+}
+}  // namespace
+
+TEST(ClothSim, FreeFallMatchesTheAnalyticSolution) {
+  const Sheet s = sheet(0.3, 0.05);
+  SimOptions o;
+  o.damping = 0.0;
+  o.dt = 0.01;
+  RowMatrixX3d x0 = s.V;
+  x0.col(1).array() += 2.0;
+  ClothSimulator sim(make_cloth_model(s.V, s.F, load_fabric("cotton_jersey")), x0, {}, o);
+  for (int i = 0; i < 50; ++i) sim.step();
+  const double t = sim.time();
+  // Backward Euler on constant gravity: v_n = g·t exactly, y_n = y0 − g·h²·n(n+1)/2.
+  const int n = sim.steps();
+  for (int i = 0; i < x0.rows(); ++i) {
+    EXPECT_NEAR(sim.velocities()(i, 1), -9.81 * t, 1e-9);
+    EXPECT_NEAR(sim.positions()(i, 1), x0(i, 1) - 9.81 * o.dt * o.dt * n * (n + 1) / 2.0, 1e-9);
+  }
+  // …which converges to the continuous y0 − g t²/2 as h → 0 (first order).
+  EXPECT_NEAR(sim.positions()(0, 1), x0(0, 1) - 0.5 * 9.81 * t * t, 9.81 * t * o.dt);
+  EXPECT_LT(sim.strain().first, 1e-9);
+}
+
+TEST(ClothSim, EnergyDoesNotIncreaseUnderDampingWithoutExternalForces) {
+  const Sheet s = sheet(0.2, 0.04);
+  RowMatrixX3d x0 = s.V;
+  x0.col(0) *= 1.15;  // stretched sheet released
+  x0.col(1) += 0.02 * (x0.col(0).array() * 20).sin().matrix();
+  SimOptions o;
+  o.gravity.setZero();
+  o.damping = 1.0;
+  ClothSimulator sim(make_cloth_model(s.V, s.F, load_fabric("cotton_jersey")), x0, {}, o);
+  double e = sim.kinetic_energy() + sim.potential_energy();
+  const double e0 = e;
+  for (int i = 0; i < 60; ++i) {
+    sim.step();
+    const double en = sim.kinetic_energy() + sim.potential_energy();
+    EXPECT_LE(en, e * (1 + 1e-9) + 1e-15) << "step " << i;
+    e = en;
+  }
+  EXPECT_LT(e, 0.2 * e0);
+}
+
+TEST(ClothSim, SheetPinnedAtTwoCornersConvergesToRest) {
+  const Scene scene = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/pinned_sheet.json");
+  ClothSimulator sim(make_cloth_model(scene.rest, scene.faces, scene.fabric), scene.start, {}, scene.options);
+  for (int p : scene.pinned) sim.pin(p);
+  ASSERT_GE(scene.pinned.size(), 2u);
+  const RunStats st = run_to_rest(sim, scene.rule);
+  EXPECT_TRUE(st.converged);
+  EXPECT_LT(sim.max_speed(), scene.rule.rest_speed);
+  for (int p : scene.pinned) EXPECT_LT((sim.positions().row(p) - scene.start.row(p)).norm(), 1e-12);
+  // Hanging: the free edge is well below the pinned one.
+  EXPECT_LT(sim.positions().col(1).minCoeff(), scene.start.col(1).maxCoeff() - 0.3);
+}
+
+TEST(ClothSim, TwoPanelTubeSewsClosed) {
+  // Two 20 × 20 cm panels facing each other 6 cm apart, stitched along both side edges.
+  Sheet a = sheet(0.2, 0.03);
+  const int n = static_cast<int>(a.V.rows());
+  RowMatrixX3d rest(2 * n, 3), x0(2 * n, 3);
+  RowMatrixX3i F(2 * a.F.rows(), 3);
+  rest << a.V, (a.V.rowwise() + Eigen::RowVector3d(1.0, 0, 0));
+  F << a.F, (a.F.array() + n).matrix();
+  for (int i = 0; i < n; ++i) {
+    x0.row(i) << a.V(i, 0), 0.03, a.V(i, 2);
+    x0.row(n + i) << a.V(i, 0), -0.03, a.V(i, 2);
+  }
+  std::vector<std::pair<int, int>> stitches;
+  for (int i = 0; i < n; ++i)
+    if (std::abs(std::abs(a.V(i, 0)) - 0.1) < 1e-9) stitches.emplace_back(i, n + i);  // same (x, z) on both panels
+  ASSERT_GT(stitches.size(), 10u);
+  SimOptions o;
+  o.gravity.setZero();
+  o.damping = 2.0;
+  ClothSimulator sim(make_cloth_model(rest, F, load_fabric("cotton_jersey"), stitches, 50.0), x0, {}, o);
+  EXPECT_GT(sim.max_stitch_gap(), 0.059);
+  RestRule rule;
+  rule.max_time = 3.0;
+  rule.rest_speed = 0.002;
+  run_to_rest(sim, rule);
+  EXPECT_LT(sim.max_stitch_gap(), 0.001);
+}
+
+TEST(Collider, SphereAndMeshSignedDistancesAgree) {
+  // An icosphere-like closed mesh: a refined octahedron projected on the unit sphere.
+  TriMesh m;
+  m.V.resize(6, 3);
+  m.V << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
+  m.F.resize(8, 3);
+  m.F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
+  for (int level = 0; level < 4; ++level) {
+    std::map<std::pair<int, int>, int> mid;
+    std::vector<Eigen::RowVector3d> V;
+    for (int i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i));
+    auto midpoint = [&](int a, int b) {
+      auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      V.push_back((0.5 * (V[a] + V[b])).normalized());
+      return mid[key] = static_cast<int>(V.size()) - 1;
+    };
+    RowMatrixX3i F(4 * m.F.rows(), 3);
+    for (int f = 0; f < m.F.rows(); ++f) {
+      const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2), ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+      F.row(4 * f) << a, ab, ca;
+      F.row(4 * f + 1) << ab, b, bc;
+      F.row(4 * f + 2) << ca, bc, c;
+      F.row(4 * f + 3) << ab, bc, ca;
+    }
+    m.V.resize(V.size(), 3);
+    for (size_t i = 0; i < V.size(); ++i) m.V.row(i) = V[i];
+    m.F = F;
+  }
+  const MeshCollider mesh(m);
+  const SphereCollider sphere(Eigen::Vector3d::Zero(), 1.0);
+  for (const Eigen::Vector3d p : {Eigen::Vector3d(0.3, 0.2, -0.1), Eigen::Vector3d(1.5, 0.1, 0.2), Eigen::Vector3d(0, -0.9, 0.1)}) {
+    Contact a, b;
+    ASSERT_TRUE(mesh.query(p, 10, a));
+    ASSERT_TRUE(sphere.query(p, 10, b));
+    EXPECT_NEAR(a.distance, b.distance, 0.01);
+    EXPECT_GT(a.normal.dot(b.normal), 0.99);
+    EXPECT_NEAR(mesh.winding_number(p), p.norm() < 1 ? 1.0 : 0.0, 1e-6);
+  }
+}
+
+TEST(Scene, MalformedSceneNamesTheFile) {
+  const auto f = std::filesystem::temp_directory_path() / ("vfit_scene_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(f) << R"({"cloth": {"type": "cone"}})";
+  try {
+    load_scene(f);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos);
+  }
+}

@@ -1,0 +1,112 @@
+#include "vfit/sim/energies.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <functional>
+#include <random>
+
+using namespace vfit::sim;
+
+namespace {
+/// Central-difference gradient of f at x.
+Eigen::VectorXd fd_gradient(const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+                            double eps = 1e-6) {
+  Eigen::VectorXd g(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd a = x, b = x;
+    a(i) += eps;
+    b(i) -= eps;
+    g(i) = (f(a) - f(b)) / (2 * eps);
+  }
+  return g;
+}
+Eigen::MatrixXd fd_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& g, const Eigen::VectorXd& x,
+                            double eps = 1e-6) {
+  Eigen::MatrixXd J(x.size(), x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd a = x, b = x;
+    a(i) += eps;
+    b(i) -= eps;
+    J.col(i) = (g(a) - g(b)) / (2 * eps);
+  }
+  return J;
+}
+Eigen::VectorXd random_vector(int n, unsigned seed, double scale = 0.05) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-scale, scale);
+  Eigen::VectorXd v(n);
+  for (auto& x : v) x = u(rng);
+  return v;
+}
+}  // namespace
+
+class SpringFd : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(SpringFd, GradientAndHessianMatchFiniteDifferences) {
+  const auto [k2, limit] = GetParam();
+  const double rest = 0.04, k = 25.0;
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    Eigen::VectorXd x = random_vector(6, seed);
+    x.tail<3>() += Eigen::Vector3d(0.045, 0.0, 0.0);  // stretched or compressed around the rest length
+    auto E = [&](const Eigen::VectorXd& y) { return spring_energy(y.head<3>(), y.tail<3>(), rest, k, k2, limit); };
+    auto G = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return spring_gradient(y.head<3>(), y.tail<3>(), rest, k, k2, limit); };
+    const Eigen::VectorXd g = G(x);
+    EXPECT_LT((g - fd_gradient(E, x)).norm(), 1e-6 * (1 + g.norm())) << seed;
+    const Matrix6d H = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, false, k2, limit);
+    EXPECT_LT((H - fd_jacobian(G, x)).norm(), 1e-4 * (1 + H.norm())) << seed;
+    // The projected Hessian is positive semi-definite.
+    const Matrix6d P = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, true, k2, limit);
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Matrix6d>(P).eigenvalues().minCoeff(), -1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, SpringFd, ::testing::Values(std::make_tuple(0.0, 0.0), std::make_tuple(400.0, 0.05)));
+
+TEST(SpringFd, ZeroRestLengthStitch) {
+  const Eigen::VectorXd x = random_vector(6, 3);
+  auto E = [&](const Eigen::VectorXd& y) { return spring_energy(y.head<3>(), y.tail<3>(), 0.0, 80.0); };
+  EXPECT_LT((spring_gradient(x.head<3>(), x.tail<3>(), 0.0, 80.0) - fd_gradient(E, x)).norm(), 1e-6);
+  EXPECT_NEAR(E(x), 40.0 * (x.head<3>() - x.tail<3>()).squaredNorm(), 1e-12);
+}
+
+TEST(Bending, FlatStencilHasZeroEnergyAndDerivativesMatch) {
+  // Two triangles sharing the edge (x0, x1), flat in the plane z = 0.
+  const Eigen::Vector3d x0(0, 0, 0), x1(0.02, 0.001, 0), x2(0.011, 0.017, 0), x3(0.008, -0.015, 0);
+  const Eigen::Vector4d K = bending_weights(x0, x1, x2, x3, 2e-5);
+  Eigen::Matrix<double, 4, 3> X;
+  X << x0.transpose(), x1.transpose(), x2.transpose(), x3.transpose();
+  EXPECT_LT((K.transpose() * X).norm(), 1e-12);  // the discrete Laplacian of a plane vanishes
+  EXPECT_NEAR(bending_energy(X, K), 0.0, 1e-20);
+  // Any rigid motion keeps it zero; folding the hinge raises it.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  Eigen::Matrix<double, 4, 3> Y = (X * R.transpose()).rowwise() + Eigen::RowVector3d(0.1, -0.2, 0.3);
+  EXPECT_NEAR(bending_energy(Y, K), 0.0, 1e-18);
+  Eigen::Matrix<double, 4, 3> folded = X;
+  folded(2, 2) = 0.005;
+  EXPECT_GT(bending_energy(folded, K), 1e-9);
+  const Eigen::VectorXd x = Eigen::Map<const Eigen::Matrix<double, 12, 1>>(Eigen::Matrix<double, 4, 3, Eigen::RowMajor>(folded).data());
+  auto unflat = [](const Eigen::VectorXd& v) {
+    Eigen::Matrix<double, 4, 3, Eigen::RowMajor> M = Eigen::Map<const Eigen::Matrix<double, 4, 3, Eigen::RowMajor>>(v.data());
+    return Eigen::Matrix<double, 4, 3>(M);
+  };
+  auto E = [&](const Eigen::VectorXd& v) { return bending_energy(unflat(v), K); };
+  auto G = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return bending_gradient(unflat(v), K); };
+  EXPECT_LT((G(x) - fd_gradient(E, x, 1e-7)).norm(), 1e-6 * (1 + G(x).norm()));
+  EXPECT_LT((Eigen::MatrixXd(bending_hessian(K)) - fd_jacobian(G, x)).norm(), 1e-5 * (1 + bending_hessian(K).norm()));
+}
+
+TEST(Contact, PenaltyDerivativesMatchAndVanishOutside) {
+  const Eigen::Vector3d n = Eigen::Vector3d(0.2, 1, -0.1).normalized(), c(0.1, 0.5, 0);
+  const double t = 0.003, k = 500;
+  const Eigen::Vector3d inside = c + 0.001 * n + Eigen::Vector3d(0.01, 0, 0.02).cross(n);
+  auto E = [&](const Eigen::VectorXd& y) { return contact_energy(y, n, c, t, k); };
+  const Eigen::VectorXd x = inside;
+  EXPECT_LT((contact_gradient(inside, n, c, t, k) - fd_gradient(E, x)).norm(), 1e-8);
+  auto G = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return contact_gradient(y, n, c, t, k); };
+  EXPECT_LT((Eigen::MatrixXd(contact_hessian(inside, n, c, t, k)) - fd_jacobian(G, x)).norm(), 1e-5);
+  EXPECT_EQ(contact_energy(c + 0.01 * n, n, c, t, k), 0.0);
+  EXPECT_EQ(contact_gradient(c + 0.01 * n, n, c, t, k).norm(), 0.0);
+}
