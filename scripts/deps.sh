@@ -6,7 +6,7 @@ PACKAGES=(
   libeigen3-dev libsuitesparse-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libassimp-dev libtinyobjloader-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev libnanoflann-dev libstb-dev
-  libosmesa6-dev
+  libosmesa6-dev libopenblas0-serial
   libgtest-dev libgmock-dev libbenchmark-dev
   python3
 )
