@@ -10,5 +10,6 @@ void add_body_command(CLI::App& app);
 void add_bodies_command(CLI::App& app);
 void add_pattern_command(CLI::App& app);
 void add_sim_command(CLI::App& app);
+void add_drape_command(CLI::App& app);
 
 }  // namespace vfit::app

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   vfit::app::add_bodies_command(app);
   vfit::app::add_pattern_command(app);
   vfit::app::add_sim_command(app);
+  vfit::app::add_drape_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,7 +6,10 @@ add_library(vfit_sim
   src/cloth_sim.cpp
   src/collider.cpp
   src/energies.cpp
+  src/drape.cpp
   src/fabric.cpp
+  src/garment.cpp
+  src/placement.cpp
   src/scene.cpp
   src/sim_loop.cpp
   src/spd_solver.cpp)

@@ -62,7 +62,7 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
   }
   for (int i = 0; i < n; ++i) A.diag_blk.push_back(A.sparsity->block(i, i));
   A.A = A.sparsity->pattern();
-  A.solver = SpdSolver(n > opt.pcg_above ? SolverKind::Pcg : SolverKind::Cholmod, opt.pcg_tolerance);
+  A.solver = SpdSolver(n > opt.pcg_above ? SolverKind::Pcg : opt.solver, opt.pcg_tolerance);
   A.solver.analyze(A.A);
   A.safe.assign(n, -1.0);
   A.normal_dv.assign(n, 0.0);
@@ -146,7 +146,11 @@ bool ClothSimulator::try_step(double h) {
     if (blk >= 0) A.sparsity->add(values, blk, -h * h * H);
   };
   for (size_t e = 0; e < m_model.springs.size(); ++e) add_spring(m_model.springs[e], A.spring_blk[e]);
-  for (size_t e = 0; e < m_model.stitches.size(); ++e) add_spring(m_model.stitches[e], A.stitch_blk[e]);
+  for (size_t e = 0; e < m_model.stitches.size(); ++e) {
+    Spring st = m_model.stitches[e];
+    st.k *= m_stitch_scale;
+    add_spring(st, A.stitch_blk[e]);
+  }
   for (const auto& b : m_model.bends) {
     Eigen::Matrix<double, 4, 3> X, Vv;
     for (int a = 0; a < 4; ++a) {
@@ -178,7 +182,7 @@ bool ClothSimulator::try_step(double h) {
     contact_of[i] = static_cast<int>(c);
     const Contact& ct = A.contact[c];
     const double v0n = m_v.row(i).dot(ct.normal);
-    const double target = (m_opt.thickness - ct.distance) / h;  // normal speed that ends at the band
+    const double target = std::min((m_opt.thickness - ct.distance) / h, m_opt.max_push_speed);
     const double v_pred = v0n + h * f.row(i).dot(ct.normal) / m_model.mass(i);  // explicit estimate
     if (v_pred < target && !A.released[i]) constrained[i] = 1;
   }
@@ -197,7 +201,8 @@ bool ClothSimulator::try_step(double h) {
       if (constrained[i] == 1) {
         const Contact& ct = A.contact[contact_of[i]];
         S[i] -= ct.normal * ct.normal.transpose();
-        z.segment<3>(3 * i) = ((m_opt.thickness - ct.distance) / h - m_v.row(i).dot(ct.normal)) * ct.normal;
+        const double target = std::min((m_opt.thickness - ct.distance) / h, m_opt.max_push_speed);
+        z.segment<3>(3 * i) = (target - m_v.row(i).dot(ct.normal)) * ct.normal;
       } else if (constrained[i] == 2) {
         S[i].setZero();
         z.segment<3>(3 * i) = -m_v.row(i).transpose();
@@ -262,6 +267,7 @@ bool ClothSimulator::try_step(double h) {
       A.normal_dv[i] = lambda / m_model.mass(i);
   }
   const RowMatrixX3d x_before = m_x, v_before = m_v;
+  const double strain_before = strain().first;
   m_v += Eigen::Map<const RowMatrixX3d>(dv.data(), n, 3);
   apply_friction();
   m_x += h * m_v;
@@ -271,7 +277,8 @@ bool ClothSimulator::try_step(double h) {
       m_x.row(i) = x_before.row(i);
     }
   if (m_opt.strain_limit > 0) limit_strain(x_before, h);
-  if (!m_x.allFinite() || strain().first > m_opt.max_strain) {
+  const double strain_after = strain().first;
+  if (!m_x.allFinite() || (strain_after > m_opt.max_strain && strain_after > 1.2 * strain_before)) {
     m_x = x_before;
     m_v = v_before;
     return false;
@@ -332,7 +339,7 @@ void ClothSimulator::resolve_contacts(const RowMatrixX3d& x_before) {
     for (const Collider* c : m_colliders) {
       Contact ct;
       if (!c->query(m_x.row(i).transpose(), reach, ct) || ct.distance >= band) continue;
-      m_x.row(i) += (band - ct.distance) * ct.normal.transpose();
+      m_x.row(i) += std::min(band - ct.distance, m_opt.max_push_speed * m_h) * ct.normal.transpose();
       const double vn = m_v.row(i).dot(ct.normal);
       if (vn < 0) m_v.row(i) -= vn * ct.normal.transpose();
     }
@@ -360,10 +367,29 @@ double ClothSimulator::step() {
   }
 }
 
+void ClothSimulator::weld_stitches() {
+  // Stitches can chain (four panels meet at an underarm): a few sweeps bring chains together.
+  for (int sweep = 0; sweep < 4; ++sweep)
+    for (const auto& s : m_model.stitches) {
+      const Eigen::RowVector3d x = 0.5 * (m_x.row(s.i) + m_x.row(s.j)), v = 0.5 * (m_v.row(s.i) + m_v.row(s.j));
+      m_x.row(s.i) = m_x.row(s.j) = x;
+      m_v.row(s.i) = m_v.row(s.j) = v;
+    }
+}
+
 double ClothSimulator::max_speed() const {
   double v = 0;
   for (int i = 0; i < m_v.rows(); ++i) v = std::max(v, m_v.row(i).norm());
   return v;
+}
+
+double ClothSimulator::speed_quantile(double q) const {
+  std::vector<double> v(m_v.rows());
+  for (int i = 0; i < m_v.rows(); ++i) v[i] = m_v.row(i).norm();
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
 }
 
 double ClothSimulator::max_stitch_gap() const {

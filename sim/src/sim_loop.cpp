@@ -13,7 +13,7 @@ RunStats run_to_rest(ClothSimulator& sim, const RestRule& rule, const std::funct
   RunStats s;
   while (sim.time() - start < rule.max_time) {
     sim.step();
-    const double v = sim.max_speed();
+    const double v = rule.moving_fraction > 0 ? sim.speed_quantile(1.0 - rule.moving_fraction) : sim.max_speed();
     if (v < rule.rest_speed) {
       if (still_since < 0) still_since = sim.time();
       if (sim.time() - still_since >= rule.rest_hold) {

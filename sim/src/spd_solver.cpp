@@ -5,13 +5,38 @@
 
 namespace vfit::sim {
 
+namespace {
+using Llt = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+
+/// An Eigen preconditioner that applies a (possibly outdated) Cholesky factorisation.
+class FactorPreconditioner {
+public:
+  using StorageIndex = int;
+  enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
+  FactorPreconditioner() = default;
+  template <typename M>
+  FactorPreconditioner& analyzePattern(const M&) { return *this; }
+  template <typename M>
+  FactorPreconditioner& factorize(const M&) { return *this; }
+  template <typename M>
+  FactorPreconditioner& compute(const M&) { return *this; }
+  template <typename Rhs>
+  Rhs solve(const Rhs& b) const { return llt ? Rhs(llt->solve(b)) : b; }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+  const Llt* llt = nullptr;
+};
+}  // namespace
+
 struct SpdSolver::Impl {
   SolverKind kind;
   double tolerance;
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+  Llt llt;
   mutable Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::DiagonalPreconditioner<double>> cg;
-  bool analyzed = false;
+  mutable Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, FactorPreconditioner> lagged;
+  const Eigen::SparseMatrix<double>* A = nullptr;
+  bool analyzed = false, stale = true;
   mutable int iterations = 0;
+  int factorizations = 0;
 };
 
 SpdSolver::SpdSolver(SolverKind kind, double tol) : m_impl(std::make_unique<Impl>()) {
@@ -23,36 +48,73 @@ SpdSolver::SpdSolver(SpdSolver&&) noexcept = default;
 SpdSolver& SpdSolver::operator=(SpdSolver&&) noexcept = default;
 
 void SpdSolver::analyze(const Eigen::SparseMatrix<double>& A) {
-  if (m_impl->kind == SolverKind::Cholmod) m_impl->llt.analyzePattern(A);
-  else m_impl->cg.analyzePattern(A);
+  if (m_impl->kind == SolverKind::Pcg)
+    m_impl->cg.analyzePattern(A);
+  else
+    m_impl->llt.analyzePattern(A);
   m_impl->analyzed = true;
 }
 
 bool SpdSolver::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!m_impl->analyzed) analyze(A);
-  if (m_impl->kind == SolverKind::Cholmod) {
-    m_impl->llt.factorize(A);
-    return m_impl->llt.info() == Eigen::Success;
+  auto& I = *m_impl;
+  switch (I.kind) {
+    case SolverKind::Cholmod:
+      I.llt.factorize(A);
+      ++I.factorizations;
+      return I.llt.info() == Eigen::Success;
+    case SolverKind::Pcg:
+      I.cg.setTolerance(I.tolerance);
+      I.cg.setMaxIterations(2000);
+      I.cg.factorize(A);  // the Jacobi preconditioner; keeps a reference to A
+      return I.cg.info() == Eigen::Success;
+    case SolverKind::LaggedCholmod:
+      I.A = &A;
+      if (I.stale) {
+        I.llt.factorize(A);
+        ++I.factorizations;
+        I.stale = false;
+        if (I.llt.info() != Eigen::Success) return false;
+      }
+      I.lagged.setTolerance(I.tolerance);
+      I.lagged.setMaxIterations(60);
+      I.lagged.compute(A);
+      I.lagged.preconditioner().llt = &I.llt;
+      return true;
   }
-  m_impl->cg.setTolerance(m_impl->tolerance);
-  m_impl->cg.setMaxIterations(2000);
-  m_impl->cg.factorize(A);  // the Jacobi preconditioner; keeps a reference to A
-  return m_impl->cg.info() == Eigen::Success;
+  return false;
 }
 
 Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b, const Eigen::VectorXd& guess) const {
-  if (m_impl->kind == SolverKind::Cholmod) {
-    m_impl->iterations = 0;
-    return m_impl->llt.solve(b);
+  auto& I = *m_impl;
+  const bool warm = guess.size() == b.size();
+  switch (I.kind) {
+    case SolverKind::Cholmod:
+      I.iterations = 0;
+      return I.llt.solve(b);
+    case SolverKind::Pcg: {
+      Eigen::VectorXd x = warm ? Eigen::VectorXd(I.cg.solveWithGuess(b, guess)) : Eigen::VectorXd(I.cg.solve(b));
+      I.iterations = static_cast<int>(I.cg.iterations());
+      return x;
+    }
+    case SolverKind::LaggedCholmod: {
+      Eigen::VectorXd x = I.lagged.solve(b);
+      I.iterations = static_cast<int>(I.lagged.iterations());
+      if (I.lagged.info() != Eigen::Success || I.iterations > 12) {
+        // The old factor no longer fits: refactorise now and solve directly.
+        I.llt.factorize(*I.A);
+        ++I.factorizations;
+        x = I.llt.solve(b);
+      }
+      return x;
+    }
   }
-  Eigen::VectorXd x = guess.size() == b.size() ? Eigen::VectorXd(m_impl->cg.solveWithGuess(b, guess))
-                                               : Eigen::VectorXd(m_impl->cg.solve(b));
-  m_impl->iterations = static_cast<int>(m_impl->cg.iterations());
-  return x;
+  return {};
 }
 
 bool SpdSolver::analyzed() const { return m_impl->analyzed; }
 SolverKind SpdSolver::kind() const { return m_impl->kind; }
 int SpdSolver::last_iterations() const { return m_impl->iterations; }
+int SpdSolver::factorizations() const { return m_impl->factorizations; }
 
 }  // namespace vfit::sim

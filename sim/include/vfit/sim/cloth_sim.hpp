@@ -21,8 +21,8 @@
 /// shortened by a few mass-weighted Gauss–Seidel sweeps and the velocities follow the positions,
 /// the usual stand-in for the steep stiffening of real fabric beyond a few percent.
 ///
-/// Adaptive step: a step with non-finite values or a spring stretched beyond `max_strain` is
-/// rolled back and retried at half the step; the step grows back after successes.
+/// Adaptive step: a step with non-finite values, or one that stretches a spring beyond
+/// `max_strain` (and beyond 1.2× the largest stretch before the step), is rolled back and retried at half the step; the step grows back after successes.
 #include "vfit/sim/cloth_model.hpp"
 #include "vfit/sim/collider.hpp"
 #include "vfit/sim/spd_solver.hpp"
@@ -40,13 +40,15 @@ struct SimOptions {
   double thickness = 0.003;        ///< m, collision thickness
   double contact_stiffness = 0;    ///< N/m per vertex; 0 = automatic (from masses and dt)
   double friction = 0.5;           ///< Coulomb coefficient
+  double max_push_speed = 0.3;     ///< m/s, fastest a penetrating vertex is pushed out (deep ones leave over several steps)
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
   double strain_limit = 0.0;       ///< stretch above which springs are shortened after the step (0 = off)
   int strain_iterations = 30;      ///< Gauss–Seidel sweeps of the strain limiting
   /// Linear solver: CHOLMOD below `pcg_above` vertices, Jacobi-PCG above (measured by
   /// bench_sim: PCG wins on the full-size garments).
   int pcg_above = 1 << 30;
-  int active_set_passes = 3;       ///< solves per step at most while the contact set changes
+  SolverKind solver = SolverKind::Cholmod;  ///< backend up to pcg_above vertices (LaggedCholmod: measured slower on drapes)
+  int active_set_passes = 2;       ///< solves per step at most while the contact set changes
   double pcg_tolerance = 1e-5;     ///< relative residual of the PCG solve
 };
 
@@ -66,10 +68,14 @@ public:
   void pin(int vertex);
   /// Scales gravity (0 while sewing) and stitch stiffness.
   void set_gravity_scale(double s) { m_gravity_scale = s; }
+  void set_stitch_scale(double s) { m_stitch_scale = s; }
 
   const RowMatrixX3d& positions() const { return m_x; }
   const RowMatrixX3d& velocities() const { return m_v; }
   void set_velocities(const RowMatrixX3d& v) { m_v = v; }
+  /// Moves both ends of every stitch to their midpoint (and averages their velocities): the
+  /// seam is sewn shut.
+  void weld_stitches();
   const ClothModel& model() const { return m_model; }
   double time() const { return m_time; }
   int steps() const { return m_steps; }
@@ -77,6 +83,8 @@ public:
   const SimTimers& timers() const { return m_timers; }
 
   double max_speed() const;             ///< m/s
+  /// The speed that a fraction q of the vertices do not exceed (q = 0.99: all but 1 %), m/s.
+  double speed_quantile(double q) const;
   double max_stitch_gap() const;        ///< m
   double kinetic_energy() const;        ///< J
   double potential_energy() const;      ///< J (elastic + gravity, no contact)
@@ -94,7 +102,7 @@ private:
   RowMatrixX3d m_x, m_v;
   std::vector<const Collider*> m_colliders;
   SimOptions m_opt;
-  double m_gravity_scale = 1.0;
+  double m_gravity_scale = 1.0, m_stitch_scale = 1.0;
   double m_time = 0, m_h;
   int m_steps = 0, m_rollbacks = 0, m_good_steps = 0;
   std::vector<bool> m_pinned;

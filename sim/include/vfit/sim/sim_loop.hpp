@@ -10,12 +10,15 @@
 
 namespace vfit::sim {
 
-/// Static when the largest vertex speed stays below `rest_speed` for `rest_hold` seconds;
+/// Static when the vertex speeds stay below `rest_speed` for `rest_hold` seconds, all but a
+/// fraction `moving_fraction` of the vertices (after GarmentCode, which allows 1.5 % still
+/// moving: a single vertex chattering in a contact should not keep a drape "moving");
 /// otherwise the run stops at `max_time` and reports "not converged".
 struct RestRule {
-  double rest_speed = 0.001;  ///< m/s
-  double rest_hold = 0.2;     ///< s
-  double max_time = 5.0;      ///< s of simulated time
+  double rest_speed = 0.001;     ///< m/s
+  double rest_hold = 0.2;        ///< s
+  double max_time = 5.0;         ///< s of simulated time
+  double moving_fraction = 0.0;  ///< share of vertices allowed above rest_speed
 };
 
 struct RunStats {

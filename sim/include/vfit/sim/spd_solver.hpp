@@ -13,6 +13,10 @@ namespace vfit::sim {
 enum class SolverKind {
   Cholmod,  ///< supernodal Cholesky (CHOLMOD): exact, cost grows fast with the mesh size
   Pcg,      ///< conjugate gradient with a Jacobi preconditioner, warm-started (Eigen)
+  /// Conjugate gradient preconditioned by a CHOLMOD factorisation of an earlier matrix of the
+  /// same pattern ("lagged" factorisation): refactorised only when PCG needs more than a few
+  /// iterations, so most steps cost a handful of triangular solves instead of a factorisation.
+  LaggedCholmod,
 };
 
 class SpdSolver {
@@ -33,6 +37,8 @@ public:
   SolverKind kind() const;
   /// PCG iterations of the last solve (0 for CHOLMOD).
   int last_iterations() const;
+  /// Numeric factorisations done so far.
+  int factorizations() const;
 
 private:
   struct Impl;

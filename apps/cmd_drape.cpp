@@ -1,0 +1,107 @@
+// `vfit drape`: physically based drape of one garment size on one body.
+#include "commands.hpp"
+
+#include "vfit/body/body_model.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/core/mesh_io.hpp"
+#include "vfit/core/progress.hpp"
+#include "vfit/core/sidecar.hpp"
+#include "vfit/render/renderer.hpp"
+#include "vfit/sim/drape.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace vfit::app {
+
+namespace {
+/// A body mesh with its joints from the sidecar that `vfit body` / `vfit bodies` write.
+body::Body load_body_with_joints(const std::filesystem::path& file) {
+  body::Body b;
+  b.skin = body::read_body_mesh(file);
+  const auto side = sidecar_path(file);
+  if (!std::filesystem::exists(side))
+    throw InputError(file, "no sidecar " + side.filename().string() + " with the joint positions (make bodies with 'vfit body' or 'vfit bodies')");
+  const auto j = read_json(side);
+  if (!j.contains("joints_m")) throw InputError(side, "the sidecar has no joints_m");
+  for (const auto& [name, c] : j["joints_m"].items()) b.joints[name] = Eigen::Vector3d(c[0], c[1], c[2]);
+  return b;
+}
+}  // namespace
+
+void add_drape_command(CLI::App& app) {
+  struct Args {
+    std::string pattern, size, body, output, frames, png;
+    double edge_cm = 0;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("drape", "Sew and drape one garment size on one body (physically based simulation).");
+  cmd->footer("Example: vfit drape --pattern patterns/tshirt.json --size XL --body out/bodies/body_030.obj -o drape.ply --png drape.png");
+  cmd->add_option("--pattern", a->pattern, "pattern file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--size", a->size, "garment size (default: the file's default)");
+  cmd->add_option("--body", a->body, "body mesh written by vfit body / vfit bodies (with its .json sidecar)")->required();
+  cmd->add_option("-o,--output", a->output, "draped garment (.ply, .obj, .glb)")->required();
+  cmd->add_option("--edge-cm", a->edge_cm, "mesh resolution in cm (default: the pattern's)")->check(CLI::Range(0.2, 20.0));
+  cmd->add_option("--frames", a->frames, "folder for intermediate frames (every 0.1 s)");
+  cmd->add_option("--png", a->png, "also render the garment on the body, front and side");
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
+  cmd->callback([a] {
+    const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
+    const body::Body b = load_body_with_joints(a->body);
+    const sim::Garment g = sim::make_garment(a->pattern, size, a->edge_cm / 100.0);
+    sim::DrapeOptions opt;
+    ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time)), !a->quiet);
+    long shown = 0;
+    double next_frame = 0;
+    int frame = 0;
+    const auto r = sim::drape(g, b, opt, [&](const char* phase, const sim::ClothSimulator& s) {
+      const long now = static_cast<long>(1000 * s.time());
+      char status[96];
+      std::snprintf(status, sizeof status, "%s, gap %.1f mm, v %.3f m/s", phase, 1000 * s.max_stitch_gap(), s.max_speed());
+      bar.advance(now - shown, status);
+      shown = now;
+      if (!a->frames.empty() && s.time() >= next_frame) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%04d.ply", frame++);
+        write_mesh(a->frames + name, TriMesh{s.positions(), s.model().faces});
+        next_frame += 0.1;
+      }
+    });
+    bar.finish();
+    write_mesh(a->output, r.garment);
+    nlohmann::json side = sim::to_json(r);
+    side["pattern"] = a->pattern;
+    side["size"] = size;
+    side["body"] = a->body;
+    side["vertices"] = r.garment.num_vertices();
+    side["fabric"] = g.fabric.name;
+    side["seed"] = nullptr;  // deterministic: no random numbers
+    write_sidecar(a->output, side);
+    std::printf("%s %s on %s: %d vertices; sewing %.2f s (%s), draping %.2f s simulated (%s); %d steps, %.1f s wall\n",
+                g.pattern.garment.c_str(), size.c_str(), a->body.c_str(), r.garment.num_vertices(), r.sewing.simulated_time,
+                r.seams_closed ? "seams closed" : "SEAMS OPEN", r.draping.simulated_time, r.converged ? "at rest" : "not converged",
+                r.sewing.steps + r.draping.steps, r.wall_time);
+    std::printf("max seam gap %.2f mm, %d penetrating vertices, strain max %.1f%% mean %.2f%%\n", 1000 * r.max_seam_gap,
+                r.penetrations, 100 * r.max_strain, 100 * r.mean_strain);
+    if (!a->png.empty()) {
+      render::RenderOptions ro;
+      ro.width = 400;
+      ro.height = 700;
+      const std::vector<render::RenderItem> items = {{&b.skin, {222, 190, 170}, {}}, {&r.garment, {70, 110, 190}, {}}};
+      ro.view = render::View::Front;
+      const auto front = render::render(items, ro);
+      ro.view = render::View::Side;
+      const auto sideimg = render::render(items, ro);
+      render::Image img(2 * ro.width, ro.height);
+      render::blit(img, front, 0, 0);
+      render::blit(img, sideimg, ro.width, 0);
+      render::write_png(a->png, img);
+      std::printf("wrote %s\n", a->png.c_str());
+    }
+    std::printf("wrote %s\n", a->output.c_str());
+  });
+}
+
+}  // namespace vfit::app

@@ -1,0 +1,63 @@
+// End-to-end PBS figures: drapes the XL T-shirt and the M dress (default resolutions, or
+// --edge-cm) on the medium body of a body dataset and prints wall time, steps, time per step,
+// the share of assembly / factorisation / solve / collision, and peak memory.
+//
+//   build/bench/bench_drape [--bodies out/bodies] [--body body_040] [--edge-cm 0]
+#include "vfit/body/body_dataset.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/core/paths.hpp"
+#include "vfit/sim/drape.hpp"
+
+#include <sys/resource.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+using namespace vfit;
+
+int main(int argc, char** argv) {
+  std::string bodies = "out/bodies", id;
+  double edge_cm = 0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--bodies")) bodies = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--body")) id = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--edge-cm")) edge_cm = std::stod(argv[i + 1]);
+  }
+  try {
+    const auto ds = body::read_body_manifest(bodies);
+    // The medium body: the M-class test body (or the first M body), unless named.
+    const body::BodyRecord* rec = nullptr;
+    for (const auto& r : ds.bodies)
+      if ((id.empty() && r.size == body::SizeClass::M && (!rec || r.split == "test")) || r.id == id) {
+        if (!rec || r.id == id || (rec->split != "test" && r.split == "test")) rec = &r;
+      }
+    if (!rec) throw Error("no such body in " + bodies);
+    const body::Body b = body::load_dataset_body(bodies, *rec);
+    std::printf("body %s (class %s, bust %.1f cm); one thread\n", rec->id.c_str(), body::to_string(rec->size),
+                100 * rec->measurements.bust);
+    for (const auto& [garment, size] : {std::pair{"tshirt", "XL"}, std::pair{"dress", "M"}}) {
+      const sim::Garment g = sim::make_garment(pattern_dir() / (std::string(garment) + ".json"), size, edge_cm / 100);
+      const auto r = sim::drape(g, b);
+      const int steps = r.sewing.steps + r.draping.steps;
+      const double a = r.sewing.timers.assembly + r.draping.timers.assembly,
+                   f = r.sewing.timers.factorization + r.draping.timers.factorization,
+                   s = r.sewing.timers.solve + r.draping.timers.solve,
+                   c = r.sewing.timers.collision + r.draping.timers.collision;
+      const double total = a + f + s + c;
+      struct rusage ru;
+      getrusage(RUSAGE_SELF, &ru);
+      std::printf("%-6s %-2s %6d vertices: %.1f s wall, %d steps (%.3f s/step), %s, %s, seam gap %.2f mm, %d penetrating;"
+                  " assembly %.0f%%, factorisation %.0f%%, solve %.0f%%, collision %.0f%%; peak RSS %.0f MB\n",
+                  garment, size, r.garment.num_vertices(), r.wall_time, steps, r.wall_time / std::max(1, steps),
+                  r.seams_closed ? "seams closed" : "seams OPEN", r.converged ? "at rest" : "not converged",
+                  1000 * r.max_seam_gap, r.penetrations, 100 * a / total, 100 * f / total, 100 * s / total,
+                  100 * c / total, ru.ru_maxrss / 1024.0);
+      std::fflush(stdout);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_drape: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

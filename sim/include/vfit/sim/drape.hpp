@@ -1,0 +1,51 @@
+#pragma once
+/// \file drape.hpp
+/// Physically based drape of a garment on a body: place the panels, sew (gravity off, stitches
+/// pull the seams closed until every seam gap is under `seam_gap`), then drape under gravity to
+/// static equilibrium (the rest rule of sim_loop.hpp), with the body as a static collider.
+#include "vfit/body/body_model.hpp"
+#include "vfit/sim/garment.hpp"
+#include "vfit/sim/placement.hpp"
+#include "vfit/sim/sim_loop.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+
+namespace vfit::sim {
+
+struct DrapeOptions {
+  /// N/m per stitch at the start; it grows as the seams close (×0.25 m / largest gap, up to
+  /// ×1000), so that wide gaps close gently and the last millimetres quickly.
+  double stitch_stiffness = 0.5;
+  double seam_gap = 0.001;         ///< m, sewing ends when every stitch is shorter
+  double sew_time = 3.0;           ///< s, longest sewing phase
+  RestRule rest{0.002, 0.2, 4.0, 0.01};  ///< drape: rest speed (m/s), hold (s), max time (s), moving share
+  /// Mass damping during sewing and draping, 1/s (the fabric's own value is for dynamics; only
+  /// the rest shape matters here, and stronger damping reaches it sooner).
+  double damping = 4.0;
+  SimOptions sim;                  ///< integrator settings (thickness, dt, …); friction from the fabric
+  PlacementOptions placement;
+};
+
+struct DrapeResult {
+  TriMesh garment;          ///< the draped garment (all panels, fixed vertex order)
+  RunStats sewing, draping;
+  bool seams_closed = false, converged = false;
+  double max_seam_gap = 0;  ///< m
+  int penetrations = 0;     ///< garment vertices inside the body (winding number test)
+  double max_strain = 0, mean_strain = 0;
+  double wall_time = 0;     ///< s
+};
+
+/// `frame(phase, sim)` is called after each step (progress, frame dumps).
+DrapeResult drape(const Garment& garment, const body::Body& body, const DrapeOptions& options = {},
+                  const std::function<void(const char*, const ClothSimulator&)>& frame = {});
+
+/// Garment vertices inside the body: signed distance below zero, confirmed by the generalised
+/// winding number (independent of the collider's normals).
+int count_penetrations(const RowMatrixX3d& X, const MeshCollider& body);
+
+nlohmann::json to_json(const DrapeResult& r);
+
+}  // namespace vfit::sim

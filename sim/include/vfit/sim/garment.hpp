@@ -1,0 +1,29 @@
+#pragma once
+/// \file garment.hpp
+/// A garment ready to simulate: the meshed panels of one pattern size concatenated into one
+/// vertex set (panel order, then each panel's vertex order), their material-space rest shape,
+/// the faces and the stitches. The vertex count and order are the same for every body.
+#include "vfit/core/mesh.hpp"
+#include "vfit/patterns/panel_mesh.hpp"
+#include "vfit/sim/fabric.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vfit::sim {
+
+struct Garment {
+  patterns::Pattern pattern;
+  patterns::MeshedPattern meshed;
+  Fabric fabric;
+  RowMatrixX3d rest;   ///< #V×3 material coordinates (x, y, 0), m
+  RowMatrixX3i faces;  ///< #F×3
+  std::vector<std::pair<int, int>> stitches;  ///< global vertex pairs
+  std::vector<int> panel_of;                  ///< panel index of each vertex
+};
+
+/// Loads, meshes (`edge_length` m, 0 = the pattern's default) and assembles a garment.
+Garment make_garment(const std::filesystem::path& pattern_file, const std::string& size, double edge_length = 0);
+
+}  // namespace vfit::sim

@@ -1,0 +1,33 @@
+#include "vfit/sim/garment.hpp"
+
+namespace vfit::sim {
+
+Garment make_garment(const std::filesystem::path& file, const std::string& size, double edge_length) {
+  Garment g;
+  g.pattern = patterns::load_pattern(file, size);
+  patterns::MeshOptions opt;
+  opt.edge_length = edge_length;
+  g.meshed = patterns::mesh_pattern(g.pattern, opt);
+  g.fabric = load_fabric(g.pattern.fabric);
+  const auto offsets = g.meshed.vertex_offsets();
+  const int nv = g.meshed.num_vertices();
+  int nf = 0;
+  for (const auto& p : g.meshed.panels) nf += static_cast<int>(p.F.rows());
+  g.rest.resize(nv, 3);
+  g.faces.resize(nf, 3);
+  g.panel_of.resize(nv);
+  int f0 = 0;
+  for (size_t p = 0; p < g.meshed.panels.size(); ++p) {
+    const auto& pm = g.meshed.panels[p];
+    for (Eigen::Index i = 0; i < pm.X.rows(); ++i) {
+      g.rest.row(offsets[p] + i) << pm.X(i, 0), pm.X(i, 1), 0.0;
+      g.panel_of[offsets[p] + i] = static_cast<int>(p);
+    }
+    g.faces.middleRows(f0, pm.F.rows()) = pm.F.array() + offsets[p];
+    f0 += static_cast<int>(pm.F.rows());
+  }
+  for (const auto& s : g.meshed.stitches) g.stitches.emplace_back(offsets[s.pa] + s.va, offsets[s.pb] + s.vb);
+  return g;
+}
+
+}  // namespace vfit::sim

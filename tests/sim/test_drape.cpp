@@ -1,0 +1,62 @@
+#include "vfit/body/body_dataset.hpp"
+#include "vfit/core/paths.hpp"
+#include "vfit/sim/drape.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace vfit;
+
+namespace {
+/// One small and one large body of a tiny seeded dataset.
+const body::BodyDataset& bodies() {
+  static const body::BodyDataset ds = [] {
+    body::BodyDatasetOptions o;
+    o.per_class = 1;
+    o.test_per_class = 0;
+    o.seed = 7;
+    return body::generate_body_dataset(o);
+  }();
+  return ds;
+}
+}  // namespace
+
+class CoarseDrape : public ::testing::TestWithParam<std::pair<int, const char*>> {};
+
+// A coarse T-shirt (4 cm edges), size S on a small body and XL on a large one: the seams sew shut, nothing ends
+// inside the body (independent winding-number test), and the shirt hangs from the shoulders.
+TEST_P(CoarseDrape, TshirtSewsShutAndStaysOutsideTheBody) {
+  const auto& rec = bodies().bodies[GetParam().first];
+  const body::Body b = body::BodyModel::shipped().build(rec.params);
+  const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", GetParam().second, 0.04);
+  sim::DrapeOptions opt;
+  opt.rest.max_time = 2.0;
+  const sim::DrapeResult r = sim::drape(g, b, opt);
+  EXPECT_TRUE(r.seams_closed);
+  EXPECT_LT(r.max_seam_gap, 0.003);  // after draping; sewing itself ends below 1 mm
+  EXPECT_EQ(r.penetrations, 0);
+  EXPECT_TRUE(r.garment.V.allFinite());
+  const auto [lo, hi] = bounding_box(r.garment.V);
+  EXPECT_LT(hi.y(), b.joint("neck").y() + 0.05);   // not above the neck
+  EXPECT_GT(hi.y(), b.joint("l-shoulder").y());    // resting on the shoulders
+  EXPECT_GT(lo.y(), rec.measurements.inseam - 0.25);  // hem around the hips, not on the floor
+  EXPECT_LT(r.mean_strain, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(SmallAndLarge, CoarseDrape,
+                         ::testing::Values(std::pair{0, "S"}, std::pair{2, "XL"}));
+
+TEST(Placement, PanelsStartOutsideTheTorsoAndSleevesAroundTheArms) {
+  const body::Body b = body::BodyModel::shipped().build({});
+  const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.04);
+  const RowMatrixX3d X = sim::place_garment(g, b);
+  ASSERT_EQ(X.rows(), g.rest.rows());
+  const sim::MeshCollider body(b.skin);
+  int inside = 0;
+  for (int i = 0; i < X.rows(); ++i) inside += body.winding_number(X.row(i).transpose()) > 0.5;
+  EXPECT_LT(inside, X.rows() / 50);  // at most a few vertices where the arm meets the torso
+  // Left sleeve vertices lie on the +X side, front panel vertices in front of the body centre.
+  const auto off = g.meshed.vertex_offsets();
+  const int sleeve_l = g.pattern.panel_index("sleeve_l"), front = g.pattern.panel_index("front");
+  EXPECT_GT(X.middleRows(off[sleeve_l], g.meshed.panels[sleeve_l].X.rows()).col(0).minCoeff(), 0.0);
+  EXPECT_GT(X.middleRows(off[front], g.meshed.panels[front].X.rows()).col(2).minCoeff(), -0.05);
+}
