@@ -35,6 +35,7 @@ void add_drape_command(CLI::App& app) {
     std::string pattern, size, body, output, frames, png;
     double edge_cm = 0;
     bool quiet = false;
+    std::string integrator = "newton";
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("drape", "Sew and drape one garment size on one body (physically based simulation).");
@@ -46,17 +47,21 @@ void add_drape_command(CLI::App& app) {
   cmd->add_option("--edge-cm", a->edge_cm, "mesh resolution in cm (default: the pattern's)")->check(CLI::Range(0.2, 20.0));
   cmd->add_option("--frames", a->frames, "folder for intermediate frames (every 0.1 s)");
   cmd->add_option("--png", a->png, "also render the garment on the body, front and side");
+  cmd->add_option("--integrator", a->integrator, "newton (Baraff-Witkin) or projective (local/global, experimental)")
+      ->check(CLI::IsMember({"newton", "projective"}))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
     const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
     const body::Body b = load_body_with_joints(a->body);
     const sim::Garment g = sim::make_garment(a->pattern, size, a->edge_cm / 100.0);
     sim::DrapeOptions opt;
+    opt.newton = a->integrator == "newton";
     ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time)), !a->quiet);
     long shown = 0;
     double next_frame = 0;
     int frame = 0;
-    const auto r = sim::drape(g, b, opt, [&](const char* phase, const sim::ClothSimulator& s) {
+    const auto r = sim::drape(g, b, opt, [&](const char* phase, const sim::ClothStepper& s) {
       const long now = static_cast<long>(1000 * s.time());
       char status[96];
       std::snprintf(status, sizeof status, "%s, gap %.1f mm, v %.3f m/s", phase, 1000 * s.max_stitch_gap(), s.max_speed());

@@ -34,7 +34,7 @@ void add_sim_command(CLI::App& app) {
     ProgressBar bar("simulating", static_cast<long>(scene.rule.max_time * 1000), !a->quiet);
     double next_frame = 0;
     int frame = 0;
-    const auto stats = sim::run_to_rest(simulator, scene.rule, [&](const sim::ClothSimulator& s) {
+    const auto stats = sim::run_to_rest(simulator, scene.rule, [&](const sim::ClothStepper& s) {
       bar.advance(static_cast<long>(s.time() * 1000) - 0, "");
       if (!a->frames.empty() && s.time() >= next_frame) {
         char name[64];

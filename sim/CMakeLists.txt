@@ -4,12 +4,14 @@ add_library(vfit_sim
   src/block_sparsity.cpp
   src/cloth_model.cpp
   src/cloth_sim.cpp
+  src/cloth_stepper.cpp
   src/collider.cpp
   src/energies.cpp
   src/drape.cpp
   src/fabric.cpp
   src/garment.cpp
   src/placement.cpp
+  src/projective_sim.cpp
   src/scene.cpp
   src/sim_loop.cpp
   src/spd_solver.cpp)

@@ -377,26 +377,8 @@ void ClothSimulator::weld_stitches() {
     }
 }
 
-double ClothSimulator::max_speed() const {
-  double v = 0;
-  for (int i = 0; i < m_v.rows(); ++i) v = std::max(v, m_v.row(i).norm());
-  return v;
-}
 
-double ClothSimulator::speed_quantile(double q) const {
-  std::vector<double> v(m_v.rows());
-  for (int i = 0; i < m_v.rows(); ++i) v[i] = m_v.row(i).norm();
-  if (v.empty()) return 0;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
 
-double ClothSimulator::max_stitch_gap() const {
-  double g = 0;
-  for (const auto& s : m_model.stitches) g = std::max(g, (m_x.row(s.i) - m_x.row(s.j)).norm());
-  return g;
-}
 
 double ClothSimulator::kinetic_energy() const {
   double e = 0;
@@ -418,14 +400,5 @@ double ClothSimulator::potential_energy() const {
   return e;
 }
 
-std::pair<double, double> ClothSimulator::strain() const {
-  double mx = 0, sum = 0;
-  for (const auto& s : m_model.springs) {
-    const double e = std::max(0.0, (m_x.row(s.i) - m_x.row(s.j)).norm() - s.rest) / s.rest;
-    mx = std::max(mx, e);
-    sum += e;
-  }
-  return {mx, m_model.springs.empty() ? 0.0 : sum / m_model.springs.size()};
-}
 
 }  // namespace vfit::sim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 namespace vfit::sim {
 
@@ -15,14 +16,24 @@ int count_penetrations(const RowMatrixX3d& X, const MeshCollider& body) {
 }
 
 DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt,
-                  const std::function<void(const char*, const ClothSimulator&)>& frame) {
+                  const std::function<void(const char*, const ClothStepper&)>& frame) {
   const auto t0 = std::chrono::steady_clock::now();
   const MeshCollider collider(b.skin);
-  SimOptions so = opt.sim;
-  so.damping = opt.damping;
-  so.friction = g.fabric.friction;
   const RowMatrixX3d x0 = place_garment(g, b, opt.placement);
-  ClothSimulator sim(make_cloth_model(g.rest, g.faces, g.fabric, g.stitches, opt.stitch_stiffness), x0, {&collider}, so);
+  ClothModel model = make_cloth_model(g.rest, g.faces, g.fabric, g.stitches, opt.stitch_stiffness);
+  std::unique_ptr<ClothStepper> stepper;
+  if (opt.newton) {
+    SimOptions so = opt.sim;
+    so.damping = opt.damping;
+    so.friction = g.fabric.friction;
+    stepper = std::make_unique<ClothSimulator>(std::move(model), x0, std::vector<const Collider*>{&collider}, so);
+  } else {
+    ProjectiveOptions po = opt.projective;
+    po.damping = opt.damping;
+    po.friction = g.fabric.friction;
+    stepper = std::make_unique<ProjectiveClothSimulator>(std::move(model), x0, std::vector<const Collider*>{&collider}, po);
+  }
+  ClothStepper& sim = *stepper;
   DrapeResult r;
   // Sewing: no gravity, stop when the seams are closed.
   sim.set_gravity_scale(0.0);
@@ -31,7 +42,7 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
   sew.rest_speed = -1;  // never "at rest": the frame callback stops the phase
   auto stitch_scale = [](double gap) { return std::clamp(0.25 / std::max(gap, 1e-6), 1.0, 1000.0); };
   sim.set_stitch_scale(stitch_scale(sim.max_stitch_gap()));
-  r.sewing = run_to_rest(sim, sew, [&](const ClothSimulator& s) {
+  r.sewing = run_to_rest(sim, sew, [&](const ClothStepper& s) {
     if (frame) frame("sewing", s);
     sim.set_stitch_scale(stitch_scale(s.max_stitch_gap()));
     return s.max_stitch_gap() > opt.seam_gap;
@@ -41,7 +52,7 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
   // Draping under gravity to rest, stitches at full strength.
   sim.set_gravity_scale(1.0);
   sim.set_stitch_scale(stitch_scale(0.0));
-  r.draping = run_to_rest(sim, opt.rest, [&](const ClothSimulator& s) {
+  r.draping = run_to_rest(sim, opt.rest, [&](const ClothStepper& s) {
     if (frame) frame("draping", s);
     return true;
   });

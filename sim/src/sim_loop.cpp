@@ -4,7 +4,7 @@
 
 namespace vfit::sim {
 
-RunStats run_to_rest(ClothSimulator& sim, const RestRule& rule, const std::function<bool(const ClothSimulator&)>& frame) {
+RunStats run_to_rest(ClothStepper& sim, const RestRule& rule, const std::function<bool(const ClothStepper&)>& frame) {
   const auto t0 = std::chrono::steady_clock::now();
   const double start = sim.time();
   const int steps0 = sim.steps(), rb0 = sim.rollbacks();

@@ -1,5 +1,6 @@
 #include "vfit/core/error.hpp"
 #include "vfit/sim/cloth_sim.hpp"
+#include "vfit/sim/projective_sim.hpp"
 #include "vfit/sim/scene.hpp"
 #include "vfit/sim/sim_loop.hpp"
 
@@ -157,4 +158,33 @@ TEST(Scene, MalformedSceneNamesTheFile) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos);
   }
+}
+
+TEST(ProjectiveSim, FreeFallIsExactAndAPinnedSheetComesToRest) {
+  const Sheet s = sheet(0.3, 0.03);
+  RowMatrixX3d x0 = s.V;
+  x0.col(1).array() += 1.0;
+  const ClothModel model = make_cloth_model(s.V, s.F, load_fabric("woven_cotton_poly"));
+  ProjectiveOptions o;
+  o.damping = 0;
+  ProjectiveClothSimulator fall(model, x0, {}, o);
+  for (int k = 0; k < 10; ++k) fall.step();
+  // Implicit Euler under constant gravity, as in the Newton integrator.
+  EXPECT_NEAR(fall.positions().col(1).mean(), 1.0 - 9.81 * o.dt * o.dt * 10 * 11 / 2, 1e-9);
+  EXPECT_LT(fall.strain().first, 1e-9);
+  EXPECT_EQ(fall.factorizations(), 1);  // one factorisation for the whole run
+
+  ProjectiveClothSimulator hang(model, x0, {}, {});
+  int pinned = 0;
+  for (int i = 0; i < s.V.rows(); ++i)
+    if (std::abs(std::abs(s.V(i, 0)) - 0.15) < 0.016 && std::abs(s.V(i, 2) + 0.15) < 0.016) {
+      hang.pin(i);
+      ++pinned;
+    }
+  ASSERT_GE(pinned, 2);
+  RestRule rule;
+  rule.max_time = 6.0;
+  rule.rest_speed = 0.005;
+  EXPECT_TRUE(run_to_rest(hang, rule).converged);
+  EXPECT_LT(hang.positions().col(1).minCoeff(), 0.8);  // hangs below the pins
 }

@@ -24,6 +24,7 @@
 /// Adaptive step: a step with non-finite values, or one that stretches a spring beyond
 /// `max_strain` (and beyond 1.2× the largest stretch before the step), is rolled back and retried at half the step; the step grows back after successes.
 #include "vfit/sim/cloth_model.hpp"
+#include "vfit/sim/cloth_stepper.hpp"
 #include "vfit/sim/collider.hpp"
 #include "vfit/sim/spd_solver.hpp"
 
@@ -52,44 +53,31 @@ struct SimOptions {
   double pcg_tolerance = 1e-5;     ///< relative residual of the PCG solve
 };
 
-/// Wall-time split of the work so far, seconds.
-struct SimTimers {
-  double assembly = 0, factorization = 0, solve = 0, collision = 0;
-};
-
-class ClothSimulator {
+class ClothSimulator : public ClothStepper {
 public:
   ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::vector<const Collider*> colliders,
                  const SimOptions& options = {});
-  ~ClothSimulator();
+  ~ClothSimulator() override;
 
   /// Advances by one (adaptive) step; returns the step length taken, s.
-  double step();
-  void pin(int vertex);
+  double step() override;
+  void pin(int vertex) override;
   /// Scales gravity (0 while sewing) and stitch stiffness.
-  void set_gravity_scale(double s) { m_gravity_scale = s; }
-  void set_stitch_scale(double s) { m_stitch_scale = s; }
+  void set_gravity_scale(double s) override { m_gravity_scale = s; }
+  void set_stitch_scale(double s) override { m_stitch_scale = s; }
 
-  const RowMatrixX3d& positions() const { return m_x; }
-  const RowMatrixX3d& velocities() const { return m_v; }
+  const RowMatrixX3d& positions() const override { return m_x; }
+  const RowMatrixX3d& velocities() const override { return m_v; }
   void set_velocities(const RowMatrixX3d& v) { m_v = v; }
-  /// Moves both ends of every stitch to their midpoint (and averages their velocities): the
-  /// seam is sewn shut.
-  void weld_stitches();
-  const ClothModel& model() const { return m_model; }
-  double time() const { return m_time; }
-  int steps() const { return m_steps; }
-  int rollbacks() const { return m_rollbacks; }
-  const SimTimers& timers() const { return m_timers; }
+  void weld_stitches() override;
+  const ClothModel& model() const override { return m_model; }
+  double time() const override { return m_time; }
+  int steps() const override { return m_steps; }
+  int rollbacks() const override { return m_rollbacks; }
+  const SimTimers& timers() const override { return m_timers; }
 
-  double max_speed() const;             ///< m/s
-  /// The speed that a fraction q of the vertices do not exceed (q = 0.99: all but 1 %), m/s.
-  double speed_quantile(double q) const;
-  double max_stitch_gap() const;        ///< m
   double kinetic_energy() const;        ///< J
   double potential_energy() const;      ///< J (elastic + gravity, no contact)
-  /// Largest and mean stretch max(0, l − L)/L over springs (compression is buckling, not strain).
-  std::pair<double, double> strain() const;
 
 private:
   bool try_step(double h);

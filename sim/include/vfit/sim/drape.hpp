@@ -5,7 +5,9 @@
 /// static equilibrium (the rest rule of sim_loop.hpp), with the body as a static collider.
 #include "vfit/body/body_model.hpp"
 #include "vfit/sim/garment.hpp"
+#include "vfit/sim/cloth_sim.hpp"
 #include "vfit/sim/placement.hpp"
+#include "vfit/sim/projective_sim.hpp"
 #include "vfit/sim/sim_loop.hpp"
 
 #include <nlohmann/json.hpp>
@@ -24,7 +26,12 @@ struct DrapeOptions {
   /// Mass damping during sewing and draping, 1/s (the fabric's own value is for dynamics; only
   /// the rest shape matters here, and stronger damping reaches it sooner).
   double damping = 4.0;
-  SimOptions sim;                  ///< integrator settings (thickness, dt, …); friction from the fabric
+  /// The integrator: the Baraff–Witkin Newton step (default; one factorisation per step) or the
+  /// local/global projective integrator (one factorisation per garment, about 15× faster per
+  /// step, but its contact handling does not yet sew reliably on bodies: experimental).
+  bool newton = true;
+  SimOptions sim;                  ///< Newton integrator settings; friction from the fabric
+  ProjectiveOptions projective;    ///< local/global integrator settings; friction from the fabric
   PlacementOptions placement;
 };
 
@@ -40,7 +47,7 @@ struct DrapeResult {
 
 /// `frame(phase, sim)` is called after each step (progress, frame dumps).
 DrapeResult drape(const Garment& garment, const body::Body& body, const DrapeOptions& options = {},
-                  const std::function<void(const char*, const ClothSimulator&)>& frame = {});
+                  const std::function<void(const char*, const ClothStepper&)>& frame = {});
 
 /// Garment vertices inside the body: signed distance below zero, confirmed by the generalised
 /// winding number (independent of the collider's normals).

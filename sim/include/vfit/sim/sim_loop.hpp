@@ -1,7 +1,7 @@
 #pragma once
 /// \file sim_loop.hpp
 /// Running a simulator to rest: the stop rule and the statistics written beside every result.
-#include "vfit/sim/cloth_sim.hpp"
+#include "vfit/sim/cloth_stepper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -31,8 +31,8 @@ struct RunStats {
 
 /// Steps until the rest rule holds or max_time passes. `frame(sim)` is called after every step
 /// (progress bars, frame dumps); returning false stops the run early.
-RunStats run_to_rest(ClothSimulator& sim, const RestRule& rule,
-                     const std::function<bool(const ClothSimulator&)>& frame = {});
+RunStats run_to_rest(ClothStepper& sim, const RestRule& rule,
+                     const std::function<bool(const ClothStepper&)>& frame = {});
 
 nlohmann::json to_json(const RunStats& s);
 
