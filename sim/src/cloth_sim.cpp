@@ -86,18 +86,9 @@ void ClothSimulator::gather_contacts(double h) {
     if (m_pinned[i]) continue;
     const double travel = m_v.row(i).norm() * h;
     if (A.safe[i] > reach + travel) continue;
-    double nearest = 1.0;  // m, the farthest distance worth remembering
     Contact best;
-    bool found = false;
-    for (const Collider* c : m_colliders) {
-      Contact ct;
-      if (c->query(m_x.row(i).transpose(), nearest, ct) && ct.distance < nearest) {
-        nearest = ct.distance;
-        best = ct;
-        found = true;
-      }
-    }
-    A.safe[i] = found ? nearest : 1.0;
+    const bool found = nearest_contact(m_colliders, m_x.row(i).transpose(), 1.0, best);  // 1 m: far enough to remember
+    A.safe[i] = found ? best.distance : 1.0;
     if (found && best.distance < m_opt.thickness + travel) {
       A.contact_vertex.push_back(i);
       A.contact.push_back(best);
@@ -367,15 +358,6 @@ double ClothSimulator::step() {
   }
 }
 
-void ClothSimulator::weld_stitches() {
-  // Stitches can chain (four panels meet at an underarm): a few sweeps bring chains together.
-  for (int sweep = 0; sweep < 4; ++sweep)
-    for (const auto& s : m_model.stitches) {
-      const Eigen::RowVector3d x = 0.5 * (m_x.row(s.i) + m_x.row(s.j)), v = 0.5 * (m_v.row(s.i) + m_v.row(s.j));
-      m_x.row(s.i) = m_x.row(s.j) = x;
-      m_v.row(s.i) = m_v.row(s.j) = v;
-    }
-}
 
 
 

@@ -5,6 +5,17 @@
 
 namespace vfit::sim {
 
+void ClothStepper::weld_stitches() {
+  RowMatrixX3d& x = state_positions();
+  RowMatrixX3d& v = state_velocities();
+  for (int sweep = 0; sweep < 4; ++sweep)
+    for (const auto& s : model().stitches) {
+      const Eigen::RowVector3d xm = 0.5 * (x.row(s.i) + x.row(s.j)), vm = 0.5 * (v.row(s.i) + v.row(s.j));
+      x.row(s.i) = x.row(s.j) = xm;
+      v.row(s.i) = v.row(s.j) = vm;
+    }
+}
+
 double ClothStepper::max_speed() const {
   double v = 0;
   for (int i = 0; i < velocities().rows(); ++i) v = std::max(v, velocities().row(i).norm());

@@ -11,6 +11,20 @@
 
 namespace vfit::sim {
 
+bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
+                     Contact& out) {
+  bool found = false;
+  for (const Collider* c : colliders) {
+    Contact ct;
+    if (c->query(p, max_distance, ct) && ct.distance < max_distance) {
+      max_distance = ct.distance;
+      out = ct;
+      found = true;
+    }
+  }
+  return found;
+}
+
 bool SphereCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
   const Eigen::Vector3d d = p - m_c;
   const double l = d.norm();

@@ -122,18 +122,9 @@ double ProjectiveClothSimulator::step() {
     // least `contact_reach` more.
     const double travel = m_v.row(i).norm() * h + m_opt.contact_reach;
     if (I.safe[i] > reach + travel) continue;
-    double nearest = 1.0;
     Contact best;
-    bool found = false;
-    for (const Collider* c : m_colliders) {
-      Contact ct;
-      if (c->query(m_x.row(i).transpose(), nearest, ct) && ct.distance < nearest) {
-        nearest = ct.distance;
-        best = ct;
-        found = true;
-      }
-    }
-    I.safe[i] = found ? nearest : 1.0;
+    const bool found = nearest_contact(m_colliders, m_x.row(i).transpose(), 1.0, best);
+    I.safe[i] = found ? best.distance : 1.0;
     if (found && best.distance < m_opt.thickness + travel)
       planes.push_back({i, best.normal, best.point, std::min(m_opt.thickness, best.distance + m_opt.max_push_speed * h)});
   }
@@ -207,13 +198,5 @@ double ProjectiveClothSimulator::step() {
   return h;
 }
 
-void ProjectiveClothSimulator::weld_stitches() {
-  for (int sweep = 0; sweep < 4; ++sweep)
-    for (const auto& s : m_model.stitches) {
-      const Eigen::RowVector3d x = 0.5 * (m_x.row(s.i) + m_x.row(s.j)), v = 0.5 * (m_v.row(s.i) + m_v.row(s.j));
-      m_x.row(s.i) = m_x.row(s.j) = x;
-      m_v.row(s.i) = m_v.row(s.j) = v;
-    }
-}
 
 }  // namespace vfit::sim

@@ -30,6 +30,8 @@ RunStats run_to_rest(ClothStepper& sim, const RestRule& rule, const std::functio
   s.simulated_time = sim.time() - start;
   s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.max_speed = sim.max_speed();
+  s.median_speed = sim.speed_quantile(0.5);
+  s.p99_speed = sim.speed_quantile(0.99);
   s.timers.assembly = sim.timers().assembly - timers0.assembly;
   s.timers.factorization = sim.timers().factorization - timers0.factorization;
   s.timers.solve = sim.timers().solve - timers0.solve;
@@ -44,6 +46,8 @@ nlohmann::json to_json(const RunStats& s) {
           {"simulated_time_s", s.simulated_time},
           {"wall_time_s", s.wall_time},
           {"final_max_speed_m_per_s", s.max_speed},
+          {"final_median_speed_m_per_s", s.median_speed},
+          {"final_p99_speed_m_per_s", s.p99_speed},
           {"time_split_s",
            {{"assembly", s.timers.assembly},
             {"factorization", s.timers.factorization},

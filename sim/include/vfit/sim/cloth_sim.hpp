@@ -69,7 +69,6 @@ public:
   const RowMatrixX3d& positions() const override { return m_x; }
   const RowMatrixX3d& velocities() const override { return m_v; }
   void set_velocities(const RowMatrixX3d& v) { m_v = v; }
-  void weld_stitches() override;
   const ClothModel& model() const override { return m_model; }
   double time() const override { return m_time; }
   int steps() const override { return m_steps; }
@@ -80,6 +79,8 @@ public:
   double potential_energy() const;      ///< J (elastic + gravity, no contact)
 
 private:
+  RowMatrixX3d& state_positions() override { return m_x; }
+  RowMatrixX3d& state_velocities() override { return m_v; }
   bool try_step(double h);
   void gather_contacts(double h);
   void resolve_contacts(const RowMatrixX3d& x_before);

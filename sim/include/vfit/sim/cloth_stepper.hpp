@@ -22,8 +22,9 @@ public:
   virtual void pin(int vertex) = 0;
   virtual void set_gravity_scale(double s) = 0;
   virtual void set_stitch_scale(double s) = 0;
-  /// Moves both ends of every stitch to their midpoint: the seam is sewn shut.
-  virtual void weld_stitches() = 0;
+  /// Moves both ends of every stitch to their midpoint (velocities averaged): the seam is sewn
+  /// shut. Chains of stitches (four panels meet at an underarm) converge over a few sweeps.
+  void weld_stitches();
 
   virtual const RowMatrixX3d& positions() const = 0;
   virtual const RowMatrixX3d& velocities() const = 0;
@@ -39,6 +40,11 @@ public:
   double max_stitch_gap() const;        ///< m
   /// Largest and mean stretch max(0, l − L)/L over springs (compression is buckling, not strain).
   std::pair<double, double> strain() const;
+
+protected:
+  /// Write access to the state, for weld_stitches.
+  virtual RowMatrixX3d& state_positions() = 0;
+  virtual RowMatrixX3d& state_velocities() = 0;
 };
 
 }  // namespace vfit::sim

@@ -48,6 +48,10 @@ private:
   Eigen::Vector3d m_lo, m_hi;
 };
 
+/// The nearest contact among several obstacles within `max_distance` of p; false if none.
+bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
+                     Contact& out);
+
 /// A closed triangle mesh (the body).
 class MeshCollider : public Collider {
 public:

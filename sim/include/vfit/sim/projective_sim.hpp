@@ -48,7 +48,6 @@ public:
   void pin(int vertex) override;
   void set_gravity_scale(double s) override { m_gravity_scale = s; }
   void set_stitch_scale(double s) override;
-  void weld_stitches() override;
 
   const RowMatrixX3d& positions() const override { return m_x; }
   const RowMatrixX3d& velocities() const override { return m_v; }
@@ -60,6 +59,8 @@ public:
   int factorizations() const { return m_factorizations; }
 
 private:
+  RowMatrixX3d& state_positions() override { return m_x; }
+  RowMatrixX3d& state_velocities() override { return m_v; }
   void refactor();
   ClothModel m_model;
   RowMatrixX3d m_x, m_v;

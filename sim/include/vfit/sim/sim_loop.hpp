@@ -26,6 +26,7 @@ struct RunStats {
   int steps = 0, rollbacks = 0;
   double simulated_time = 0, wall_time = 0;  ///< s
   double max_speed = 0;                       ///< m/s at the end
+  double median_speed = 0, p99_speed = 0;     ///< m/s at the end
   SimTimers timers;
 };
 
