@@ -38,7 +38,7 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, con
     const double c = d.y() / L, s = d.x() / L;  // grain along material +y
     const double Y = fab.stretch_warp * c * c * c * c + fab.stretch_weft * s * s * s * s + 4 * fab.shear * s * s * c * c;
     const double k = Y * info.area / (L * L);
-    m.springs.push_back({i, j, L, k, fab.stiffening * k, fab.stretch_limit});
+    m.springs.push_back({i, j, L, k, fab.stiffening * k, fab.stretch_limit, fab.compression});
     if (info.opposite.size() == 2) {
       Bend b{{i, j, info.opposite[0], info.opposite[1]}, Eigen::Vector4d::Zero()};
       b.K = bending_weights(rest.row(i), rest.row(j), rest.row(b.v[2]), rest.row(b.v[3]), fab.bending);

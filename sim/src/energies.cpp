@@ -8,14 +8,15 @@
 namespace vfit::sim {
 
 double spring_energy(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2,
-                     double limit) {
+                     double limit, double compression) {
   const double l = (xi - xj).norm();
   const double s = l - rest, s2 = std::max(0.0, l - (1 + limit) * rest);
-  return 0.5 * k * s * s + (k2 > 0 ? 0.5 * k2 * s2 * s2 : 0.0);
+  const double kk = s < 0 ? compression * k : k;
+  return 0.5 * kk * s * s + (k2 > 0 ? 0.5 * k2 * s2 * s2 : 0.0);
 }
 
 Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2,
-                         double limit) {
+                         double limit, double compression) {
   const Eigen::Vector3d d = xi - xj;
   const double l = d.norm();
   Eigen::Vector3d gi = Eigen::Vector3d::Zero();
@@ -23,7 +24,8 @@ Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, d
     gi = k * d;  // zero rest length: well defined at l = 0
   } else if (l > 0) {
     const double s2 = std::max(0.0, l - (1 + limit) * rest);
-    gi = (k * (l - rest) + k2 * s2) / l * d;
+    const double kk = l < rest ? compression * k : k;
+    gi = (kk * (l - rest) + k2 * s2) / l * d;
   }
   Vector6d g;
   g << gi, -gi;
@@ -31,10 +33,11 @@ Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, d
 }
 
 Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
-                                     bool project, double k2, double limit) {
+                                     bool project, double k2, double limit, double compression) {
   const Eigen::Vector3d d = xi - xj;
   const double l = d.norm();
   if (rest == 0.0 || l == 0.0) return k * Eigen::Matrix3d::Identity();
+  if (l < rest) k *= compression;
   const Eigen::Vector3d u = d / l;
   const Eigen::Matrix3d uu = u * u.transpose();
   const double L2 = (1 + limit) * rest;
@@ -46,8 +49,8 @@ Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vec
 }
 
 Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, bool project,
-                        double k2, double limit) {
-  const Eigen::Matrix3d H = spring_hessian_block(xi, xj, rest, k, project, k2, limit);
+                        double k2, double limit, double compression) {
+  const Eigen::Matrix3d H = spring_hessian_block(xi, xj, rest, k, project, k2, limit, compression);
   Matrix6d out;
   out << H, -H, -H, H;
   return out;

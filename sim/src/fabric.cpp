@@ -31,6 +31,7 @@ Fabric load_fabric(const std::string& name) {
   if (j.contains("thickness_m")) get("thickness_m", f.thickness, true);
   if (j.contains("stretch_limit")) get("stretch_limit", f.stretch_limit, true);
   if (j.contains("stiffening")) get("stiffening", f.stiffening, false);
+  if (j.contains("compression")) get("compression", f.compression, true);
   return f;
 }
 

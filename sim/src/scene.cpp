@@ -142,7 +142,7 @@ Scene load_scene(const fs::path& file) {
         // The vertices nearest to the four corners of the cloth's bounding box (x–z).
         const auto [lo, hi] = bounding_box(s.rest);
         int corners_done = 0;
-        for (const Eigen::Vector2d corner : {Eigen::Vector2d(lo.x(), lo.z()), Eigen::Vector2d(hi.x(), lo.z()),
+        for (const Eigen::Vector2d& corner : {Eigen::Vector2d(lo.x(), lo.z()), Eigen::Vector2d(hi.x(), lo.z()),
                                              Eigen::Vector2d(hi.x(), hi.z()), Eigen::Vector2d(lo.x(), hi.z())}) {
           // A small clamp: the vertices within `pin_radius` (default 1.5 cm) of the corner, as a
           // clip holds cloth (a single pinned vertex concentrates the load on one triangle).

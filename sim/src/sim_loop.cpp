@@ -1,6 +1,8 @@
 #include "vfit/sim/sim_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <vector>
 
 namespace vfit::sim {
 
@@ -9,21 +11,27 @@ RunStats run_to_rest(ClothStepper& sim, const RestRule& rule, const std::functio
   const double start = sim.time();
   const int steps0 = sim.steps(), rb0 = sim.rollbacks();
   const SimTimers timers0 = sim.timers();
-  double still_since = -1;
   RunStats s;
+  // Net motion over a window of `rest_hold` seconds: contact chatter of a tenth of a millimetre
+  // per step averages out, a drape that still slides or sags does not.
+  RowMatrixX3d snapshot = sim.positions();
+  double snapshot_time = sim.time();
+  std::vector<double> moved(snapshot.rows());
   while (sim.time() - start < rule.max_time) {
     sim.step();
-    const double v = rule.moving_fraction > 0 ? sim.speed_quantile(1.0 - rule.moving_fraction) : sim.max_speed();
-    if (v < rule.rest_speed) {
-      if (still_since < 0) still_since = sim.time();
-      if (sim.time() - still_since >= rule.rest_hold) {
-        s.converged = true;
-        break;
-      }
-    } else {
-      still_since = -1;
-    }
     if (frame && !frame(sim)) break;
+    const double window = sim.time() - snapshot_time;
+    if (window + 1e-12 < rule.rest_hold) continue;
+    for (Eigen::Index i = 0; i < snapshot.rows(); ++i) moved[i] = (sim.positions().row(i) - snapshot.row(i)).norm();
+    const size_t k = std::min(moved.size() - 1, static_cast<size_t>((1.0 - rule.moving_fraction) * (moved.size() - 1)));
+    std::nth_element(moved.begin(), moved.begin() + k, moved.end());
+    s.window_speed = moved[k] / window;
+    if (rule.rest_speed > 0 && s.window_speed < rule.rest_speed) {
+      s.converged = true;
+      break;
+    }
+    snapshot = sim.positions();
+    snapshot_time = sim.time();
   }
   s.steps = sim.steps() - steps0;
   s.rollbacks = sim.rollbacks() - rb0;
@@ -48,6 +56,7 @@ nlohmann::json to_json(const RunStats& s) {
           {"final_max_speed_m_per_s", s.max_speed},
           {"final_median_speed_m_per_s", s.median_speed},
           {"final_p99_speed_m_per_s", s.p99_speed},
+          {"window_speed_m_per_s", s.window_speed},
           {"time_split_s",
            {{"assembly", s.timers.assembly},
             {"factorization", s.timers.factorization},

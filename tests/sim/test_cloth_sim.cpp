@@ -139,7 +139,7 @@ TEST(Collider, SphereAndMeshSignedDistancesAgree) {
   }
   const MeshCollider mesh(m);
   const SphereCollider sphere(Eigen::Vector3d::Zero(), 1.0);
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(0.3, 0.2, -0.1), Eigen::Vector3d(1.5, 0.1, 0.2), Eigen::Vector3d(0, -0.9, 0.1)}) {
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, 0.2, -0.1), Eigen::Vector3d(1.5, 0.1, 0.2), Eigen::Vector3d(0, -0.9, 0.1)}) {
     Contact a, b;
     ASSERT_TRUE(mesh.query(p, 10, a));
     ASSERT_TRUE(sphere.query(p, 10, b));

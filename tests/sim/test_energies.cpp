@@ -43,27 +43,28 @@ Eigen::VectorXd random_vector(int n, unsigned seed, double scale = 0.05) {
 }
 }  // namespace
 
-class SpringFd : public ::testing::TestWithParam<std::tuple<double, double>> {};
+class SpringFd : public ::testing::TestWithParam<std::tuple<double, double, double>> {};
 
 TEST_P(SpringFd, GradientAndHessianMatchFiniteDifferences) {
-  const auto [k2, limit] = GetParam();
+  const auto [k2, limit, compression] = GetParam();
   const double rest = 0.04, k = 25.0;
   for (unsigned seed = 0; seed < 20; ++seed) {
     Eigen::VectorXd x = random_vector(6, seed);
     x.tail<3>() += Eigen::Vector3d(0.045, 0.0, 0.0);  // stretched or compressed around the rest length
-    auto E = [&](const Eigen::VectorXd& y) { return spring_energy(y.head<3>(), y.tail<3>(), rest, k, k2, limit); };
-    auto G = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return spring_gradient(y.head<3>(), y.tail<3>(), rest, k, k2, limit); };
+    auto E = [&](const Eigen::VectorXd& y) { return spring_energy(y.head<3>(), y.tail<3>(), rest, k, k2, limit, compression); };
+    auto G = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return spring_gradient(y.head<3>(), y.tail<3>(), rest, k, k2, limit, compression); };
     const Eigen::VectorXd g = G(x);
     EXPECT_LT((g - fd_gradient(E, x)).norm(), 1e-6 * (1 + g.norm())) << seed;
-    const Matrix6d H = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, false, k2, limit);
+    const Matrix6d H = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, false, k2, limit, compression);
     EXPECT_LT((H - fd_jacobian(G, x)).norm(), 1e-4 * (1 + H.norm())) << seed;
     // The projected Hessian is positive semi-definite.
-    const Matrix6d P = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, true, k2, limit);
+    const Matrix6d P = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, true, k2, limit, compression);
     EXPECT_GE(Eigen::SelfAdjointEigenSolver<Matrix6d>(P).eigenvalues().minCoeff(), -1e-9);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Laws, SpringFd, ::testing::Values(std::make_tuple(0.0, 0.0), std::make_tuple(400.0, 0.05)));
+INSTANTIATE_TEST_SUITE_P(Laws, SpringFd, ::testing::Values(std::make_tuple(0.0, 0.0, 1.0), std::make_tuple(400.0, 0.05, 1.0),
+                                                      std::make_tuple(0.0, 0.0, 0.1)));
 
 TEST(SpringFd, ZeroRestLengthStitch) {
   const Eigen::VectorXd x = random_vector(6, 3);

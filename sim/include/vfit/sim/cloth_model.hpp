@@ -23,6 +23,7 @@ struct Spring {
   double k;           ///< N/m
   double k2 = 0;      ///< N/m, extra stiffness beyond `limit` stretch (biphasic law)
   double limit = 0;   ///< stretch fraction where the stiffening starts
+  double compression = 1;  ///< stiffness factor when compressed (buckling)
 };
 
 struct Bend {

@@ -24,18 +24,20 @@ using Matrix12d = Eigen::Matrix<double, 12, 12>;
 
 /// Spring energies take an optional stiffening: beyond a stretch of `limit` (a fraction of the
 /// rest length) the stiffness grows by k2, E += ½·k2·(|xi − xj| − (1 + limit)·L)², a biphasic
-/// law that mimics the steep rise of measured fabric stretch curves (Wang et al. 2011).
+/// law that mimics the steep rise of measured fabric stretch curves (Wang et al. 2011); and a
+/// compressed spring (|xi − xj| < L) has stiffness `compression`·k: woven and knitted fabrics
+/// buckle rather than shorten, so their in-plane compressive stiffness is far below the tensile.
 double spring_energy(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2 = 0,
-                     double limit = 0);
+                     double limit = 0, double compression = 1);
 /// dE/d(xi, xj), stacked.
 Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2 = 0,
-                         double limit = 0);
+                         double limit = 0, double compression = 1);
 /// d²E/d(xi, xj)², optionally projected to positive semi-definite.
 Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, bool project,
-                        double k2 = 0, double limit = 0);
+                        double k2 = 0, double limit = 0, double compression = 1);
 /// The 3×3 block H such that the spring Hessian is [H −H; −H H].
 Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
-                                     bool project, double k2 = 0, double limit = 0);
+                                     bool project, double k2 = 0, double limit = 0, double compression = 1);
 
 /// Quadratic-bending weights of an edge stencil from rest positions (2D material space or 3D):
 /// returns K (length 4) scaled so that E = ½ · |Σ K_i x_i|² already includes B·3/(A0+A1).

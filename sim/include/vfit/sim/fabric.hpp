@@ -19,6 +19,7 @@ struct Fabric {
   double thickness = 5e-4;       ///< m (informative; the collision thickness is a sim option)
   double stretch_limit = 0.05;   ///< stretch fraction beyond which the fabric stiffens
   double stiffening = 20;        ///< stiffness factor added beyond stretch_limit
+  double compression = 1.0;      ///< compressive / tensile stiffness ratio (below 1: easier buckling)
 };
 
 /// Loads `name` from data_dir()/fabrics/<name>.json, or a path to a JSON file. Throws

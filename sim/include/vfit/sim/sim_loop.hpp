@@ -10,10 +10,11 @@
 
 namespace vfit::sim {
 
-/// Static when the vertex speeds stay below `rest_speed` for `rest_hold` seconds, all but a
-/// fraction `moving_fraction` of the vertices (after GarmentCode, which allows 1.5 % still
-/// moving: a single vertex chattering in a contact should not keep a drape "moving");
-/// otherwise the run stops at `max_time` and reports "not converged".
+/// Static when the net displacement over a window of `rest_hold` seconds, divided by the window,
+/// stays below `rest_speed` for all but a fraction `moving_fraction` of the vertices (after
+/// GarmentCode, which allows 1.5 % still moving). Measuring net motion over a window rather than
+/// instantaneous speed keeps contact chatter of a tenth of a millimetre from reading as motion,
+/// while sliding or sagging still does. Otherwise the run stops at `max_time`: "not converged".
 struct RestRule {
   double rest_speed = 0.001;     ///< m/s
   double rest_hold = 0.2;        ///< s
@@ -26,7 +27,8 @@ struct RunStats {
   int steps = 0, rollbacks = 0;
   double simulated_time = 0, wall_time = 0;  ///< s
   double max_speed = 0;                       ///< m/s at the end
-  double median_speed = 0, p99_speed = 0;     ///< m/s at the end
+  double median_speed = 0, p99_speed = 0;     ///< m/s at the end (instantaneous)
+  double window_speed = 0;                    ///< m/s, net motion over the last rest window
   SimTimers timers;
 };
 
