@@ -39,7 +39,10 @@ void add_drape_command(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("drape", "Sew and drape one garment size on one body (physically based simulation).");
-  cmd->footer("Example: vfit drape --pattern patterns/tshirt.json --size XL --body out/bodies/body_030.obj -o drape.ply --png drape.png");
+  cmd->footer(
+      "Example: vfit drape --pattern patterns/tshirt.json --size M --body out/bodies/body_030.obj --edge-cm 3 \\\n"
+      "             -o drape.ply --png drape.png\n"
+      "At the default (full) resolution a drape takes many minutes; --edge-cm 3 takes about 15 s.");
   cmd->add_option("--pattern", a->pattern, "pattern file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--size", a->size, "garment size (default: the file's default)");
   cmd->add_option("--body", a->body, "body mesh written by vfit body / vfit bodies (with its .json sidecar)")->required();
