@@ -38,6 +38,7 @@ add_subdirectory(render)
 add_subdirectory(body)
 add_subdirectory(patterns)
 add_subdirectory(sim)
+add_subdirectory(learn)
 add_subdirectory(apps)
 
 if(VFIT_BUILD_TESTS)

@@ -17,3 +17,4 @@ vfit_add_test(test_patterns SOURCES patterns/test_pattern.cpp patterns/test_pane
 vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/test_drape.cpp sim/test_cusick.cpp
               LIBS vfit::sim vfit::body)
 target_compile_definitions(test_sim PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+vfit_add_test(test_learn SOURCES learn/test_learn.cpp LIBS vfit::learn)

@@ -1,0 +1,176 @@
+#include "vfit/learn/rule.hpp"
+
+#include "vfit/core/atomic_file.hpp"
+#include "vfit/core/error.hpp"
+
+#include <cstring>
+
+namespace vfit::learn {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kMagic[8] = {'V', 'F', 'I', 'T', 'R', 'U', 'L', 'E'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint64_t fnv1a(const char* data, size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+class Writer {
+public:
+  template <typename T>
+  void pod(const T& v) {
+    const char* p = reinterpret_cast<const char*>(&v);
+    buf.insert(buf.end(), p, p + sizeof(T));
+  }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    buf.insert(buf.end(), s.begin(), s.end());
+  }
+  template <typename M>
+  void mat(const M& m) {
+    pod<std::uint64_t>(m.rows());
+    pod<std::uint64_t>(m.cols());
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      for (Eigen::Index i = 0; i < m.rows(); ++i) pod(m(i, j));
+  }
+  std::string buf;
+};
+
+class Reader {
+public:
+  Reader(const fs::path& f, std::string data) : file(f), buf(std::move(data)) {}
+  void need(size_t n) {
+    if (pos + n > end) throw InputError(file, "truncated rule file");
+  }
+  template <typename T>
+  T pod() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, buf.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  std::string str() {
+    const auto n = pod<std::uint64_t>();
+    need(n);
+    std::string s = buf.substr(pos, n);
+    pos += n;
+    return s;
+  }
+  template <typename Scalar>
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> mat() {
+    const auto r = pod<std::uint64_t>(), c = pod<std::uint64_t>();
+    if (r > (1ull << 31) || c > (1ull << 31)) throw InputError(file, "corrupted rule file (absurd array size)");
+    need(r * c * sizeof(Scalar));
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> m(r, c);
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      for (Eigen::Index i = 0; i < m.rows(); ++i) m(i, j) = pod<Scalar>();
+    return m;
+  }
+  fs::path file;
+  std::string buf;
+  size_t pos = 0, end = 0;
+};
+
+void write_pca(Writer& w, const Pca& p) {
+  w.mat(p.mean);
+  w.mat(p.basis);
+  w.mat(p.variance);
+  w.pod(p.total_variance);
+}
+
+Pca read_pca(Reader& r) {
+  Pca p;
+  p.mean = r.mat<double>();
+  p.basis = r.mat<double>();
+  p.variance = r.mat<double>();
+  p.total_variance = r.pod<double>();
+  return p;
+}
+
+}  // namespace
+
+void Rule::validate(const std::string& what) const {
+  auto fail = [&](const std::string& m) { throw InputError(what + ": inconsistent rule (" + m + ")"); };
+  if (body_pca.basis.rows() != body_pca.mean.size() || garment_pca.basis.rows() != garment_pca.mean.size())
+    fail("PCA basis and mean differ in size");
+  if (body_pca.dimension() % 3 || garment_pca.dimension() % 3) fail("PCA dimension is not a multiple of 3");
+  if (net.inputs() != body_pca.components() || net.outputs() != garment_pca.components())
+    fail("network is " + std::to_string(net.inputs()) + " → " + std::to_string(net.outputs()) + ", PCAs are " +
+         std::to_string(body_pca.components()) + " → " + std::to_string(garment_pca.components()));
+  if (body_scale.mean.size() != net.inputs() || garment_scale.mean.size() != net.outputs()) fail("standardisation size");
+  if (garment_faces.size() > 0 && garment_faces.maxCoeff() >= garment_vertices()) fail("garment faces out of range");
+}
+
+RowMatrixX3d Rule::predict(const RowMatrixX3d& body) const {
+  if (body.rows() != body_vertices())
+    throw InputError("the body has " + std::to_string(body.rows()) + " vertices; the rule " + garment + "-" + size +
+                     " expects " + std::to_string(body_vertices()));
+  check_finite(body, "body positions");
+  const Eigen::Map<const Eigen::VectorXd> x(body.data(), body.size());
+  const Eigen::RowVectorXd c = body_pca.project(x).transpose();
+  const Eigen::RowVectorXd g = garment_scale.invert(net.evaluate(body_scale.apply(c)));
+  const Eigen::VectorXd y = garment_pca.reconstruct(g.transpose());
+  return Eigen::Map<const RowMatrixX3d>(y.data(), garment_vertices(), 3);
+}
+
+void write_rule(const fs::path& file, const Rule& r) {
+  r.validate(file.string());
+  Writer w;
+  w.buf.append(kMagic, 8);
+  w.pod(kVersion);
+  w.str(r.garment);
+  w.str(r.size);
+  write_pca(w, r.body_pca);
+  write_pca(w, r.garment_pca);
+  for (const Standardizer* s : {&r.body_scale, &r.garment_scale}) {
+    w.mat(s->mean);
+    w.mat(s->scale);
+  }
+  w.mat(r.net.W1);
+  w.mat(r.net.b1);
+  w.mat(r.net.W2);
+  w.mat(r.net.b2);
+  w.mat(Eigen::MatrixXi(r.garment_faces));
+  w.pod(fnv1a(w.buf.data(), w.buf.size()));
+  write_bytes_atomic(file, w.buf.data(), w.buf.size());
+}
+
+Rule read_rule(const fs::path& file) {
+  if (!fs::exists(file)) throw InputError(file, "no such rule file");
+  Reader r(file, read_text(file));
+  if (r.buf.size() < 8 + 4 + 8 || std::memcmp(r.buf.data(), kMagic, 8) != 0) throw InputError(file, "not a vfit rule file");
+  r.end = r.buf.size() - 8;
+  std::uint64_t stored;
+  std::memcpy(&stored, r.buf.data() + r.end, 8);
+  r.pos = 8;
+  const auto version = r.pod<std::uint32_t>();
+  if (version != kVersion) throw InputError(file, "rule file version " + std::to_string(version) + " (this vfit reads 1)");
+  if (stored != fnv1a(r.buf.data(), r.end)) throw InputError(file, "corrupted rule file (checksum mismatch)");
+  Rule rule;
+  rule.garment = r.str();
+  rule.size = r.str();
+  rule.body_pca = read_pca(r);
+  rule.garment_pca = read_pca(r);
+  for (Standardizer* s : {&rule.body_scale, &rule.garment_scale}) {
+    s->mean = r.mat<double>();
+    s->scale = r.mat<double>();
+  }
+  rule.net.W1 = r.mat<double>();
+  rule.net.b1 = r.mat<double>();
+  rule.net.W2 = r.mat<double>();
+  rule.net.b2 = r.mat<double>();
+  rule.garment_faces = r.mat<int>();
+  if (r.pos != r.end) throw InputError(file, "corrupted rule file (trailing bytes)");
+  rule.validate(file.string());
+  return rule;
+}
+
+}  // namespace vfit::learn

@@ -1,0 +1,160 @@
+#include "vfit/core/error.hpp"
+#include "vfit/learn/mlp.hpp"
+#include "vfit/learn/pca.hpp"
+#include "vfit/learn/rule.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+using namespace vfit;
+using namespace vfit::learn;
+namespace fs = std::filesystem;
+
+namespace {
+/// N samples of dimension D lying near a rank-r subspace, seeded.
+Eigen::MatrixXd low_rank(int n, int d, int r, unsigned seed, double noise = 0.0) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  Eigen::MatrixXd A(n, r), B(r, d), N(n, d);
+  for (auto* M : {&A, &B, &N})
+    for (Eigen::Index j = 0; j < M->cols(); ++j)
+      for (Eigen::Index i = 0; i < M->rows(); ++i) (*M)(i, j) = g(rng);
+  return A * B + noise * N;
+}
+double reconstruction_error(const Pca& p, const Eigen::MatrixXd& X) {
+  double e = 0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) e += (p.reconstruct(p.project(X.row(i).transpose())) - X.row(i).transpose()).squaredNorm();
+  return e;
+}
+}  // namespace
+
+TEST(Pca, ErrorFallsWithComponentsAndVanishesAtFullRank) {
+  const Eigen::MatrixXd X = low_rank(30, 120, 8, 1, 0.05);
+  double prev = 1e30;
+  for (int k : {1, 2, 4, 8, 16}) {
+    const double e = reconstruction_error(fit_pca(X, k), X);
+    EXPECT_LT(e, prev) << k;
+    prev = e;
+  }
+  // Full rank of the centred data (N − 1 directions): exact.
+  const Pca full = fit_pca(X, 29);
+  EXPECT_LT(reconstruction_error(full, X), 1e-16 * X.squaredNorm() + 1e-18);
+  EXPECT_NEAR(full.explained(), 1.0, 1e-9);
+  // Orthonormal basis, decreasing variances.
+  EXPECT_LT((full.basis.transpose() * full.basis - Eigen::MatrixXd::Identity(29, 29)).norm(), 1e-8);
+  for (int i = 1; i < 29; ++i) EXPECT_GE(full.variance(i - 1), full.variance(i));
+  EXPECT_THROW(fit_pca(X, 31), InputError);
+}
+
+TEST(Mlp, BackpropagationMatchesFiniteDifferences) {
+  const Mlp net = make_mlp(5, 7, 3, 42);
+  const Eigen::MatrixXd X = low_rank(11, 5, 5, 2), Y = low_rank(11, 3, 3, 3);
+  Eigen::VectorXd g;
+  mlp_loss(net, X, Y, 0.01, &g);
+  const Eigen::VectorXd t = net.parameters();
+  Mlp probe = net;
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    Eigen::VectorXd a = t, b = t;
+    a(i) += 1e-6;
+    b(i) -= 1e-6;
+    probe.set_parameters(a);
+    const double la = mlp_loss(probe, X, Y, 0.01);
+    probe.set_parameters(b);
+    const double lb = mlp_loss(probe, X, Y, 0.01);
+    EXPECT_NEAR(g(i), (la - lb) / 2e-6, 1e-6 * (1 + std::abs(g(i)))) << i;
+  }
+}
+
+TEST(Mlp, FitsAPlantedSmoothFunctionAndIsDeterministic) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd X(200, 2), Y(200, 1);
+  for (int i = 0; i < 200; ++i) {
+    X(i, 0) = u(rng);
+    X(i, 1) = u(rng);
+    Y(i, 0) = std::sin(2 * X(i, 0)) * std::cos(X(i, 1));
+  }
+  TrainOptions o;
+  o.decay = 1e-5;
+  o.learning_rate = 1e-2;
+  Mlp a = make_mlp(2, 16, 1, 9), b = make_mlp(2, 16, 1, 9);
+  const TrainReport r = train_mlp(a, X, Y, o);
+  train_mlp(b, X, Y, o);
+  EXPECT_EQ(a.parameters(), b.parameters());  // same seed, same result
+  const double rms = std::sqrt((a.evaluate(X) - Y).squaredNorm() / 200);
+  EXPECT_LT(rms, 0.03) << "epochs " << r.epochs;
+  const double baseline = std::sqrt((Y.array() - Y.mean()).square().sum() / 200);
+  EXPECT_LT(rms, 0.1 * baseline);
+}
+
+namespace {
+Rule small_rule() {
+  Rule r;
+  r.garment = "tshirt";
+  r.size = "XL";
+  const Eigen::MatrixXd bodies = low_rank(12, 30, 4, 7), garments = low_rank(12, 24, 3, 8);
+  r.body_pca = fit_pca(bodies, 4);
+  r.garment_pca = fit_pca(garments, 3);
+  Eigen::MatrixXd cb(12, 4), cg(12, 3);
+  for (int i = 0; i < 12; ++i) {
+    cb.row(i) = r.body_pca.project(bodies.row(i).transpose()).transpose();
+    cg.row(i) = r.garment_pca.project(garments.row(i).transpose()).transpose();
+  }
+  r.body_scale = fit_standardizer(cb);
+  r.garment_scale = fit_standardizer(cg);
+  r.net = make_mlp(4, 5, 3, 1);
+  train_mlp(r.net, r.body_scale.apply(cb), r.garment_scale.apply(cg), {200});
+  r.garment_faces.resize(2, 3);
+  r.garment_faces << 0, 1, 2, 2, 3, 4;
+  return r;
+}
+fs::path tmp(const std::string& name) { return fs::temp_directory_path() / ("vfit_rule_" + std::to_string(::getpid()) + name); }
+}  // namespace
+
+TEST(Rule, RoundTripsBitExactlyAndPredictsTheSame) {
+  const Rule r = small_rule();
+  write_rule(tmp("a.rule"), r);
+  const Rule back = read_rule(tmp("a.rule"));
+  write_rule(tmp("b.rule"), back);
+  std::ifstream fa(tmp("a.rule"), std::ios::binary), fb(tmp("b.rule"), std::ios::binary);
+  const std::string a((std::istreambuf_iterator<char>(fa)), {}), b((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(back.garment, "tshirt");
+  EXPECT_EQ(back.net.parameters(), r.net.parameters());
+  const RowMatrixX3d body = Eigen::Map<const RowMatrixX3d>(r.body_pca.mean.data(), 10, 3);
+  EXPECT_EQ(back.predict(body), r.predict(body));
+  EXPECT_EQ(r.predict(body).rows(), 8);
+}
+
+TEST(Rule, CorruptedTruncatedAndMismatchedInputsAreRejected) {
+  const Rule r = small_rule();
+  write_rule(tmp("c.rule"), r);
+  std::string bytes;
+  {
+    std::ifstream f(tmp("c.rule"), std::ios::binary);
+    bytes.assign((std::istreambuf_iterator<char>(f)), {});
+  }
+  auto expect_error = [&](const std::string& data, const std::string& needle) {
+    std::ofstream(tmp("bad.rule"), std::ios::binary) << data;
+    try {
+      read_rule(tmp("bad.rule"));
+      ADD_FAILURE() << "accepted: " << needle;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.rule"), std::string::npos);
+    }
+  };
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x5a;
+  expect_error(flipped, "checksum");
+  expect_error(bytes.substr(0, bytes.size() / 3), "");  // truncated: checksum or truncation
+  expect_error("not a rule at all, just text", "not a vfit rule");
+  // A body of the wrong size.
+  EXPECT_THROW(r.predict(RowMatrixX3d::Zero(11, 3)), InputError);
+  RowMatrixX3d nan_body = RowMatrixX3d::Zero(10, 3);
+  nan_body(3, 1) = std::nan("");
+  EXPECT_THROW(r.predict(nan_body), InputError);
+}
