@@ -22,7 +22,7 @@ struct DrapeOptions {
   double stitch_stiffness = 0.5;
   double seam_gap = 0.001;         ///< m, sewing ends when every stitch is shorter
   double sew_time = 3.0;           ///< s, longest sewing phase
-  RestRule rest{0.002, 0.25, 4.0, 0.015};  ///< drape: rest speed (m/s), hold window (s), max time (s), moving share
+  RestRule rest{0.002, 1.0, 5.0, 0.015};  ///< drape: rest speed (m/s), window (s), max time (s), moving share
   /// Mass damping during sewing and draping, 1/s (the fabric's own value is for dynamics; only
   /// the rest shape matters here, and stronger damping reaches it sooner).
   double damping = 4.0;

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Drapes every size of both garments on one small, one medium and one large body of a body
+# dataset and prints a table (status, seam gap, penetrations, wall time per drape).
+#   bench/drape_matrix.sh [BODIES_DIR=out/bodies] [EDGE_CM=3] [OUT=out/drape_matrix]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BODIES=${1:-out/bodies}; EDGE=${2:-3}; OUT=${3:-out/drape_matrix}
+VFIT=build/apps/vfit
+[ -f "$BODIES/manifest.json" ] || $VFIT bodies -o "$BODIES" -q
+mkdir -p "$OUT"
+# The first test body of each class.
+pick() { python3 -c "import json,sys; b=json.load(open('$BODIES/manifest.json'))['bodies']; print([x['id'] for x in b if x['size']=='$1' and x['split']=='test'][0])"; }
+jobs=()
+for cls in S M L; do
+  body=$(pick $cls)
+  for g in tshirt dress; do
+    for s in S M L XL; do
+      jobs+=("$cls $body $g $s")
+    done
+  done
+done
+run() {
+  set -- $1
+  local out="$OUT/$3-$4-$1-$2.ply"
+  build/apps/vfit drape --pattern patterns/$3.json --size $4 --body "$BODIES/$2.obj" --edge-cm "$EDGE" -o "$out" -q > /dev/null
+}
+export -f run; export OUT BODIES EDGE
+printf '%s\n' "${jobs[@]}" | xargs -P "${VFIT_JOBS:-2}" -I{} bash -c 'run "{}"'
+python3 - "$OUT" <<'PY'
+import json, glob, os, sys
+rows = []
+for f in sorted(glob.glob(os.path.join(sys.argv[1], "*.ply.json"))):
+    d = json.load(open(f)); name = os.path.basename(f)[:-9]
+    g, s, cls, body = name.split("-")
+    rows.append((g, s, cls, body, d["seams_closed"], d["converged"], d["max_seam_gap_mm"], d["penetrations"], d["wall_time_s"], d["vertices"]))
+print("| garment | size | body class | body | vertices | seams closed | at rest | seam gap mm | penetrating | wall s |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+for g, s, cls, body, sc, cv, gap, pen, wall, nv in rows:
+    print(f"| {g} | {s} | {cls} | {body} | {nv} | {'yes' if sc else 'NO'} | {'yes' if cv else 'no'} | {gap:.2f} | {pen} | {wall:.1f} |")
+n = len(rows)
+print(f"\n{sum(r[4] for r in rows)}/{n} sewn shut, {sum(r[5] for r in rows)}/{n} at rest, {sum(r[7]==0 for r in rows)}/{n} without penetration")
+PY
