@@ -113,6 +113,13 @@ TEST(Pattern, BadInputsNameFilePanelAndEdge) {
   w = error_of("point", [](json& d) { edge(d, "front", "hem")["path"][0]["to"] = "nowhere"; });
   EXPECT_NE(w.find("unknown point 'nowhere'"), std::string::npos) << w;
 
+  w = error_of("clockwise", [](json& d) {
+    // Mirror the front panel: the same outline, traversed clockwise.
+    for (auto& [name, per_size] : panel(d, "front")["points"].items())
+      for (auto& [size, xy] : per_size.items()) xy[0] = -xy[0].get<double>();
+  });
+  EXPECT_NE(w.find("clockwise"), std::string::npos) << w;
+
   w = error_of("size", [](json& d) { d["sizes"] = json::array({"S"}); });
   EXPECT_NE(w.find("no size 'M'"), std::string::npos) << w;
 }
