@@ -22,7 +22,13 @@ done
 run() {
   set -- $1
   local out="$OUT/$3-$4-$1-$2.ply"
-  build/apps/vfit drape --pattern patterns/$3.json --size $4 --body "$BODIES/$2.obj" --edge-cm "$EDGE" -o "$out" -q > /dev/null
+  [ -f "$out.json" ] && return 0  # resume: finished drapes are kept
+  if ! build/apps/vfit drape --pattern patterns/$3.json --size $4 --body "$BODIES/$2.obj" --edge-cm "$EDGE" \
+      -o "$out" -q > /dev/null 2> "$out.err"; then
+    echo "FAILED $3 $4 on $2 ($1): $(tail -1 "$out.err")"
+  fi
+  rm -f "$out.err"
+  return 0
 }
 export -f run; export OUT BODIES EDGE
 printf '%s\n' "${jobs[@]}" | xargs -P "${VFIT_JOBS:-2}" -I{} bash -c 'run "{}"'
@@ -33,10 +39,12 @@ for f in sorted(glob.glob(os.path.join(sys.argv[1], "*.ply.json"))):
     d = json.load(open(f)); name = os.path.basename(f)[:-9]
     g, s, cls, body = name.split("-")
     rows.append((g, s, cls, body, d["seams_closed"], d["converged"], d["max_seam_gap_mm"], d["penetrations"], d["wall_time_s"], d["vertices"]))
+expected = 24
 print("| garment | size | body class | body | vertices | seams closed | at rest | seam gap mm | penetrating | wall s |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 for g, s, cls, body, sc, cv, gap, pen, wall, nv in rows:
     print(f"| {g} | {s} | {cls} | {body} | {nv} | {'yes' if sc else 'NO'} | {'yes' if cv else 'no'} | {gap:.2f} | {pen} | {wall:.1f} |")
 n = len(rows)
-print(f"\n{sum(r[4] for r in rows)}/{n} sewn shut, {sum(r[5] for r in rows)}/{n} at rest, {sum(r[7]==0 for r in rows)}/{n} without penetration")
+print(f"\n{n}/{expected} drapes finished (the others failed, listed above); {sum(r[4] for r in rows)}/{n} sewn shut, "
+      f"{sum(r[5] for r in rows)}/{n} at rest, {sum(r[7]==0 for r in rows)}/{n} without penetration")
 PY
