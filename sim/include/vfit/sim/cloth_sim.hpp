@@ -39,7 +39,6 @@ struct SimOptions {
   Eigen::Vector3d gravity{0, -9.81, 0};  ///< m/s²
   double damping = 0.5;            ///< α, 1/s (mass-proportional)
   double thickness = 0.003;        ///< m, collision thickness
-  double contact_stiffness = 0;    ///< N/m per vertex; 0 = automatic (from masses and dt)
   double friction = 0.5;           ///< Coulomb coefficient
   double max_push_speed = 0.3;     ///< m/s, fastest a penetrating vertex is pushed out (deep ones leave over several steps)
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
