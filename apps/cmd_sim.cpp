@@ -34,8 +34,11 @@ void add_sim_command(CLI::App& app) {
     ProgressBar bar("simulating", static_cast<long>(scene.rule.max_time * 1000), !a->quiet);
     double next_frame = 0;
     int frame = 0;
+    long shown = 0;
     const auto stats = sim::run_to_rest(simulator, scene.rule, [&](const sim::ClothStepper& s) {
-      bar.advance(static_cast<long>(s.time() * 1000) - 0, "");
+      const long now = static_cast<long>(s.time() * 1000);  // ms of simulated time
+      bar.advance(now - shown);
+      shown = now;
       if (!a->frames.empty() && s.time() >= next_frame) {
         char name[64];
         std::snprintf(name, sizeof name, "/frame_%04d.ply", frame++);

@@ -267,7 +267,6 @@ bool ClothSimulator::try_step(double h) {
       m_v.row(i).setZero();
       m_x.row(i) = x_before.row(i);
     }
-  if (m_opt.strain_limit > 0) limit_strain(x_before, h);
   const double strain_after = strain().first;
   if (!m_x.allFinite() || (strain_after > m_opt.max_strain && strain_after > 1.2 * strain_before)) {
     m_x = x_before;
@@ -277,28 +276,6 @@ bool ClothSimulator::try_step(double h) {
   resolve_contacts(x_before);
   for (int i = 0; i < n; ++i) A.safe[i] -= (m_x.row(i) - x_before.row(i)).norm();
   return true;
-}
-
-void ClothSimulator::limit_strain(const RowMatrixX3d& x_before, double h) {
-  const double lim = 1.0 + m_opt.strain_limit;
-  bool changed = false;
-  for (int it = 0; it < m_opt.strain_iterations; ++it) {
-    bool any = false;
-    for (const auto& s : m_model.springs) {
-      const Eigen::Vector3d d = m_x.row(s.j) - m_x.row(s.i);
-      const double l = d.norm();
-      if (l <= lim * s.rest) continue;
-      const double wi = m_pinned[s.i] ? 0.0 : 1.0 / m_model.mass(s.i), wj = m_pinned[s.j] ? 0.0 : 1.0 / m_model.mass(s.j);
-      if (wi + wj == 0) continue;
-      const Eigen::Vector3d corr = (l - lim * s.rest) / l * d / (wi + wj);
-      m_x.row(s.i) += wi * corr.transpose();
-      m_x.row(s.j) -= wj * corr.transpose();
-      any = true;
-    }
-    changed = changed || any;
-    if (!any) break;
-  }
-  if (changed) m_v = (m_x - x_before) / h;
 }
 
 void ClothSimulator::apply_friction() {

@@ -17,10 +17,6 @@
 /// constrained vertex by at most μ·|Δv_n| before positions are advanced. A vertex that still
 /// ends inside half the thickness is projected out (a safety net, rarely active).
 ///
-/// Strain limiting (Provot 1995): after the step, springs stretched beyond `strain_limit` are
-/// shortened by a few mass-weighted Gauss–Seidel sweeps and the velocities follow the positions,
-/// the usual stand-in for the steep stiffening of real fabric beyond a few percent.
-///
 /// Adaptive step: a step with non-finite values, or one that stretches a spring beyond
 /// `max_strain` (and beyond 1.2× the largest stretch before the step), is rolled back and retried at half the step; the step grows back after successes.
 #include "vfit/sim/cloth_model.hpp"
@@ -42,8 +38,6 @@ struct SimOptions {
   double friction = 0.5;           ///< Coulomb coefficient
   double max_push_speed = 0.3;     ///< m/s, fastest a penetrating vertex is pushed out (deep ones leave over several steps)
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
-  double strain_limit = 0.0;       ///< stretch above which springs are shortened after the step (0 = off)
-  int strain_iterations = 30;      ///< Gauss–Seidel sweeps of the strain limiting
   /// Linear solver: CHOLMOD below `pcg_above` vertices, Jacobi-PCG above (measured by
   /// bench_sim: PCG wins on the full-size garments).
   int pcg_above = 1 << 30;
@@ -83,7 +77,6 @@ private:
   bool try_step(double h);
   void gather_contacts(double h);
   void resolve_contacts(const RowMatrixX3d& x_before);
-  void limit_strain(const RowMatrixX3d& x_before, double h);
   void apply_friction();
 
   ClothModel m_model;
