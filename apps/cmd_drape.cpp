@@ -33,7 +33,7 @@ body::Body load_body_with_joints(const std::filesystem::path& file) {
 void add_drape_command(CLI::App& app) {
   struct Args {
     std::string pattern, size, body, output, frames, png;
-    double edge_cm = 0;
+    double edge_cm = 0, damping = sim::DrapeOptions{}.damping, max_drape = sim::DrapeOptions{}.rest.max_time;
     bool quiet = false;
     std::string integrator = "newton";
   };
@@ -53,6 +53,8 @@ void add_drape_command(CLI::App& app) {
   cmd->add_option("--integrator", a->integrator, "newton (Baraff-Witkin) or projective (local/global, experimental)")
       ->check(CLI::IsMember({"newton", "projective"}))
       ->capture_default_str();
+  cmd->add_option("--damping", a->damping, "mass damping while sewing and draping, 1/s")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--max-drape-s", a->max_drape, "longest draping phase, simulated s")->capture_default_str()->check(CLI::Range(0.1, 100.0));
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
     const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
@@ -60,6 +62,8 @@ void add_drape_command(CLI::App& app) {
     const sim::Garment g = sim::make_garment(a->pattern, size, a->edge_cm / 100.0);
     sim::DrapeOptions opt;
     opt.newton = a->integrator == "newton";
+    opt.damping = a->damping;
+    opt.rest.max_time = a->max_drape;
     ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time)), !a->quiet);
     long shown = 0;
     double next_frame = 0;

@@ -1,6 +1,7 @@
 // The `vfit` command line: one subcommand per pipeline stage.
 #include "commands.hpp"
 
+#include "vfit/core/blas_threads.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/paths.hpp"
 
@@ -10,6 +11,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"vfit — learned garment simulation for virtual fitting.\n"
                "Bodies, sewing patterns, cloth simulation, learned deformation rules and refinement."};
+  vfit::limit_openmp_threads(argv);  // CHOLMOD's OpenMP teams (see blas_threads.hpp)
+  vfit::set_blas_threads(1);  // parallel across jobs, not inside BLAS calls (see blas_threads.hpp)
   app.set_version_flag("--version", vfit::version_string());
   app.require_subcommand(1);
   vfit::app::add_body_command(app);
@@ -17,6 +20,11 @@ int main(int argc, char** argv) {
   vfit::app::add_pattern_command(app);
   vfit::app::add_sim_command(app);
   vfit::app::add_drape_command(app);
+  vfit::app::add_dataset_command(app);
+  vfit::app::add_train_command(app);
+  vfit::app::add_predict_command(app);
+  vfit::app::add_refine_command(app);
+  vfit::app::add_table1_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

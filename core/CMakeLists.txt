@@ -8,14 +8,16 @@ endif()
 
 add_library(vfit_core
   src/atomic_file.cpp
+  src/blas_threads.cpp
   src/mesh.cpp
   src/mesh_io.cpp
+  src/npy.cpp
   src/paths.cpp
   src/progress.cpp
   src/sidecar.cpp)
 add_library(vfit::core ALIAS vfit_core)
 target_include_directories(vfit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vfit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE assimp::assimp vfit_warnings)
+target_link_libraries(vfit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} PRIVATE assimp::assimp xtensor vfit_warnings)
 target_compile_definitions(vfit_core PRIVATE
   VFIT_DEFAULT_DATA_DIR="${VFIT_DATA_DIR}"
   VFIT_DEFAULT_PATTERN_DIR="${VFIT_PATTERN_DIR}"

@@ -5,8 +5,8 @@ PACKAGES=(
   build-essential cmake ninja-build git pkg-config
   libeigen3-dev libsuitesparse-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libassimp-dev libtinyobjloader-dev
-  libcli11-dev nlohmann-json3-dev libtbb-dev libnanoflann-dev libstb-dev
-  libosmesa6-dev libopenblas0-serial
+  libcli11-dev nlohmann-json3-dev libtbb-dev libnanoflann-dev libstb-dev libxtensor-dev
+  libosmesa6-dev libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev
   python3
 )

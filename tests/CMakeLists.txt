@@ -7,10 +7,11 @@ function(vfit_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main vfit_warnings)
   target_compile_definitions(${name} PRIVATE VFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # OMP_THREAD_LIMIT: see core/blas_threads.hpp (CHOLMOD's OpenMP teams on 2 cores).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1")
 endfunction()
 
-vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp LIBS vfit::core)
+vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp core/test_npy.cpp LIBS vfit::core)
 vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp body/test_measurements.cpp
               body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render)
 vfit_add_test(test_patterns SOURCES patterns/test_pattern.cpp patterns/test_panel_mesh.cpp LIBS vfit::patterns)
@@ -18,3 +19,6 @@ vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/
               LIBS vfit::sim vfit::body)
 target_compile_definitions(test_sim PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 vfit_add_test(test_learn SOURCES learn/test_learn.cpp LIBS vfit::learn)
+vfit_add_test(test_refine SOURCES refine/test_refine.cpp LIBS vfit::refine vfit::sim vfit::body)
+vfit_add_test(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS vfit::pipeline)
+target_compile_definitions(test_pipeline PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

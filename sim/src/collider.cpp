@@ -84,6 +84,18 @@ MeshCollider::~MeshCollider() = default;
 
 const TriMesh& MeshCollider::mesh() const { return m_impl->mesh; }
 
+bool MeshCollider::inside_by_parity(const Eigen::Vector3d& p) const {
+  // Skew directions, so that a ray rarely runs exactly through an edge or a vertex.
+  static const double dirs[3][3] = {{0.5773, 0.5774, 0.5775}, {-0.6401, 0.3602, 0.6786}, {0.2113, -0.7887, 0.5774}};
+  const Impl::K::Point_3 q(p.x(), p.y(), p.z());
+  int odd = 0;
+  for (const auto& d : dirs) {
+    const Impl::K::Ray_3 ray(q, Impl::K::Vector_3(d[0], d[1], d[2]));
+    odd += m_impl->tree.number_of_intersected_primitives(ray) % 2;
+  }
+  return odd >= 2;
+}
+
 bool MeshCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
   const Impl::K::Point_3 q(p.x(), p.y(), p.z());
   const auto [cp, prim] = m_impl->tree.closest_point_and_primitive(q);

@@ -8,10 +8,8 @@ namespace vfit::sim {
 
 int count_penetrations(const RowMatrixX3d& X, const MeshCollider& body) {
   int n = 0;
-  for (int i = 0; i < X.rows(); ++i) {
-    Contact c;
-    if (body.query(X.row(i).transpose(), 0.01, c) && c.distance < 0.0 && body.winding_number(X.row(i).transpose()) > 0.5) ++n;
-  }
+  for (int i = 0; i < X.rows(); ++i)
+    if (body.inside_by_parity(X.row(i).transpose()) && body.winding_number(X.row(i).transpose()) > 0.5) ++n;
   return n;
 }
 

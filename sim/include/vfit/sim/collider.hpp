@@ -61,6 +61,10 @@ public:
   /// Generalised winding number of the surface around p (≈1 inside, ≈0 outside): an independent
   /// inside test (Jacobson et al. 2013), used by tests and the penetration count.
   double winding_number(const Eigen::Vector3d& p) const;
+  /// Ray-parity inside test: the number of surface crossings of a ray from p along three fixed
+  /// skew directions, by majority (odd = inside). Cheap (an AABB ray traversal each), used to
+  /// find the candidates the winding number then confirms.
+  bool inside_by_parity(const Eigen::Vector3d& p) const;
   const TriMesh& mesh() const;
 
 private:

@@ -49,8 +49,9 @@ struct DrapeResult {
 DrapeResult drape(const Garment& garment, const body::Body& body, const DrapeOptions& options = {},
                   const std::function<void(const char*, const ClothStepper&)>& frame = {});
 
-/// Garment vertices inside the body: signed distance below zero, confirmed by the generalised
-/// winding number (independent of the collider's normals).
+/// Garment vertices inside the body: inside by ray parity (MeshCollider::inside_by_parity),
+/// confirmed by the generalised winding number; both are independent of the collider's normals
+/// and of any distance bound.
 int count_penetrations(const RowMatrixX3d& X, const MeshCollider& body);
 
 nlohmann::json to_json(const DrapeResult& r);

@@ -1,0 +1,106 @@
+// `vfit dataset`: training drapes of one garment size on every body of a body dataset.
+#include "commands.hpp"
+
+#include "vfit/core/progress.hpp"
+#include "vfit/pipeline/drape_dataset.hpp"
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <thread>
+
+namespace vfit::app {
+
+namespace {
+void print_summary(const std::vector<pipeline::DrapeRecord>& rows, const std::string& dir) {
+  std::map<std::string, int> count;
+  int usable = 0;
+  for (const auto& r : rows) {
+    ++count[r.status];
+    usable += r.usable();
+  }
+  std::printf("%d of %zu drapes usable:", usable, rows.size());
+  for (const auto& [s, c] : count) std::printf(" %s %d", s.c_str(), c);
+  std::printf("\n");
+  for (const auto& r : rows)
+    if (!r.usable()) std::printf("  excluded %s (%s, %s): %s\n", r.id.c_str(), r.split.c_str(), r.size_class.c_str(), r.reason.c_str());
+  if (!dir.empty()) std::printf("wrote %s/positions.npy, bodies.npy, faces.npy, index.json, summary.md\n", dir.c_str());
+}
+}  // namespace
+
+void add_dataset_command(CLI::App& app) {
+  struct Args {
+    pipeline::DatasetOptions opt;
+    std::string pattern, bodies = "out/bodies", output, shard;
+    double edge_cm = 0;
+    bool quiet = false;
+    std::vector<std::string> merge_inputs;
+    std::string merge_output;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("dataset", "Drape one garment size on every body of a body dataset (training data).");
+  cmd->footer(
+      "Example: vfit dataset --pattern patterns/tshirt.json --size XL --bodies out/bodies --edge-cm 3 -o out/drapes/tshirt-XL\n"
+      "Resumable: rerun the same command after an interruption and finished drapes are skipped.\n"
+      "Cluster: run with --shard K/N for K = 0…N-1 (e.g. a Slurm array, SLURM_ARRAY_TASK_ID), all into one folder or\n"
+      "into one folder each, then 'vfit dataset merge DIR… -o DIR'. Drapes that fail, do not come to rest, leave a seam\n"
+      "open or cut into the body are listed in summary.md and excluded from positions.npy.");
+  cmd->add_option("--pattern", a->pattern, "pattern file")->check(CLI::ExistingFile);
+  cmd->add_option("--size", a->opt.size, "garment size (default: the file's default)");
+  cmd->add_option("--bodies", a->bodies, "body dataset folder (from vfit bodies)")->capture_default_str();
+  cmd->add_option("-o,--output", a->output, "output folder");
+  cmd->add_option("--edge-cm", a->edge_cm, "garment mesh resolution in cm (default: the pattern's)")->check(CLI::Range(0.2, 20.0));
+  cmd->add_option("--shard", a->shard, "K/N: drape only bodies K, K+N, K+2N, … (0-based)");
+  cmd->add_option("-j,--threads", a->opt.threads, "parallel drapes (default: one per core)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--only", a->opt.only, "drape only these body ids (e.g. body_000 body_038)");
+  cmd->add_option("--accept-seam-gap-mm", a->opt.accept_seam_gap, "largest seam gap of a usable drape, mm")
+      ->transform([](std::string s) { return std::to_string(std::stod(s) / 1000); })
+      ->default_str("2");
+  cmd->add_option("--max-drape-s", a->opt.drape.rest.max_time, "longest draping phase, simulated s")->capture_default_str();
+  cmd->add_option("--rest-speed-mm-s", a->opt.drape.rest.rest_speed,
+                  "at rest when the net motion over the rest window stays below this (98.5% of vertices), mm/s")
+      ->transform([](std::string s) { return std::to_string(std::stod(s) / 1000); })
+      ->default_str(std::to_string(1000 * a->opt.drape.rest.rest_speed).substr(0, 3));
+  cmd->add_option("--accept-penetrating", a->opt.accept_penetrating, "most vertices inside the body in a usable drape")
+      ->capture_default_str()->check(CLI::Range(0, 1 << 30));
+  cmd->add_flag("--retry-failed", a->opt.retry_failed, "rerun bodies whose earlier drape failed");
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
+  CLI::App* merge = cmd->add_subcommand("merge", "Join shard folders (or re-assemble one) into positions.npy & co.");
+  merge->add_option("inputs", a->merge_inputs, "shard folders")->required()->check(CLI::ExistingDirectory);
+  merge->add_option("-o,--output", a->merge_output, "merged folder")->required();
+  merge->callback([a] { print_summary(pipeline::merge_drape_datasets({a->merge_inputs.begin(), a->merge_inputs.end()}, a->merge_output), a->merge_output); });
+  cmd->callback([a, cmd, merge] {
+    if (merge->parsed()) return;
+    if (a->pattern.empty() || a->output.empty()) throw CLI::RequiredError("--pattern and -o/--output");
+    auto& o = a->opt;
+    o.pattern = a->pattern;
+    o.bodies = a->bodies;
+    o.output = a->output;
+    o.edge_length = a->edge_cm / 100;
+    if (!a->shard.empty()) {
+      if (std::sscanf(a->shard.c_str(), "%d/%d", &o.shard, &o.shards) != 2)
+        throw CLI::ValidationError("--shard", "expected K/N, e.g. 3/8");
+    }
+    std::unique_ptr<ProgressBar> bar;
+    const auto run = pipeline::run_drape_dataset(o, [&](int done, int total, const pipeline::DrapeRecord* r) {
+      if (!r) {  // start: the bar counts only the drapes still to do, so its ETA is honest
+        bar = std::make_unique<ProgressBar>("drapes", total - done, !a->quiet);
+        return;
+      }
+      char s[96];
+      std::snprintf(s, sizeof s, "%s %s %.0f s", r->id.c_str(), r->status.c_str(), r->wall_time);
+      bar->advance(1, s);
+    });
+    if (bar) bar->finish();
+    std::printf("%d bodies in this run: %d draped now, %d already done\n", run.total, run.ran, run.skipped);
+    if (o.shards == 1 && o.only.empty()) {
+      print_summary(pipeline::assemble_drape_dataset(o.output), o.output.string());
+    } else {
+      print_summary(run.records, "");
+      std::printf("shard %d/%d done; when every shard is, run: vfit dataset merge %s -o %s\n", o.shard, o.shards, a->output.c_str(),
+                  a->output.c_str());
+    }
+  });
+}
+
+}  // namespace vfit::app

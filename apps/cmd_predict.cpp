@@ -1,0 +1,100 @@
+// `vfit predict`: a garment size on a body by its learned rule (the fitting service's path).
+#include "commands.hpp"
+
+#include "vfit/body/body_fit.hpp"
+#include "vfit/body/body_model.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/core/mesh_io.hpp"
+#include "vfit/core/sidecar.hpp"
+#include "vfit/learn/rule.hpp"
+#include "vfit/refine/refiner.hpp"
+#include "vfit/render/renderer.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+namespace vfit::app {
+
+void add_predict_command(CLI::App& app) {
+  struct Args {
+    std::string rule, body, output, png;
+    std::optional<double> height, bust, waist, hips;
+    bool no_refine = false;
+    refine::RefineOptions refine;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("predict", "Predict the draped garment on a body with a learned rule.");
+  cmd->footer(
+      "Examples:\n"
+      "  vfit predict --rule rules/tshirt-XL.rule --body out/bodies/body_038.obj -o garment.ply\n"
+      "  vfit predict --rule rules/tshirt-XL.rule --height 1.60 --bust 84 --waist 66 --hips 92 -o garment.ply --png fit.png\n"
+      "The body must have the vfit body topology (from vfit body / vfit bodies).");
+  cmd->add_option("--rule", a->rule, "rule file (from vfit train)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--body", a->body, "body mesh (vfit topology)");
+  cmd->add_option("--height", a->height, "body height in metres, instead of --body")->check(CLI::Range(0.5, 2.5));
+  cmd->add_option("--bust", a->bust, "bust girth in cm")->check(CLI::Range(30.0, 200.0));
+  cmd->add_option("--waist", a->waist, "waist girth in cm")->check(CLI::Range(30.0, 200.0));
+  cmd->add_option("--hips", a->hips, "hip girth in cm")->check(CLI::Range(30.0, 200.0));
+  cmd->add_option("-o,--output", a->output, "predicted garment (.ply, .obj, .glb)")->required();
+  cmd->add_option("--png", a->png, "also render garment on body, front and side");
+  cmd->add_flag("--no-refine", a->no_refine, "skip the interpenetration removal");
+  add_refine_options(*cmd, a->refine);
+  cmd->callback([a] {
+    const bool by_measure = a->height || a->bust || a->waist || a->hips;
+    if (by_measure == !a->body.empty()) throw CLI::ValidationError("body", "give either --body or measurements (--height --bust …)");
+    const learn::Rule rule = learn::read_rule(a->rule);
+    TriMesh body;
+    nlohmann::json side = {{"rule", a->rule}, {"garment", rule.garment}, {"size", rule.size}};
+    if (by_measure) {
+      body::FitTargets t;
+      t.height = a->height;
+      if (a->bust) t.bust = *a->bust / 100;
+      if (a->waist) t.waist = *a->waist / 100;
+      if (a->hips) t.hips = *a->hips / 100;
+      const auto f = body::fit_body(t);
+      body = f.body.skin;
+      side["measurements_cm"] = {{"height", a->height ? *a->height * 100 : -1}, {"bust", a->bust.value_or(-1)},
+                                 {"waist", a->waist.value_or(-1)}, {"hips", a->hips.value_or(-1)}};
+      side["fit_residual_cm"] = 100 * f.max_residual;
+    } else {
+      body = body::read_body_mesh(a->body);
+      side["body"] = a->body;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    TriMesh garment{rule.predict(body.V), rule.garment_faces};
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%s %s: %d vertices predicted in %.3f ms\n", rule.garment.c_str(), rule.size.c_str(), garment.num_vertices(), 1000 * dt);
+    if (!a->no_refine) {
+      refine::Refiner refiner(rule.garment_faces, body.F, a->refine);
+      const auto r = refiner.refine(body.V, garment.V);
+      garment.V = r.garment;
+      side["refine"] = {{"inside_before", r.inside_before}, {"inside_after", r.inside_after}, {"active", r.active},
+                        {"solves", r.solves}, {"time_s", r.time}, {"clearance_m", a->refine.clearance}};
+      std::printf("refined: %d vertices inside the body before, %d after; %d pushed out in %.2f ms\n", r.inside_before,
+                  r.inside_after, r.active, 1000 * r.time);
+    }
+    write_mesh(a->output, garment);
+    side["prediction_time_s"] = dt;
+    side["vertices"] = garment.num_vertices();
+    side["seed"] = nullptr;
+    write_sidecar(a->output, side);
+    if (!a->png.empty()) {
+      render::RenderOptions ro;
+      ro.width = 400;
+      ro.height = 700;
+      const std::vector<render::RenderItem> items = {{&body, {222, 190, 170}, {}}, {&garment, {70, 110, 190}, {}}};
+      render::Image img(2 * ro.width, ro.height);
+      ro.view = render::View::Front;
+      render::blit(img, render::render(items, ro), 0, 0);
+      ro.view = render::View::Side;
+      render::blit(img, render::render(items, ro), ro.width, 0);
+      render::write_png(a->png, img);
+      std::printf("wrote %s\n", a->png.c_str());
+    }
+    std::printf("wrote %s\n", a->output.c_str());
+  });
+}
+
+}  // namespace vfit::app

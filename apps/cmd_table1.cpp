@@ -1,0 +1,310 @@
+// `vfit table1`: Table 1 and Figure 3 of the original study from trained rules and their drapes.
+#include "commands.hpp"
+
+#include "vfit/body/body_model.hpp"
+#include "vfit/core/atomic_file.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/core/paths.hpp"
+#include "vfit/core/progress.hpp"
+#include "vfit/core/sidecar.hpp"
+#include "vfit/learn/rule.hpp"
+#include "vfit/pipeline/evaluate.hpp"
+#include "vfit/pipeline/metrics.hpp"
+#include "vfit/pipeline/upsample.hpp"
+#include "vfit/sim/garment.hpp"
+#include "vfit/render/renderer.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace vfit::app {
+
+namespace {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+struct Entry {
+  std::string label;  ///< e.g. "T-shirt XL"
+  learn::Rule rule;
+  pipeline::DrapeDataset data;
+  pipeline::Evaluation eval;
+  nlohmann::json train;  ///< the rule's sidecar (fit report)
+  std::optional<pipeline::TimingEvaluation> full;  ///< timings at the pattern's own resolution
+};
+
+std::string nice_name(const std::string& garment, const std::string& size) {
+  if (garment == "tshirt") return "T-shirt " + size;
+  if (garment == "dress") return "dress " + size;
+  return garment + " " + size;
+}
+
+/// Front render of a body alone or with a garment, framed on a common 2 m box.
+render::Image view(const TriMesh& body, const TriMesh* garment, const std::vector<render::Rgb>& colors, int w, int h,
+                   render::View v = render::View::Front) {
+  render::RenderOptions ro;
+  ro.width = w;
+  ro.height = h;
+  ro.view = v;
+  ro.box_min = Eigen::Vector3d(-0.5, -0.02, -0.5);
+  ro.box_max = Eigen::Vector3d(0.5, 1.85, 0.5);
+  std::vector<render::RenderItem> items = {{&body, {222, 190, 170}, {}}};
+  if (garment) items.push_back({garment, {70, 110, 190}, colors});
+  return render::render(items, ro);
+}
+
+void write_figures(const std::vector<Entry>& main, const fs::path& dir, std::vector<std::string>& written) {
+  // Figure 3: 6 test bodies (two per class where possible): body, learned T-shirt, learned dress.
+  const RowMatrixX3i& BF = body::BodyModel::shipped().faces();
+  std::vector<std::string> ids;
+  std::map<std::string, int> per_class;
+  for (int i : main[0].data.rows_of("test")) {
+    const auto& r = main[0].data.rows[i];
+    bool in_all = true;
+    for (const auto& e : main) {
+      bool found = false;
+      for (int k : e.data.rows_of("test")) found |= e.data.rows[k].id == r.id;
+      in_all &= found;
+    }
+    if (in_all && per_class[r.size_class] < 2 && ids.size() < 6) {
+      ids.push_back(r.id);
+      ++per_class[r.size_class];
+    }
+  }
+  std::vector<render::SheetCell> cells;
+  for (const auto& id : ids) {
+    render::SheetCell cell;
+    std::string cls;
+    for (const auto& e : main) {
+      const auto test = e.data.rows_of("test");
+      for (int k : test) {
+        if (e.data.rows[k].id != id) continue;
+        cls = e.data.rows[k].size_class;
+        const TriMesh body{e.data.body(k), BF};
+        if (cell.images.empty()) cell.images.push_back(view(body, nullptr, {}, 180, 330));
+        refine::Refiner refiner(e.rule.garment_faces, BF);
+        const TriMesh g{refiner.refine(body.V, e.rule.predict(body.V)).garment, e.rule.garment_faces};
+        cell.images.push_back(view(body, &g, {}, 180, 330));
+      }
+    }
+    cell.label = id + " (" + cls + "): body, learned " + main[0].label + (main.size() > 1 ? ", learned " + main[1].label : "");
+    cells.push_back(std::move(cell));
+  }
+  if (!cells.empty()) {
+    render::write_png(dir / "figure3.png", render::contact_sheet(cells, 2, "Figure 3: learned garments on test bodies (refined)"));
+    written.push_back((dir / "figure3.png").string());
+  }
+  // Learned vs PBS on one body, with the per-vertex error as a colour map (0–20 mm).
+  for (const auto& e : main) {
+    const auto test = e.data.rows_of("test");
+    if (test.empty()) continue;
+    const int k = test[test.size() / 2];
+    const TriMesh body{e.data.body(k), BF};
+    refine::Refiner refiner(e.rule.garment_faces, BF);
+    const TriMesh learned{refiner.refine(body.V, e.rule.predict(body.V)).garment, e.rule.garment_faces};
+    const TriMesh pbs{e.data.drape(k), e.rule.garment_faces};
+    Eigen::VectorXd err = (learned.V - pbs.V).rowwise().norm();
+    const auto colors = render::colormap(err, 0.02);
+    std::vector<render::SheetCell> c(1);
+    c[0].images = {view(body, &pbs, {}, 260, 480), view(body, &learned, {}, 260, 480), view(body, &learned, colors, 260, 480),
+                   view(body, &learned, colors, 260, 480, render::View::Side)};
+    c[0].label = e.data.rows[k].id + ": PBS | learned | error front | error side (blue 0 mm - red >= 20 mm; mean " +
+                 fmt("%.1f", 1000 * err.mean()) + " mm)";
+    const fs::path f = dir / ("error_map_" + e.rule.garment + "-" + e.rule.size + ".png");
+    render::write_png(f, render::contact_sheet(c, 1, "Learned vs PBS, " + e.label));
+    written.push_back(f.string());
+  }
+}
+
+}  // namespace
+
+void add_table1_command(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> rules, drapes;
+    std::string output = "out/table1";
+    int repeats = 21;
+    bool no_figures = false, no_full_res = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("table1", "Evaluate rules on their test bodies: Table 1 (times, errors) and Figure 3.");
+  cmd->footer(
+      "Example: vfit table1 --rule rules/tshirt-XL.rule --drapes out/drapes/tshirt-XL \\\n"
+      "                     --rule rules/dress-M.rule --drapes out/drapes/dress-M -o out/table1\n"
+      "The first two rules form the main table (as in the original: XL T-shirt and M dress); any further ones form\n"
+      "the extended table. Writes table1.md, table1.json, figure3.png and error_map_*.png. bench/table1.sh runs the\n"
+      "whole pipeline up to this.");
+  cmd->add_option("--rule", a->rules, "rule files (from vfit train), in pairs with --drapes")->required();
+  cmd->add_option("--drapes", a->drapes, "drape dataset folder of each rule")->required();
+  cmd->add_option("-o,--output", a->output, "output folder")->capture_default_str();
+  cmd->add_option("--repeats", a->repeats, "timing repeats per body (median)")->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_flag("--no-figures", a->no_figures, "skip the renders");
+  cmd->add_flag("--no-full-res", a->no_full_res, "skip the timings of the main rules carried to the patterns' own resolution");
+  cmd->callback([a] {
+    if (a->rules.size() != a->drapes.size()) throw CLI::ValidationError("--rule/--drapes", "give one --drapes per --rule");
+    std::vector<Entry> entries;
+    ProgressBar bar("evaluating", static_cast<long>(a->rules.size()));
+    for (size_t i = 0; i < a->rules.size(); ++i) {
+      Entry e;
+      e.rule = learn::read_rule(a->rules[i]);
+      e.label = nice_name(e.rule.garment, e.rule.size);
+      e.data = pipeline::read_drape_dataset(a->drapes[i]);
+      if (fs::exists(sidecar_path(a->rules[i]))) e.train = read_json(sidecar_path(a->rules[i]));
+      pipeline::EvaluateOptions eo;
+      eo.repeats = a->repeats;
+      e.eval = pipeline::evaluate_rule(e.rule, e.data, eo);
+      // The main rules also carried to the pattern's own (full) resolution, for the timings.
+      const double edge = e.data.garment.value("edge_length_m", 0.0);
+      if (entries.size() < 2 && edge > 0 && !a->no_full_res) {
+        const std::string pattern = e.data.garment.at("pattern").get<std::string>();
+        const sim::Garment coarse = sim::make_garment(pattern, e.rule.size, edge), fine = sim::make_garment(pattern, e.rule.size, 0);
+        const auto U = pipeline::upsampling_matrix(coarse, fine);
+        const learn::Rule fine_rule = pipeline::upsample_rule(e.rule, U, fine.faces);
+        std::vector<RowMatrixX3d> bodies;
+        for (int k : e.data.rows_of("test")) bodies.push_back(e.data.body(k));
+        e.full = pipeline::time_rule(fine_rule, bodies, eo);
+      }
+      entries.push_back(std::move(e));
+      bar.advance(1, entries.back().label);
+    }
+    bar.finish();
+    using BE = pipeline::BodyEvaluation;
+    const double orig[2][4] = {{0.015, 0.327, 5.6, 13.7}, {0.004, 0.311, 0.99, 2.20}};
+    std::ostringstream md;
+    nlohmann::json js;
+#ifdef NDEBUG
+    const char* build = "Release";
+#else
+    const char* build = "Debug";
+#endif
+    js["machine"] = {{"cpu", cpu_model()}, {"build", build}, {"threads", 1}, {"vfit_version", version_string()}};
+    md << "# Table 1, reproduced\n\nMachine: " << cpu_model() << ", one thread, " << build << " build, vfit " << version_string()
+       << ". Times are medians over " << a->repeats << " runs per test body, then the mean over test bodies; errors are "
+       << "means over the test bodies (after refinement).\n\n";
+    const size_t nmain = std::min<size_t>(2, entries.size());
+    md << "| | ";
+    for (size_t i = 0; i < nmain; ++i) md << entries[i].label << " (vfit) | " << entries[i].label << " (original) | ";
+    md << "\n|---|";
+    for (size_t i = 0; i < nmain; ++i) md << "---|---|";
+    md << "\n";
+    auto row = [&](const std::string& name, auto value, int col) {
+      md << "| " << name << " | ";
+      for (size_t i = 0; i < nmain; ++i) {
+        const auto& e = entries[i];
+        const bool tshirt = e.rule.garment == "tshirt";
+        md << value(e) << " | " << (col >= 0 ? fmt(col < 2 ? "%.3f" : "%.2f", orig[tshirt ? 0 : 1][col]) : std::string("")) << " | ";
+      }
+      md << "\n";
+    };
+    row("garment vertices", [](const Entry& e) { return std::to_string(e.eval.vertices); }, -1);
+    row("test bodies", [](const Entry& e) { return std::to_string(e.eval.bodies.size()); }, -1);
+    row("garment prediction, s", [](const Entry& e) { return fmt("%.5f", e.eval.mean(&BE::predict_time)); }, 0);
+    row("penetration removal, s", [](const Entry& e) { return fmt("%.5f", e.eval.mean(&BE::refine_time)); }, 1);
+    row("position error, mm", [](const Entry& e) { return fmt("%.2f", 1000 * e.eval.mean(&BE::position_error)); }, 2);
+    row("shape error, mm", [](const Entry& e) { return fmt("%.2f", 1000 * e.eval.mean(&BE::shape_error)); }, 3);
+    for (const char* c : {"S", "M", "L"}) {
+      row(std::string("position / shape error, class ") + c + ", mm", [c](const Entry& e) {
+        return fmt("%.2f", 1000 * e.eval.mean(&BE::position_error, c)) + " / " + fmt("%.2f", 1000 * e.eval.mean(&BE::shape_error, c));
+      }, -1);
+    }
+    row("before refinement: position / shape error, mm", [](const Entry& e) {
+      return fmt("%.2f", 1000 * e.eval.mean(&BE::position_error_raw)) + " / " + fmt("%.2f", 1000 * e.eval.mean(&BE::shape_error_raw));
+    }, -1);
+    row("vertices inside the body: PBS / learned / refined (sum)", [](const Entry& e) {
+      int p = 0, b = 0, r = 0;
+      for (const auto& x : e.eval.bodies) {
+        p += x.inside_pbs;
+        b += x.inside_before;
+        r += x.inside_after;
+      }
+      return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
+    }, -1);
+    row("first refinement of a body (hints from the previous body), s", [](const Entry& e) { return fmt("%.5f", e.eval.mean(&BE::refine_first_time)); }, -1);
+    row("at the pattern's own resolution (rule carried over): vertices", [](const Entry& e) {
+      return e.full ? std::to_string(e.full->vertices) : std::string("-");
+    }, -1);
+    row("  garment prediction, s", [](const Entry& e) { return e.full ? fmt("%.5f", e.full->predict_time) : std::string("-"); }, 0);
+    row("  penetration removal, s", [](const Entry& e) { return e.full ? fmt("%.5f", e.full->refine_time) : std::string("-"); }, 1);
+    row("  vertices inside the body: learned / refined (sum)", [](const Entry& e) {
+      return e.full ? std::to_string(e.full->inside_before) + " / " + std::to_string(e.full->inside_after) : std::string("-");
+    }, -1);
+    row("PBS drape (vfit sim), s per body", [](const Entry& e) { return fmt("%.1f", e.eval.mean(&BE::pbs_time)); }, -1);
+    row("speed-up of prediction + refinement over PBS", [](const Entry& e) {
+      return fmt("%.0f×", e.eval.mean(&BE::pbs_time) / (e.eval.mean(&BE::predict_time) + e.eval.mean(&BE::refine_time)));
+    }, -1);
+    // Learning-stage baselines from the rules' fit reports.
+    md << "\n## Learning stage: test-body errors of the rule and its baselines (before refinement)\n\n"
+          "| rule | training drapes | body PCA explained | garment PCA explained | H, λ | method | shape error mm | position error mm |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& e : entries) {
+      if (e.train.is_null() || !e.train.contains("methods")) continue;
+      for (const char* m : {"mlp", "ridge", "nearest", "mean", "pca_floor"}) {
+        if (!e.train["methods"].contains(m)) continue;
+        const auto& mj = e.train["methods"][m];
+        md << "| " << e.label << " | " << e.train.value("n_train", 0) << " | " << fmt("%.2f%%", 100 * e.train.value("body_explained", 0.0))
+           << " | " << fmt("%.2f%%", 100 * e.train.value("garment_explained", 0.0)) << " | " << e.train.value("hidden", 0) << ", "
+           << fmt("%g", e.train.value("decay", 0.0)) << " | " << m << " | " << fmt("%.2f", mj.value("shape_error_mm", 0.0)) << " | "
+           << fmt("%.2f", mj.value("position_error_mm", 0.0)) << " |\n";
+      }
+    }
+    if (entries.size() > 2) {
+      md << "\n## Extended table: every garment size\n\n| garment | vertices | prediction s | removal s | position mm | shape mm | PBS s |\n|---|---|---|---|---|---|---|\n";
+      for (const auto& e : entries)
+        md << "| " << e.label << " | " << e.eval.vertices << " | " << fmt("%.5f", e.eval.mean(&BE::predict_time)) << " | "
+           << fmt("%.5f", e.eval.mean(&BE::refine_time)) << " | " << fmt("%.2f", 1000 * e.eval.mean(&BE::position_error)) << " | "
+           << fmt("%.2f", 1000 * e.eval.mean(&BE::shape_error)) << " | " << fmt("%.1f", e.eval.mean(&BE::pbs_time)) << " |\n";
+    }
+    for (const auto& e : entries) {
+      nlohmann::json ej = pipeline::to_json(e.eval);
+      ej["summary"] = {{"predict_time_s", e.eval.mean(&BE::predict_time)}, {"refine_time_s", e.eval.mean(&BE::refine_time)},
+                       {"position_error_mm", 1000 * e.eval.mean(&BE::position_error)},
+                       {"shape_error_mm", 1000 * e.eval.mean(&BE::shape_error)}, {"pbs_time_s", e.eval.mean(&BE::pbs_time)}};
+      for (const char* c : {"S", "M", "L"})
+        ej["summary"]["by_class"][c] = {{"position_error_mm", 1000 * e.eval.mean(&BE::position_error, c)},
+                                        {"shape_error_mm", 1000 * e.eval.mean(&BE::shape_error, c)}};
+      ej["train"] = e.train;
+      if (e.full)
+        ej["full_resolution"] = {{"vertices", e.full->vertices}, {"predict_time_s", e.full->predict_time},
+                                 {"refine_time_s", e.full->refine_time}, {"inside_before", e.full->inside_before},
+                                 {"inside_after", e.full->inside_after}};
+      ej["drape_dataset"] = e.data.garment;
+      js["rules"].push_back(ej);
+    }
+    js["original"] = {{"tshirt_XL", {{"predict_time_s", 0.015}, {"refine_time_s", 0.327}, {"position_error_mm", 5.6}, {"shape_error_mm", 13.7}}},
+                      {"dress_M", {{"predict_time_s", 0.004}, {"refine_time_s", 0.311}, {"position_error_mm", 0.99}, {"shape_error_mm", 2.20}}}};
+    fs::create_directories(a->output);
+    std::vector<std::string> written = {(fs::path(a->output) / "table1.md").string(), (fs::path(a->output) / "table1.json").string()};
+    if (!a->no_figures) {
+      std::vector<Entry> main(entries.begin(), entries.begin() + static_cast<long>(nmain));
+      write_figures(main, a->output, written);
+    }
+    std::string text = md.str();
+    if (written.size() > 2) {
+      text += "\nFigures: ";
+      for (size_t i = 2; i < written.size(); ++i) text += (i > 2 ? ", " : "") + fs::path(written[i]).filename().string();
+      text += "\n";
+    }
+    write_text_atomic(fs::path(a->output) / "table1.md", text);
+    write_json_atomic(fs::path(a->output) / "table1.json", js);
+    std::printf("%s\n", text.c_str());
+    for (const auto& w : written) std::printf("wrote %s\n", w.c_str());
+  });
+}
+
+}  // namespace vfit::app

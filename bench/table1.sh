@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Table 1 and Figure 3 of the original study, end to end over the vfit CLI:
+#   bodies → PBS drapes of each garment size on every body → one rule per size (PCA + MLP)
+#   → prediction and refinement on the test bodies → table1.md / table1.json / figure3.png.
+# Every stage is resumable: rerun the same command after an interruption and finished drapes
+# and rules are kept.
+#
+#   bench/table1.sh            reduced default (the README's main job): 33 bodies (8 training +
+#                              3 test per class), XL T-shirt and M dress on 5 cm meshes, relaxed
+#                              drape acceptance; about 4 minutes on 2 cores after the build.
+#   bench/table1.sh --full     81 bodies (72 + 9), all 8 garment sizes at the patterns' own
+#                              resolution (~35k-vertex XL T-shirt, ~19k-vertex M dress), strict
+#                              acceptance. Not feasible on 2 cores with the present simulator
+#                              (a full-resolution drape takes many minutes; see README).
+# Options: --edge-cm E  --per-class N  --all-sizes  -j N (parallel drapes)  -o DIR
+set -euo pipefail
+cd "$(dirname "$0")/.."
+VFIT=${VFIT:-build/apps/vfit}
+OUT=out/table1
+EDGE=5
+PER_CLASS=11
+TEST_PER_CLASS=3
+SIZES=main
+JOBS=()
+ACCEPT=(--rest-speed-mm-s 10 --accept-seam-gap-mm 5 --accept-penetrating 3)
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --full) PER_CLASS=27; EDGE=; SIZES=all; OUT=out/table1-full; ACCEPT=() ;;
+    --edge-cm) EDGE=$2; shift ;;
+    --per-class) PER_CLASS=$2; shift ;;
+    --all-sizes) SIZES=all ;;
+    -j) JOBS=(-j "$2"); shift ;;
+    -o) OUT=$2; shift ;;
+    -h|--help) sed -n 2,18p "$0"; exit 0 ;;
+    *) echo "table1.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+[ -x "$VFIT" ] || { echo "table1.sh: $VFIT not built; run scripts/build.sh" >&2; exit 1; }
+start=$(date +%s)
+EDGE_OPT=()
+[ -n "$EDGE" ] && EDGE_OPT=(--edge-cm "$EDGE")
+
+echo "== bodies ($PER_CLASS per class, $TEST_PER_CLASS of them test) =="
+if [ ! -f "$OUT/bodies/manifest.json" ]; then
+  "$VFIT" bodies --per-class "$PER_CLASS" --test-per-class "$TEST_PER_CLASS" -o "$OUT/bodies" --no-sheet -q
+fi
+
+if [ "$SIZES" = main ]; then
+  GARMENTS=("tshirt XL" "dress M")
+else
+  GARMENTS=("tshirt XL" "dress M" "tshirt S" "tshirt M" "tshirt L" "dress S" "dress L" "dress XL")
+fi
+RULE_ARGS=()
+for gs in "${GARMENTS[@]}"; do
+  set -- $gs
+  g=$1; s=$2
+  echo "== drapes: $g $s =="
+  "$VFIT" dataset --pattern "patterns/$g.json" --size "$s" --bodies "$OUT/bodies" "${EDGE_OPT[@]}" "${ACCEPT[@]}" \
+    "${JOBS[@]}" -o "$OUT/drapes/$g-$s"
+  echo "== rule: $g $s =="
+  if [ ! -f "$OUT/rules/$g-$s.rule" ] || [ "$OUT/drapes/$g-$s/positions.npy" -nt "$OUT/rules/$g-$s.rule" ]; then
+    "$VFIT" train --drapes "$OUT/drapes/$g-$s" -o "$OUT/rules/$g-$s.rule"
+  fi
+  RULE_ARGS+=(--rule "$OUT/rules/$g-$s.rule" --drapes "$OUT/drapes/$g-$s")
+done
+echo "== Table 1 =="
+"$VFIT" table1 "${RULE_ARGS[@]}" -o "$OUT"
+end=$(date +%s)
+echo "table1.sh: finished in $((end - start)) s; table in $OUT/table1.md, pictures $OUT/figure3.png and $OUT/error_map_*.png"

@@ -1,0 +1,59 @@
+#pragma once
+/// \file evaluate.hpp
+/// Table 1 of the original study for one rule: on every test body of its drape dataset, the
+/// time of the garment prediction (body mesh in memory → garment vertices), the time of the
+/// penetration removal, and the position and shape errors against the PBS drape (metrics.hpp),
+/// before and after refinement, with penetrations counted by the independent winding-number
+/// test. Times are medians over `repeats` runs on one thread.
+#include "vfit/learn/rule.hpp"
+#include "vfit/pipeline/drape_dataset.hpp"
+#include "vfit/refine/refiner.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace vfit::pipeline {
+
+struct EvaluateOptions {
+  int repeats = 21;
+  refine::RefineOptions refine;
+};
+
+struct BodyEvaluation {
+  std::string id, size_class;
+  double predict_time = 0, refine_time = 0;  ///< s, medians
+  double refine_first_time = 0;              ///< s, the first refinement of this body (hints from the previous body)
+  double shape_error = 0, position_error = 0;          ///< m, after refinement
+  double shape_error_raw = 0, position_error_raw = 0;  ///< m, the prediction before refinement
+  int inside_pbs = 0, inside_before = 0, inside_after = 0;  ///< vertices inside the body (winding number)
+  double pbs_time = 0;                       ///< s, wall time of the PBS drape of this body
+};
+
+struct Evaluation {
+  std::string garment, size;
+  int vertices = 0;
+  std::vector<BodyEvaluation> bodies;
+  /// Mean over the bodies of `field`, optionally over one size class only.
+  double mean(double BodyEvaluation::*field, const std::string& size_class = {}) const;
+  double median(double BodyEvaluation::*field) const;
+};
+
+/// Throws InputError when the dataset has no usable test drape or does not match the rule.
+Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, const EvaluateOptions& options = {});
+
+/// Timing only (no reference drape), e.g. of a rule carried to the pattern's full resolution:
+/// median prediction and refinement times per body, averaged over `bodies`, and the vertices
+/// inside the bodies (winding number) before and after refinement, summed.
+struct TimingEvaluation {
+  int vertices = 0, bodies = 0;
+  double predict_time = 0, refine_time = 0;  ///< s
+  int inside_before = 0, inside_after = 0;
+};
+TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX3d>& bodies, const EvaluateOptions& options = {});
+
+nlohmann::json to_json(const Evaluation& e);
+Evaluation evaluation_from_json(const nlohmann::json& j);
+
+}  // namespace vfit::pipeline

@@ -1,0 +1,71 @@
+#pragma once
+/// \file train_rule.hpp
+/// Learning one garment size's deformation rule from its drape dataset, after the original
+/// study: PCA of the training bodies (20 components) and of their drapes (10 components), and a
+/// single-hidden-layer MLP from body coefficients to garment coefficients (each side centred and
+/// scaled by one common factor, so that the training loss is the squared vertex error). The hidden size H and the weight decay λ are chosen by k-fold cross-validation
+/// on the training bodies (error measured in mm on reconstructed garments; the PCA bases are fitted
+/// once on all training bodies). Baselines evaluated on the same test bodies:
+///  - mean: the mean training drape, whatever the body;
+///  - ridge: ridge regression body → garment coefficients (λ by the same cross-validation);
+///  - nearest: the drape of the nearest training body (Euclidean in body PCA coefficients);
+///  - pca_floor: the true drape projected onto the garment components, the best any rule with
+///    these components can do.
+#include "vfit/learn/rule.hpp"
+#include "vfit/pipeline/drape_dataset.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace vfit::pipeline {
+
+struct TrainRuleOptions {
+  int body_components = 20;
+  int garment_components = 10;
+  std::vector<int> hidden = {4, 8, 16, 32};
+  std::vector<double> decay = {1e-3, 1e-2, 1e-1, 1};
+  std::vector<double> ridge = {1e-3, 1e-2, 1e-1, 1, 10};
+  int folds = 5;
+  learn::TrainOptions mlp;  ///< epochs, learning rate, early stopping; decay is overridden
+};
+
+/// Errors of one method on the test bodies (m).
+struct MethodErrors {
+  std::string method;
+  std::vector<std::string> ids, classes;
+  std::vector<double> shape, position;  ///< per test body
+  double mean_shape() const;
+  double mean_position() const;
+  /// Means per size class ("S", "M", "L").
+  std::map<std::string, std::pair<double, double>> by_class() const;
+};
+
+struct TrainReport {
+  int n_train = 0, n_test = 0;
+  double body_explained = 0, garment_explained = 0;  ///< share of variance of the kept components
+  std::vector<double> garment_explained_curve;       ///< explained share with 1…k components
+  int hidden = 0;
+  double decay = 0, ridge = 0;
+  struct CvRow { int hidden; double decay, shape_mm; };
+  std::vector<CvRow> cv;
+  int epochs = 0;
+  double train_time = 0;  ///< s, the whole of train_rule (cross-validation included)
+  std::vector<MethodErrors> methods;  ///< mlp, ridge, nearest, mean, pca_floor
+};
+
+struct TrainedRule {
+  learn::Rule rule;
+  TrainReport report;
+};
+
+/// Throws InputError when there are too few training drapes (fewer than 3) for the components.
+TrainedRule train_rule(const DrapeDataset& data, const TrainRuleOptions& options = {});
+
+nlohmann::json to_json(const TrainReport& r);
+/// A human-readable report (explained variance, cross-validation, test errors per method).
+std::string format_report(const TrainReport& r);
+
+}  // namespace vfit::pipeline

@@ -1,0 +1,357 @@
+#include "vfit/pipeline/drape_dataset.hpp"
+
+#include "vfit/body/body_dataset.hpp"
+#include "vfit/core/atomic_file.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/core/npy.hpp"
+#include "vfit/core/paths.hpp"
+#include "vfit/core/sidecar.hpp"
+#include "vfit/patterns/pattern.hpp"
+#include "vfit/sim/garment.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace vfit::pipeline {
+
+nlohmann::json to_json(const DrapeRecord& r) {
+  return {{"id", r.id},
+          {"split", r.split},
+          {"size_class", r.size_class},
+          {"status", r.status},
+          {"reason", r.reason},
+          {"wall_time_s", r.wall_time},
+          {"max_seam_gap_mm", 1000 * r.max_seam_gap},
+          {"window_speed_mm_s", 1000 * r.window_speed},
+          {"penetrations", r.penetrations},
+          {"steps", r.steps}};
+}
+
+DrapeRecord drape_record_from_json(const nlohmann::json& j) {
+  DrapeRecord r;
+  r.id = j.at("id").get<std::string>();
+  r.split = j.at("split").get<std::string>();
+  r.size_class = j.at("size_class").get<std::string>();
+  r.status = j.at("status").get<std::string>();
+  r.reason = j.value("reason", std::string());
+  r.wall_time = j.value("wall_time_s", 0.0);
+  r.max_seam_gap = j.value("max_seam_gap_mm", 0.0) / 1000;
+  r.window_speed = j.value("window_speed_mm_s", 0.0) / 1000;
+  r.penetrations = j.value("penetrations", 0);
+  r.steps = j.value("steps", 0);
+  return r;
+}
+
+namespace {
+
+fs::path drape_file(const fs::path& dir, const std::string& id) { return dir / "drapes" / (id + ".npy"); }
+fs::path record_file(const fs::path& dir, const std::string& id) { return dir / "drapes" / (id + ".json"); }
+
+/// What must agree between runs writing into one folder.
+nlohmann::json garment_identity(const nlohmann::json& g) {
+  return {{"garment", g.at("garment")}, {"size", g.at("size")}, {"edge_length_m", g.at("edge_length_m")},
+          {"vertices", g.at("vertices")}, {"faces", g.at("faces")}, {"fabric", g.at("fabric")},
+          {"accept_seam_gap_mm", g.value("accept_seam_gap_mm", 2.0)}, {"accept_penetrating", g.value("accept_penetrating", 0)},
+          {"rest", g.value("rest", nlohmann::json())}};
+}
+
+void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
+  const fs::path file = dir / "garment.json";
+  if (fs::exists(file)) {
+    const auto old = read_json(file);
+    if (garment_identity(old) != garment_identity(g))
+      throw InputError(file, "this folder holds drapes of another garment or resolution (" + garment_identity(old).dump() +
+                                 "); use another output folder");
+    return;
+  }
+  fs::create_directories(dir / "drapes");
+  const RowMatrixX3i& F = garment.faces;
+  write_npy(dir / "faces.npy", F.data(), {static_cast<std::size_t>(F.rows()), 3});
+  write_json_atomic(file, g);
+}
+
+DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const body::BodyRecord& rec,
+                      const DatasetOptions& opt) {
+  DrapeRecord r;
+  r.id = rec.id;
+  r.split = rec.split;
+  r.size_class = body::to_string(rec.size);
+  try {
+    const body::Body b = body::load_dataset_body(bodies, rec);
+    const sim::DrapeResult d = sim::drape(garment, b, opt.drape);
+    r.wall_time = d.wall_time;
+    r.max_seam_gap = d.max_seam_gap;
+    r.penetrations = d.penetrations;
+    r.steps = d.sewing.steps + d.draping.steps;
+    r.window_speed = d.draping.window_speed;
+    if (!d.garment.V.allFinite()) throw Error("non-finite garment positions");
+    char why[160];
+    if (!d.converged) {
+      r.status = "not_at_rest";
+      std::snprintf(why, sizeof why, "not at rest after %.1f s of draping (window speed %.1f mm/s)",
+                    d.draping.simulated_time, 1000 * d.draping.window_speed);
+      r.reason = why;
+    } else if (d.penetrations > opt.accept_penetrating) {
+      r.status = "penetrating";
+      std::snprintf(why, sizeof why, "%d vertices inside the body", d.penetrations);
+      r.reason = why;
+    } else if (d.max_seam_gap > opt.accept_seam_gap) {
+      r.status = "seams_open";
+      std::snprintf(why, sizeof why, "seam gap %.2f mm > %.2f mm", 1000 * d.max_seam_gap, 1000 * opt.accept_seam_gap);
+      r.reason = why;
+    } else {
+      r.status = "ok";
+    }
+    const RowMatrixX3d& X = d.garment.V;
+    write_npy(drape_file(opt.output, rec.id), X.data(), {static_cast<std::size_t>(X.rows()), 3});
+    nlohmann::json side = to_json(r);
+    side["drape"] = sim::to_json(d);
+    side["body"] = (bodies / (rec.id + ".obj")).string();
+    side["seed"] = nullptr;  // deterministic: no random numbers
+    side["vfit_version"] = version_string();
+    write_json_atomic(record_file(opt.output, rec.id), side);
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.reason = e.what();
+    nlohmann::json side = to_json(r);
+    side["vfit_version"] = version_string();
+    write_json_atomic(record_file(opt.output, rec.id), side);
+  }
+  return r;
+}
+
+std::string md_table(const std::vector<DrapeRecord>& rows) {
+  std::ostringstream md;
+  md << "| body | split | class | status | wall s | seam gap mm | net motion mm/s | penetrating | steps | reason |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  char line[512];
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %.1f | %.2f | %.1f | %d | %d | %s |\n", r.id.c_str(), r.split.c_str(),
+                  r.size_class.c_str(), r.status.c_str(), r.wall_time, 1000 * r.max_seam_gap, 1000 * r.window_speed,
+                  r.penetrations, r.steps, r.reason.c_str());
+    md << line;
+  }
+  return md.str();
+}
+
+}  // namespace
+
+DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void(int, int, const DrapeRecord*)>& progress) {
+  if (opt.shards < 1 || opt.shard < 0 || opt.shard >= opt.shards)
+    throw InputError("--shard: expected K/N with 0 <= K < N, got " + std::to_string(opt.shard) + "/" + std::to_string(opt.shards));
+  const body::BodyDataset manifest = body::read_body_manifest(opt.bodies);
+  const std::string size = opt.size.empty() ? patterns::default_size(opt.pattern) : opt.size;
+  const sim::Garment garment = sim::make_garment(opt.pattern, size, opt.edge_length);
+  nlohmann::json g = {{"garment", garment.pattern.garment},
+                      {"pattern", opt.pattern.string()},
+                      {"size", size},
+                      {"edge_length_m", opt.edge_length},
+                      {"vertices", garment.rest.rows()},
+                      {"faces", garment.faces.rows()},
+                      {"fabric", garment.fabric.name},
+                      {"bodies", opt.bodies.string()},
+                      {"body_vertices", manifest.bodies.empty() ? 0 : -1},
+                      {"accept_seam_gap_mm", 1000 * opt.accept_seam_gap},
+                      {"accept_penetrating", opt.accept_penetrating},
+                      {"sew_time_s", opt.drape.sew_time},
+                      {"rest", {{"speed_m_s", opt.drape.rest.rest_speed}, {"window_s", opt.drape.rest.rest_hold},
+                                {"max_time_s", opt.drape.rest.max_time}, {"moving_fraction", opt.drape.rest.moving_fraction}}},
+                      {"seed", nullptr},
+                      {"vfit_version", version_string()}};
+  g.erase("body_vertices");
+  check_or_write_garment(opt.output, g, garment);
+  fs::create_directories(opt.output / "drapes");
+  // The manifest travels with the drapes, so the folder is self-contained.
+  if (!fs::exists(opt.output / "bodies_manifest.json"))
+    write_text_atomic(opt.output / "bodies_manifest.json", read_text(opt.bodies / "manifest.json"));
+
+  const std::set<std::string> only(opt.only.begin(), opt.only.end());
+  DatasetRun run;
+  std::vector<int> mine;  // manifest indices of this shard
+  for (int i = 0; i < static_cast<int>(manifest.bodies.size()); ++i)
+    if (i % opt.shards == opt.shard && (only.empty() || only.count(manifest.bodies[i].id))) mine.push_back(i);
+  for (const auto& id : only) {
+    bool found = false;
+    for (const auto& b : manifest.bodies) found |= b.id == id;
+    if (!found) throw InputError(opt.bodies / "manifest.json", "no body " + id);
+  }
+  run.total = static_cast<int>(mine.size());
+  run.records.resize(mine.size());
+  std::vector<int> todo;
+  for (int k = 0; k < run.total; ++k) {
+    const auto& rec = manifest.bodies[mine[k]];
+    const fs::path rf = record_file(opt.output, rec.id);
+    if (fs::exists(rf)) {
+      DrapeRecord r = drape_record_from_json(read_json(rf));
+      const bool has_positions = fs::exists(drape_file(opt.output, rec.id));
+      if ((r.status != "failed" || !opt.retry_failed) && (r.status == "failed" || has_positions)) {
+        run.records[k] = r;
+        ++run.skipped;
+        continue;
+      }
+    }
+    todo.push_back(k);
+  }
+  std::mutex mutex;
+  int done = run.skipped;
+  if (progress) progress(done, run.total, nullptr);
+  const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(0, static_cast<int>(todo.size()), 1, [&](int t) {
+      const int k = todo[t];
+      DrapeRecord r = drape_one(garment, opt.bodies, manifest.bodies[mine[k]], opt);
+      std::lock_guard lock(mutex);
+      run.records[k] = r;
+      ++run.ran;
+      ++done;
+      if (progress) progress(done, run.total, &r);
+    });
+  });
+  return run;
+}
+
+std::vector<DrapeRecord> assemble_drape_dataset(const fs::path& dir) {
+  const fs::path gfile = dir / "garment.json";
+  if (!fs::exists(gfile)) throw InputError(dir, "not a drape dataset folder (no garment.json)");
+  const auto g = read_json(gfile);
+  const int nv = g.at("vertices").get<int>();
+  const body::BodyDataset manifest = body::read_body_manifest(g.at("bodies").get<std::string>());
+  std::vector<DrapeRecord> rows;
+  std::vector<std::string> missing;
+  for (const auto& b : manifest.bodies) {
+    const fs::path rf = record_file(dir, b.id);
+    if (!fs::exists(rf)) {
+      missing.push_back(b.id);
+      continue;
+    }
+    rows.push_back(drape_record_from_json(read_json(rf)));
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (size_t i = 0; i < missing.size() && i < 12; ++i) list += (i ? ", " : "") + missing[i];
+    if (missing.size() > 12) list += ", …";
+    throw Error(dir.string() + ": " + std::to_string(missing.size()) + " bodies have no drape yet (" + list +
+                "); run the remaining shards first");
+  }
+  // Positions of the usable drapes and their bodies, in manifest order.
+  std::vector<double> P, B;
+  nlohmann::json index = nlohmann::json::array();
+  int nb = 0;
+  const fs::path body_dir = g.at("bodies").get<std::string>();
+  for (size_t k = 0; k < rows.size(); ++k) {
+    if (!rows[k].usable()) continue;
+    const auto a = read_npy_f64(drape_file(dir, rows[k].id));
+    if (a.shape != std::vector<std::size_t>{static_cast<std::size_t>(nv), 3})
+      throw InputError(drape_file(dir, rows[k].id), "expected " + std::to_string(nv) + "×3 positions");
+    P.insert(P.end(), a.data.begin(), a.data.end());
+    const body::Body b = body::load_dataset_body(body_dir, manifest.bodies[k]);
+    nb = static_cast<int>(b.skin.V.rows());
+    B.insert(B.end(), b.skin.V.data(), b.skin.V.data() + b.skin.V.size());
+    index.push_back({{"id", rows[k].id}, {"split", rows[k].split}, {"size_class", rows[k].size_class}});
+  }
+  const std::size_t n = index.size();
+  write_npy(dir / "positions.npy", P.data(), {n, static_cast<std::size_t>(nv), 3});
+  write_npy(dir / "bodies.npy", B.data(), {n, static_cast<std::size_t>(nb), 3});
+  write_json_atomic(dir / "index.json", {{"rows", index}, {"positions", "positions.npy"}, {"bodies", "bodies.npy"}, {"faces", "faces.npy"}});
+  nlohmann::json summary = nlohmann::json::array();
+  std::map<std::string, int> count;
+  for (const auto& r : rows) {
+    summary.push_back(to_json(r));
+    ++count[r.status];
+  }
+  nlohmann::json counts = count;
+  write_json_atomic(dir / "summary.json", {{"bodies", summary}, {"counts", counts}, {"usable", n}});
+  std::string md = "# Drapes: " + g.at("garment").get<std::string>() + " " + g.at("size").get<std::string>() + "\n\n";
+  md += std::to_string(n) + " of " + std::to_string(rows.size()) + " drapes usable";
+  for (const auto& [s, c] : count) md += "; " + s + " " + std::to_string(c);
+  md += ".\n\n" + md_table(rows);
+  write_text_atomic(dir / "summary.md", md);
+  return rows;
+}
+
+std::vector<DrapeRecord> merge_drape_datasets(const std::vector<fs::path>& inputs, const fs::path& output) {
+  if (inputs.empty()) throw InputError("merge: no input folders");
+  nlohmann::json g0;
+  for (const auto& in : inputs) {
+    const fs::path gf = in / "garment.json";
+    if (!fs::exists(gf)) throw InputError(in, "not a drape dataset folder (no garment.json)");
+    const auto g = read_json(gf);
+    if (g0.is_null()) g0 = g;
+    else if (garment_identity(g) != garment_identity(g0))
+      throw InputError(gf, "holds drapes of another garment or resolution than " + (inputs[0] / "garment.json").string());
+  }
+  fs::create_directories(output / "drapes");
+  for (const auto& in : inputs) {
+    if (fs::equivalent(in, output)) continue;
+    for (const char* f : {"garment.json", "faces.npy", "bodies_manifest.json"})
+      if (!fs::exists(output / f) && fs::exists(in / f)) write_text_atomic(output / f, read_text(in / f));
+    for (const auto& e : fs::directory_iterator(in / "drapes")) {
+      const auto name = e.path().filename();
+      if (e.path().extension() == ".tmp" || fs::exists(output / "drapes" / name)) continue;
+      write_text_atomic(output / "drapes" / name, read_text(e.path()));
+    }
+  }
+  return assemble_drape_dataset(output);
+}
+
+std::vector<int> DrapeDataset::rows_of(const std::string& split) const {
+  std::vector<int> out;
+  for (int i = 0; i < static_cast<int>(rows.size()); ++i)
+    if (rows[i].split == split) out.push_back(i);
+  return out;
+}
+
+namespace {
+RowMatrixX3d row_as_positions(const Eigen::MatrixXd& M, int i) {
+  const Eigen::VectorXd r = M.row(i).transpose();
+  return Eigen::Map<const RowMatrixX3d>(r.data(), r.size() / 3, 3);
+}
+}  // namespace
+
+RowMatrixX3d DrapeDataset::body(int i) const { return row_as_positions(bodies, i); }
+RowMatrixX3d DrapeDataset::drape(int i) const { return row_as_positions(garments, i); }
+
+DrapeDataset read_drape_dataset(const fs::path& dir) {
+  DrapeDataset d;
+  const fs::path gfile = dir / "garment.json", ifile = dir / "index.json";
+  if (!fs::exists(gfile)) throw InputError(dir, "not a drape dataset folder (no garment.json)");
+  if (!fs::exists(ifile)) throw InputError(dir, "not assembled yet (no index.json); run 'vfit dataset merge'");
+  d.garment = read_json(gfile);
+  const auto index = read_json(ifile);
+  const auto summary = read_json(dir / "summary.json");
+  std::map<std::string, DrapeRecord> recs;
+  for (const auto& j : summary.at("bodies")) {
+    auto r = drape_record_from_json(j);
+    recs[r.id] = r;
+  }
+  for (const auto& j : index.at("rows")) d.rows.push_back(recs.at(j.at("id").get<std::string>()));
+  const auto P = read_npy_f64(dir / "positions.npy");
+  const auto B = read_npy_f64(dir / "bodies.npy");
+  const auto F = read_npy_i32(dir / "faces.npy");
+  const std::size_t n = d.rows.size();
+  const std::size_t nv = d.garment.at("vertices").get<std::size_t>();
+  if (P.shape.size() != 3 || P.shape[0] != n || P.shape[1] != nv || P.shape[2] != 3)
+    throw InputError(dir / "positions.npy", "shape does not match index.json / garment.json");
+  if (B.shape.size() != 3 || B.shape[0] != n || B.shape[2] != 3)
+    throw InputError(dir / "bodies.npy", "shape does not match index.json");
+  if (F.shape.size() != 2 || F.shape[1] != 3) throw InputError(dir / "faces.npy", "expected #F×3 faces");
+  for (int f : F.data)
+    if (f < 0 || f >= static_cast<int>(nv)) throw InputError(dir / "faces.npy", "face index out of range");
+  d.garments = Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(P.data.data(), n, 3 * nv);
+  d.bodies = Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(B.data.data(), n, 3 * B.shape[1]);
+  d.faces = Eigen::Map<const RowMatrixX3i>(F.data.data(), F.shape[0], 3);
+  if (!d.garments.allFinite()) throw InputError(dir / "positions.npy", "non-finite positions");
+  if (!d.bodies.allFinite()) throw InputError(dir / "bodies.npy", "non-finite positions");
+  return d;
+}
+
+}  // namespace vfit::pipeline

@@ -1,0 +1,164 @@
+#include "vfit/pipeline/evaluate.hpp"
+
+#include "vfit/body/body_model.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/pipeline/metrics.hpp"
+#include "vfit/sim/collider.hpp"
+#include "vfit/sim/drape.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+namespace vfit::pipeline {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+double Evaluation::mean(double BodyEvaluation::*field, const std::string& c) const {
+  double s = 0;
+  int n = 0;
+  for (const auto& b : bodies)
+    if (c.empty() || b.size_class == c) {
+      s += b.*field;
+      ++n;
+    }
+  return n ? s / n : 0;
+}
+
+double Evaluation::median(double BodyEvaluation::*field) const {
+  std::vector<double> v;
+  for (const auto& b : bodies) v.push_back(b.*field);
+  return median_of(v);
+}
+
+Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, const EvaluateOptions& opt) {
+  if (data.garments.cols() != 3 * rule.garment_vertices() || data.faces != rule.garment_faces)
+    throw InputError("evaluate: the drapes (" + std::to_string(data.garments.cols() / 3) + " vertices) are not of the rule's garment (" +
+                     std::to_string(rule.garment_vertices()) + " vertices)");
+  const std::vector<int> test = data.rows_of("test");
+  if (test.empty()) throw InputError("evaluate: the dataset has no usable test drape");
+  Evaluation ev;
+  ev.garment = rule.garment;
+  ev.size = rule.size;
+  ev.vertices = rule.garment_vertices();
+  const RowMatrixX3i& body_faces = body::BodyModel::shipped().faces();
+  refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine);
+  const int reps = std::max(1, opt.repeats);
+  for (int i : test) {
+    BodyEvaluation b;
+    b.id = data.rows[i].id;
+    b.size_class = data.rows[i].size_class;
+    b.pbs_time = data.rows[i].wall_time;
+    const RowMatrixX3d body = data.body(i);
+    const Eigen::VectorXd truth = data.garments.row(i).transpose();
+    RowMatrixX3d pred;
+    std::vector<double> tp, tr;
+    for (int r = 0; r < reps; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      pred = rule.predict(body);
+      tp.push_back(seconds_since(t0));
+    }
+    refine::RefineResult rr;
+    for (int r = 0; r < reps; ++r) {
+      rr = refiner.refine(body, pred);
+      tr.push_back(rr.time);
+    }
+    b.predict_time = median_of(tp);
+    b.refine_first_time = tr.front();
+    b.refine_time = median_of(tr);
+    b.shape_error_raw = shape_error(flat(pred), truth);
+    b.position_error_raw = position_error(flat(pred), truth);
+    b.shape_error = shape_error(flat(rr.garment), truth);
+    b.position_error = position_error(flat(rr.garment), truth);
+    const sim::MeshCollider collider(TriMesh{body, body_faces});
+    const RowMatrixX3d T = data.drape(i);
+    b.inside_pbs = sim::count_penetrations(T, collider);
+    b.inside_before = sim::count_penetrations(pred, collider);
+    b.inside_after = sim::count_penetrations(rr.garment, collider);
+    ev.bodies.push_back(b);
+  }
+  return ev;
+}
+
+TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX3d>& bodies, const EvaluateOptions& opt) {
+  TimingEvaluation t;
+  t.vertices = rule.garment_vertices();
+  t.bodies = static_cast<int>(bodies.size());
+  const RowMatrixX3i& body_faces = body::BodyModel::shipped().faces();
+  refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine);
+  const int reps = std::max(1, opt.repeats);
+  for (const auto& body : bodies) {
+    std::vector<double> tp, tr;
+    RowMatrixX3d pred;
+    for (int r = 0; r < reps; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      pred = rule.predict(body);
+      tp.push_back(seconds_since(t0));
+    }
+    refine::RefineResult rr;
+    for (int r = 0; r < reps; ++r) {
+      rr = refiner.refine(body, pred);
+      tr.push_back(rr.time);
+    }
+    t.predict_time += median_of(tp) / bodies.size();
+    t.refine_time += median_of(tr) / bodies.size();
+    const sim::MeshCollider collider(TriMesh{body, body_faces});
+    t.inside_before += sim::count_penetrations(pred, collider);
+    t.inside_after += sim::count_penetrations(rr.garment, collider);
+  }
+  return t;
+}
+
+nlohmann::json to_json(const Evaluation& e) {
+  nlohmann::json j = {{"garment", e.garment}, {"size", e.size}, {"vertices", e.vertices}};
+  for (const auto& b : e.bodies)
+    j["bodies"].push_back({{"id", b.id},
+                           {"class", b.size_class},
+                           {"predict_time_s", b.predict_time},
+                           {"refine_time_s", b.refine_time},
+                           {"refine_first_time_s", b.refine_first_time},
+                           {"shape_error_m", b.shape_error},
+                           {"position_error_m", b.position_error},
+                           {"shape_error_raw_m", b.shape_error_raw},
+                           {"position_error_raw_m", b.position_error_raw},
+                           {"inside_pbs", b.inside_pbs},
+                           {"inside_before", b.inside_before},
+                           {"inside_after", b.inside_after},
+                           {"pbs_time_s", b.pbs_time}});
+  return j;
+}
+
+Evaluation evaluation_from_json(const nlohmann::json& j) {
+  Evaluation e;
+  e.garment = j.at("garment").get<std::string>();
+  e.size = j.at("size").get<std::string>();
+  e.vertices = j.at("vertices").get<int>();
+  for (const auto& b : j.at("bodies")) {
+    BodyEvaluation x;
+    x.id = b.at("id").get<std::string>();
+    x.size_class = b.at("class").get<std::string>();
+    x.predict_time = b.at("predict_time_s").get<double>();
+    x.refine_time = b.at("refine_time_s").get<double>();
+    x.refine_first_time = b.at("refine_first_time_s").get<double>();
+    x.shape_error = b.at("shape_error_m").get<double>();
+    x.position_error = b.at("position_error_m").get<double>();
+    x.shape_error_raw = b.at("shape_error_raw_m").get<double>();
+    x.position_error_raw = b.at("position_error_raw_m").get<double>();
+    x.inside_pbs = b.at("inside_pbs").get<int>();
+    x.inside_before = b.at("inside_before").get<int>();
+    x.inside_after = b.at("inside_after").get<int>();
+    x.pbs_time = b.at("pbs_time_s").get<double>();
+    e.bodies.push_back(x);
+  }
+  return e;
+}
+
+}  // namespace vfit::pipeline

@@ -1,0 +1,6 @@
+# vfit::refine — DRAPE-style interpenetration removal (sparse least squares, CHOLMOD) and fast
+# nearest-body-point queries on fixed topologies. Depends on core only.
+add_library(vfit_refine src/body_proximity.cpp src/refiner.cpp)
+add_library(vfit::refine ALIAS vfit_refine)
+target_include_directories(vfit_refine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vfit_refine PUBLIC vfit::core PRIVATE CHOLMOD::CHOLMOD CGAL::CGAL nanoflann::nanoflann vfit_warnings)

@@ -1,0 +1,47 @@
+#pragma once
+/// \file body_proximity.hpp
+/// Nearest body-surface points for many garment vertices, fast, by exploiting that body and
+/// garment topologies are fixed: each garment vertex keeps a hint (a body vertex index) from
+/// the previous query, walks greedily over the body's vertex adjacency to the nearest vertex,
+/// then projects onto that vertex's incident triangles (CGAL's point–triangle projection).
+/// The first query of a garment seeds the hints with an exact nearest-vertex search in a
+/// nanoflann k-d tree. A walk ends in a local minimum of the vertex distance, so the result is
+/// the exact closest point of the surface near that vertex; the refinement's tests check it
+/// against the exact CGAL AABB-tree distance.
+///
+/// Vertices farther than `cull` from every body vertex and outside (by the nearest vertex's
+/// normal) are reported as far (distance = +inf) without a triangle projection.
+#include "vfit/core/mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace vfit::refine {
+
+struct Proximity {
+  Eigen::VectorXd distance;  ///< signed, m (negative inside); +inf where culled as far
+  RowMatrixX3d point;        ///< closest body point (valid where distance is finite)
+  RowMatrixX3d normal;       ///< outward unit normal there (interpolated vertex normal)
+};
+
+class BodyProximity {
+public:
+  /// The body topology (faces); the body's vertex positions come with each query.
+  explicit BodyProximity(const RowMatrixX3i& body_faces);
+  /// Queries every row of `Y` (garment positions, m) against the body `B` (#Vb×3, m).
+  /// Vertices outside and farther than `cull` (m) from the nearest body vertex are culled.
+  Proximity query(const RowMatrixX3d& B, const RowMatrixX3d& Y, double cull);
+  /// Forgets the hints (the next query seeds them again).
+  void reset() { m_hint.clear(); }
+  /// Walk steps of the last query (diagnostics).
+  long last_walk_steps() const { return m_steps; }
+
+private:
+  RowMatrixX3i m_faces;
+  std::vector<std::vector<int>> m_vertex_neighbours, m_vertex_faces;
+  std::vector<int> m_hint;
+  long m_steps = 0;
+};
+
+}  // namespace vfit::refine

@@ -1,0 +1,124 @@
+#include "vfit/refine/body_proximity.hpp"
+
+#include "vfit/core/error.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <Eigen/Geometry>
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vfit::refine {
+
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+/// nanoflann adaptor over the rows of a #V×3 matrix.
+struct RowCloud {
+  const RowMatrixX3d& V;
+  size_t kdtree_get_point_count() const { return static_cast<size_t>(V.rows()); }
+  double kdtree_get_pt(size_t i, size_t d) const { return V(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d)); }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const { return false; }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, RowCloud>, RowCloud, 3>;
+}  // namespace
+
+BodyProximity::BodyProximity(const RowMatrixX3i& F) : m_faces(F) {
+  const int nv = F.size() ? F.maxCoeff() + 1 : 0;
+  m_vertex_neighbours.resize(nv);
+  m_vertex_faces.resize(nv);
+  for (int f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      m_vertex_faces[a].push_back(f);
+      m_vertex_neighbours[a].push_back(b);
+      m_vertex_neighbours[b].push_back(a);
+    }
+  for (auto& n : m_vertex_neighbours) {
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+  }
+}
+
+Proximity BodyProximity::query(const RowMatrixX3d& B, const RowMatrixX3d& Y, double cull) {
+  if (B.rows() != static_cast<Eigen::Index>(m_vertex_faces.size()))
+    throw InputError("body proximity: the body has " + std::to_string(B.rows()) + " vertices, the topology " +
+                     std::to_string(m_vertex_faces.size()));
+  const RowMatrixX3d N = vertex_normals(B, m_faces);
+  const int n = static_cast<int>(Y.rows());
+  if (static_cast<int>(m_hint.size()) != n) {
+    RowCloud cloud{B};
+    KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    m_hint.resize(n);
+    for (int i = 0; i < n; ++i) {
+      unsigned idx = 0;
+      double d2 = 0;
+      tree.knnSearch(Y.row(i).data(), 1, &idx, &d2);
+      m_hint[i] = static_cast<int>(idx);
+    }
+  }
+  Proximity out;
+  out.distance = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  out.point.resize(n, 3);
+  out.normal.resize(n, 3);
+  m_steps = 0;
+  const double cull2 = cull * cull;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d y = Y.row(i).transpose();
+    int v = m_hint[i];
+    double best = (B.row(v).transpose() - y).squaredNorm();
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (int w : m_vertex_neighbours[v]) {
+        const double d2 = (B.row(w).transpose() - y).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          v = w;
+          moved = true;
+        }
+      }
+      m_steps += moved;
+    }
+    m_hint[i] = v;
+    if (best > cull2 && (y - B.row(v).transpose()).dot(N.row(v).transpose()) > 0) continue;
+    // Exact closest point on the triangles around the nearest vertex.
+    const K::Point_3 q(y.x(), y.y(), y.z());
+    double bd = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d bp = Eigen::Vector3d::Zero(), bn = Eigen::Vector3d::UnitY();
+    for (int f : m_vertex_faces[v]) {
+      const int a = m_faces(f, 0), b = m_faces(f, 1), c = m_faces(f, 2);
+      const K::Triangle_3 t(K::Point_3(B(a, 0), B(a, 1), B(a, 2)), K::Point_3(B(b, 0), B(b, 1), B(b, 2)),
+                            K::Point_3(B(c, 0), B(c, 1), B(c, 2)));
+      const K::Point_3 p = K::Construct_projected_point_3()(t, q);
+      const Eigen::Vector3d pe(p.x(), p.y(), p.z());
+      const double d2 = (pe - y).squaredNorm();
+      if (d2 >= bd) continue;
+      bd = d2;
+      bp = pe;
+      // Barycentric interpolation of the vertex normals at p.
+      const Eigen::Vector3d A = B.row(a), Bv = B.row(b), C = B.row(c);
+      const Eigen::Vector3d nrm = (Bv - A).cross(C - A);
+      const double area2 = nrm.squaredNorm();
+      Eigen::Vector3d w(1.0 / 3, 1.0 / 3, 1.0 / 3);
+      if (area2 > 0) {
+        w[0] = (Bv - pe).cross(C - pe).dot(nrm) / area2;
+        w[1] = (C - pe).cross(A - pe).dot(nrm) / area2;
+        w[2] = 1 - w[0] - w[1];
+      }
+      bn = (w[0] * N.row(a) + w[1] * N.row(b) + w[2] * N.row(c)).transpose();
+      if (bn.squaredNorm() < 1e-20) bn = nrm.normalized();
+      bn.normalize();
+    }
+    const double d = std::sqrt(bd);
+    out.distance[i] = (y - bp).dot(bn) < 0 ? -d : d;
+    out.point.row(i) = bp.transpose();
+    out.normal.row(i) = bn.transpose();
+  }
+  return out;
+}
+
+}  // namespace vfit::refine

@@ -1,0 +1,142 @@
+#include "vfit/body/body_dataset.hpp"
+#include "vfit/core/atomic_file.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/pipeline/drape_dataset.hpp"
+#include "vfit/pipeline/metrics.hpp"
+#include "vfit/pipeline/train_rule.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <unistd.h>
+
+using namespace vfit;
+namespace fs = std::filesystem;
+
+TEST(Metrics, ShapeAndPositionErrorsOfAKnownDisplacement) {
+  RowMatrixX3d a(3, 3), b(3, 3);
+  a << 0, 0, 0, 1, 2, 0, 0, 1, 1;
+  b = a;
+  b.row(0) += Eigen::RowVector3d(0.3, 0.4, 0);  // 0.5 away
+  b.row(1) += Eigen::RowVector3d(0, 0.25, 0);   // the highest vertex, 0.25 higher
+  EXPECT_NEAR(pipeline::shape_error(pipeline::flat(a), pipeline::flat(b)), (0.5 + 0.25) / 3, 1e-12);
+  EXPECT_NEAR(pipeline::position_error(pipeline::flat(a), pipeline::flat(b)), 0.25, 1e-12);
+  EXPECT_THROW(pipeline::shape_error(pipeline::flat(a), pipeline::flat(b.topRows(2))), InputError);
+}
+
+namespace {
+/// A planted dataset: bodies vary along 3 latent parameters; each garment is a smooth nonlinear
+/// function of them. 30 training and 10 test rows.
+pipeline::DrapeDataset planted() {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0, 1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int N = 40, Db = 3 * 100, Dg = 3 * 50;
+  Eigen::MatrixXd Ub(3, Db), Ug(4, Dg);
+  for (int i = 0; i < Ub.size(); ++i) Ub.data()[i] = 0.01 * n(rng);
+  for (int i = 0; i < Ug.size(); ++i) Ug.data()[i] = 0.01 * n(rng);
+  pipeline::DrapeDataset d;
+  d.garment = {{"garment", "planted"}, {"size", "M"}};
+  d.bodies.resize(N, Db);
+  d.garments.resize(N, Dg);
+  for (int k = 0; k < N; ++k) {
+    const Eigen::Vector3d z(u(rng), u(rng), u(rng));
+    d.bodies.row(k) = (z.transpose() * Ub).array() + 1.0;
+    const Eigen::Vector4d g(std::tanh(2 * z[0]), z[1] * z[2], std::sin(2 * z[2]), z[0] * z[0]);
+    d.garments.row(k) = (g.transpose() * Ug).array() + 0.5;
+    pipeline::DrapeRecord r;
+    r.id = "b" + std::to_string(k);
+    r.split = k < 30 ? "train" : "test";
+    r.size_class = "SML"[k % 3] == 'S' ? "S" : ("SML"[k % 3] == 'M' ? "M" : "L");
+    r.status = "ok";
+    d.rows.push_back(r);
+  }
+  d.faces.resize(1, 3);
+  d.faces << 0, 1, 2;
+  return d;
+}
+}  // namespace
+
+TEST(TrainRule, TheMlpLearnsAPlantedMapAndTheBaselinesAreOrdered) {
+  const auto d = planted();
+  pipeline::TrainRuleOptions o;
+  o.body_components = 5;
+  o.garment_components = 4;
+  o.hidden = {8, 16};
+  o.decay = {1e-3, 1e-2};
+  const auto t = pipeline::train_rule(d, o);
+  const auto& m = t.report.methods;
+  ASSERT_EQ(m.size(), 5u);
+  auto err = [&](const std::string& name) {
+    for (const auto& e : m)
+      if (e.method == name) return e.mean_shape();
+    return -1.0;
+  };
+  EXPECT_EQ(t.report.n_train, 30);
+  EXPECT_EQ(t.report.n_test, 10);
+  EXPECT_GT(t.report.garment_explained, 0.999);  // 4 latent directions, 4 components
+  EXPECT_LT(err("pca_floor"), 1e-9);
+  EXPECT_LT(err("mlp"), 0.5 * err("mean"));
+  EXPECT_LT(err("mlp"), err("nearest"));
+  for (const auto& e : m) EXPECT_GE(e.mean_shape(), err("pca_floor") - 1e-12) << e.method;
+  // Deterministic: the same data and seed give the same weights.
+  const auto t2 = pipeline::train_rule(d, o);
+  EXPECT_EQ(t.rule.net.parameters(), t2.rule.net.parameters());
+}
+
+TEST(TrainRule, TooFewTrainingDrapesAreRefused) {
+  auto d = planted();
+  for (auto& r : d.rows) r.split = "test";
+  d.rows[0].split = d.rows[1].split = "train";
+  EXPECT_THROW(pipeline::train_rule(d), InputError);
+}
+
+TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
+  const fs::path root = fs::temp_directory_path() / ("vfit_test_dataset_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  body::BodyDatasetOptions bo;
+  bo.per_class = 1;
+  bo.test_per_class = 0;
+  const auto bodies = body::generate_body_dataset(bo);
+  body::write_body_dataset(bodies, root / "bodies");
+  pipeline::DatasetOptions o;
+  o.pattern = fs::path(VFIT_SOURCE_DIR) / "patterns" / "tshirt.json";
+  o.size = "M";
+  o.bodies = root / "bodies";
+  o.output = root / "drapes";
+  o.edge_length = 0.08;
+  o.threads = 1;
+  o.only = {bodies.bodies[0].id, bodies.bodies[1].id};
+  o.drape.sew_time = 0.5;
+  o.drape.rest.max_time = 0.3;
+  const auto first = pipeline::run_drape_dataset(o);
+  EXPECT_EQ(first.ran, 2);
+  EXPECT_EQ(first.skipped, 0);
+  const std::string id = bodies.bodies[1].id;
+  const fs::path npy = o.output / "drapes" / (id + ".npy"), rec = o.output / "drapes" / (id + ".json");
+  ASSERT_TRUE(fs::exists(rec));
+  const std::string npy_before = fs::exists(npy) ? read_text(npy) : std::string();
+  // "Interrupt" the run before body 1 finished: its files are gone.
+  fs::remove(npy);
+  fs::remove(rec);
+  const auto second = pipeline::run_drape_dataset(o);
+  EXPECT_EQ(second.skipped, 1);
+  EXPECT_EQ(second.ran, 1);
+  EXPECT_EQ(second.records[0].status, first.records[0].status);
+  EXPECT_EQ(second.records[1].status, first.records[1].status);
+  EXPECT_EQ(fs::exists(npy) ? read_text(npy) : std::string(), npy_before);
+  // No temporary files are left behind.
+  for (const auto& e : fs::directory_iterator(o.output / "drapes")) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  // Assembling needs every body of the manifest: the missing one is named.
+  try {
+    pipeline::assemble_drape_dataset(o.output);
+    ADD_FAILURE() << "assembled with a body missing";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(bodies.bodies[2].id), std::string::npos) << e.what();
+  }
+  // Another garment into the same folder is refused.
+  o.size = "L";
+  EXPECT_THROW(pipeline::run_drape_dataset(o), InputError);
+  EXPECT_THROW(pipeline::read_drape_dataset(o.output), InputError);  // not assembled
+  fs::remove_all(root);
+}

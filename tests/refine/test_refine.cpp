@@ -1,0 +1,176 @@
+#include "vfit/body/body_model.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/refine/body_proximity.hpp"
+#include "vfit/refine/refiner.hpp"
+#include "vfit/sim/collider.hpp"
+#include "vfit/sim/drape.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace vfit;
+
+namespace {
+/// The default body, and a tight "garment": the band of the body's surface between 55 % and
+/// 70 % of its height and within 17 cm of the mid-plane (waist and belly, no arms), 1 cm out
+/// along the normals.
+struct Scene {
+  body::Body body = body::BodyModel::shipped().build(body::BodyParams{});
+  TriMesh garment;
+  Scene() {
+    const RowMatrixX3d N = vertex_normals(body.skin.V, body.skin.F);
+    const double h = body.skin.V.col(1).maxCoeff();
+    auto in_band = [&](int v) {
+      return body.skin.V(v, 1) > 0.55 * h && body.skin.V(v, 1) < 0.7 * h && std::abs(body.skin.V(v, 0)) < 0.17;
+    };
+    std::vector<int> map(body.skin.V.rows(), -1);
+    std::vector<Eigen::RowVector3i> faces;
+    std::vector<Eigen::RowVector3d> verts;
+    for (int f = 0; f < body.skin.F.rows(); ++f) {
+      const auto t = body.skin.F.row(f);
+      if (!in_band(t[0]) || !in_band(t[1]) || !in_band(t[2])) continue;
+      Eigen::RowVector3i g;
+      for (int k = 0; k < 3; ++k) {
+        if (map[t[k]] < 0) {
+          map[t[k]] = static_cast<int>(verts.size());
+          verts.push_back(body.skin.V.row(t[k]) + 0.01 * N.row(t[k]));
+        }
+        g[k] = map[t[k]];
+      }
+      faces.push_back(g);
+    }
+    garment.V.resize(static_cast<Eigen::Index>(verts.size()), 3);
+    garment.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+    for (size_t i = 0; i < verts.size(); ++i) garment.V.row(static_cast<Eigen::Index>(i)) = verts[i];
+    for (size_t i = 0; i < faces.size(); ++i) garment.F.row(static_cast<Eigen::Index>(i)) = faces[i];
+  }
+  /// Pushes the garment vertices within `radius` of the belly 2 cm into the body.
+  RowMatrixX3d dented(double radius = 0.05) const {
+    const RowMatrixX3d N = vertex_normals(body.skin.V, body.skin.F);
+    // The belly: the most forward (+z) skin point at 60 % of the height.
+    int belly = 0;
+    double best = -1e9;
+    const double h = body.skin.V.col(1).maxCoeff();
+    for (int i = 0; i < body.skin.V.rows(); ++i)
+      if (std::abs(body.skin.V(i, 1) - 0.6 * h) < 0.02 && std::abs(body.skin.V(i, 0)) < 0.05 && body.skin.V(i, 2) > best) {
+        best = body.skin.V(i, 2);
+        belly = i;
+      }
+    RowMatrixX3d Y = garment.V;
+    const Eigen::RowVector3d centre = body.skin.V.row(belly);
+    const RowMatrixX3d GN = vertex_normals(garment.V, garment.F);
+    for (int i = 0; i < Y.rows(); ++i)
+      if ((garment.V.row(i) - centre).norm() < radius) Y.row(i) -= 0.03 * GN.row(i);
+    (void)N;
+    return Y;
+  }
+};
+const Scene& scene() {
+  static const Scene s;
+  return s;
+}
+int inside(const RowMatrixX3d& Y) {
+  static const sim::MeshCollider collider(scene().body.skin);
+  return sim::count_penetrations(Y, collider);
+}
+double deviation(const RowMatrixX3d& Y, const RowMatrixX3d& P) { return (Y - P).squaredNorm(); }
+double edge_deviation(const RowMatrixX3d& Y, const RowMatrixX3d& P, const RowMatrixX3i& F) {
+  const RowMatrixX2i E = unique_edges(F);
+  double s = 0;
+  for (int e = 0; e < E.rows(); ++e)
+    s += ((Y.row(E(e, 0)) - Y.row(E(e, 1))) - (P.row(E(e, 0)) - P.row(E(e, 1)))).squaredNorm();
+  return s;
+}
+}  // namespace
+
+TEST(BodyProximity, MatchesTheExactAabbTreeDistance) {
+  const auto& s = scene();
+  refine::BodyProximity prox(s.body.skin.F);
+  const sim::MeshCollider exact(s.body.skin);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  // Points within 2 cm of the garment band's skin (where garments are).
+  RowMatrixX3d Y(2000, 3);
+  for (int i = 0; i < Y.rows(); ++i) Y.row(i) = s.garment.V.row((i * 6007) % s.garment.V.rows()) + Eigen::RowVector3d(u(rng), u(rng), u(rng));
+  const auto p = prox.query(s.body.skin.V, Y, 1.0);
+  int agree = 0;
+  double worst = 0;
+  for (int i = 0; i < Y.rows(); ++i) {
+    sim::Contact c;
+    ASSERT_TRUE(exact.query(Y.row(i).transpose(), 1.0, c));
+    const double err = std::abs(std::abs(p.distance[i]) - std::abs(c.distance));
+    worst = std::max(worst, err);
+    agree += err < 1e-9 && (p.distance[i] < 0) == (c.distance < 0);
+  }
+  EXPECT_GE(agree, 0.99 * Y.rows()) << "worst distance error " << worst;
+  EXPECT_LT(worst, 0.003);
+}
+
+TEST(Refiner, APlantedPenetrationIsRemoved) {
+  const auto& s = scene();
+  const RowMatrixX3d Y = s.dented();
+  ASSERT_GT(inside(Y), 20);
+  refine::Refiner r(s.garment.F, s.body.skin.F);
+  const auto out = r.refine(s.body.skin.V, Y);
+  EXPECT_GT(out.inside_before, 20);
+  EXPECT_EQ(out.inside_after, 0);
+  EXPECT_EQ(inside(out.garment), 0);
+  // Far (> 25 cm, the back of the band) from the dent the garment moved by less than 5 % of the dent's depth (the
+  // smoothness term spreads the push around the closed band).
+  int moved_far = 0;
+  const RowMatrixX3d& G = s.garment.V;
+  for (int i = 0; i < Y.rows(); ++i) {
+    double nearest_dent = 1e9;
+    for (int j = 0; j < Y.rows(); ++j)
+      if ((Y.row(j) - G.row(j)).norm() > 0) nearest_dent = std::min(nearest_dent, (G.row(i) - G.row(j)).norm());
+    if (nearest_dent > 0.25 && (out.garment.row(i) - Y.row(i)).norm() > 1.5e-3) ++moved_far;  // 5 % of the 3 cm dent
+  }
+  EXPECT_EQ(moved_far, 0) << out.active << " active, " << out.close_before << " close before, solves " << out.solves;
+}
+
+TEST(Refiner, AGarmentAlreadyOutsideIsReturnedUnchanged) {
+  const auto& s = scene();
+  refine::Refiner r(s.garment.F, s.body.skin.F);
+  const auto out = r.refine(s.body.skin.V, s.garment.V);
+  EXPECT_EQ(out.close_before, 0);
+  EXPECT_EQ(out.solves, 0);
+  EXPECT_EQ(out.garment, s.garment.V);
+}
+
+TEST(Refiner, EachWeightPullsTowardsItsOwnTerm) {
+  const auto& s = scene();
+  const RowMatrixX3d Y = s.dented();
+  auto run = [&](double wp, double ws, double wd) {
+    refine::RefineOptions o;
+    o.iterations = 1;  // one solve: the same active set in every variant
+    o.w_penetration = wp;
+    o.w_smoothness = ws;
+    o.w_damping = wd;
+    refine::Refiner r(s.garment.F, s.body.skin.F, o);
+    return r.refine(s.body.skin.V, Y).garment;
+  };
+  const RowMatrixX3d base = run(1e3, 10, 1), damp = run(1e3, 10, 10), smooth = run(1e3, 100, 1), pen = run(1e4, 10, 1);
+  EXPECT_LT(deviation(damp, Y), deviation(base, Y));
+  EXPECT_LT(edge_deviation(smooth, Y, s.garment.F), edge_deviation(base, Y, s.garment.F));
+  // The penetration term: the active vertices' distance to their targets p + ε n.
+  refine::BodyProximity prox(s.body.skin.F);
+  const auto px = prox.query(s.body.skin.V, Y, 1.0);
+  auto residual = [&](const RowMatrixX3d& X) {
+    double r = 0;
+    for (int i = 0; i < Y.rows(); ++i)
+      if (px.distance[i] < 0.003) r += (X.row(i) - (px.point.row(i) + 0.003 * px.normal.row(i))).squaredNorm();
+    return r;
+  };
+  EXPECT_LT(residual(pen), residual(base));
+}
+
+TEST(Refiner, BadInputsAreRejected) {
+  const auto& s = scene();
+  refine::Refiner r(s.garment.F, s.body.skin.F);
+  EXPECT_THROW(r.refine(s.body.skin.V, s.garment.V.topRows(100)), InputError);
+  RowMatrixX3d bad = s.garment.V;
+  bad(5, 1) = std::nan("");
+  EXPECT_THROW(r.refine(s.body.skin.V, bad), InputError);
+  EXPECT_THROW(r.refine(s.body.skin.V.topRows(100), s.garment.V), InputError);
+}
