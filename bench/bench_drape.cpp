@@ -3,6 +3,7 @@
 // the share of assembly / factorisation / solve / collision, and peak memory.
 //
 //   build/bench/bench_drape [--bodies out/bodies] [--body body_040] [--edge-cm 0]
+#include "vfit/core/blas_threads.hpp"
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/paths.hpp"
@@ -17,6 +18,8 @@
 using namespace vfit;
 
 int main(int argc, char** argv) {
+  vfit::limit_openmp_threads(argv);  // see core/blas_threads.hpp
+  vfit::set_blas_threads(1);
   std::string bodies = "out/bodies", id;
   double edge_cm = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
