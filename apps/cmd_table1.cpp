@@ -178,7 +178,7 @@ void add_table1_command(CLI::App& app) {
         const learn::Rule fine_rule = pipeline::upsample_rule(e.rule, U, fine.faces);
         std::vector<RowMatrixX3d> bodies;
         for (int k : e.data.rows_of("test")) bodies.push_back(e.data.body(k));
-        e.full = pipeline::time_rule(fine_rule, bodies, eo);
+        e.full = pipeline::time_rule(fine_rule, bodies, eo, &U);  // two-level refinement, coarse space = the rule's mesh
       }
       entries.push_back(std::move(e));
       bar.advance(1, entries.back().label);
@@ -240,7 +240,7 @@ void add_table1_command(CLI::App& app) {
       return e.full ? std::to_string(e.full->vertices) : std::string("-");
     }, -1);
     row("  garment prediction, s", [](const Entry& e) { return e.full ? fmt("%.5f", e.full->predict_time) : std::string("-"); }, 0);
-    row("  penetration removal, s", [](const Entry& e) { return e.full ? fmt("%.5f", e.full->refine_time) : std::string("-"); }, 1);
+    row("  penetration removal (two-level), s", [](const Entry& e) { return e.full ? fmt("%.5f", e.full->refine_time) : std::string("-"); }, 1);
     row("  vertices inside the body: learned / refined (sum)", [](const Entry& e) {
       return e.full ? std::to_string(e.full->inside_before) + " / " + std::to_string(e.full->inside_after) : std::string("-");
     }, -1);

@@ -88,12 +88,13 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
   return ev;
 }
 
-TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX3d>& bodies, const EvaluateOptions& opt) {
+TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX3d>& bodies, const EvaluateOptions& opt,
+                           const Eigen::SparseMatrix<double>* coarse_space) {
   TimingEvaluation t;
   t.vertices = rule.garment_vertices();
   t.bodies = static_cast<int>(bodies.size());
   const RowMatrixX3i& body_faces = body::BodyModel::shipped().faces();
-  refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine);
+  refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine, coarse_space);
   const int reps = std::max(1, opt.repeats);
   for (const auto& body : bodies) {
     std::vector<double> tp, tr;

@@ -43,14 +43,38 @@ BodyProximity::BodyProximity(const RowMatrixX3i& F) : m_faces(F) {
   }
 }
 
-Proximity BodyProximity::query(const RowMatrixX3d& B, const RowMatrixX3d& Y, double cull) {
+void BodyProximity::set_body(const RowMatrixX3d& B) {
   if (B.rows() != static_cast<Eigen::Index>(m_vertex_faces.size()))
     throw InputError("body proximity: the body has " + std::to_string(B.rows()) + " vertices, the topology " +
                      std::to_string(m_vertex_faces.size()));
-  const RowMatrixX3d N = vertex_normals(B, m_faces);
+  m_B = B;
+  m_N = vertex_normals(B, m_faces);
+  // How far the triangles around each vertex rise above or sink below its tangent plane.
+  m_radius = Eigen::VectorXd::Zero(B.rows());
+  for (int v = 0; v < B.rows(); ++v)
+    for (int f : m_vertex_faces[v])
+      for (int k = 0; k < 3; ++k)
+        m_radius[v] = std::max(m_radius[v], std::abs((B.row(m_faces(f, k)) - B.row(v)).dot(m_N.row(v))));
+}
+
+Proximity BodyProximity::query(const RowMatrixX3d& Y, double reach) {
+  const int n = static_cast<int>(Y.rows());
+  Proximity out;
+  out.distance = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  out.point.resize(n, 3);
+  out.normal.resize(n, 3);
+  out.bound = Eigen::VectorXd::Zero(n);
+  std::vector<int> rows(n);
+  for (int i = 0; i < n; ++i) rows[i] = i;
+  update(Y, reach, rows, out);
+  return out;
+}
+
+void BodyProximity::update(const RowMatrixX3d& Y, double reach, const std::vector<int>& rows, Proximity& out) {
+  if (m_B.rows() == 0) throw Error("body proximity: no body set");
   const int n = static_cast<int>(Y.rows());
   if (static_cast<int>(m_hint.size()) != n) {
-    RowCloud cloud{B};
+    RowCloud cloud{m_B};
     KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     tree.buildIndex();
     m_hint.resize(n);
@@ -61,64 +85,70 @@ Proximity BodyProximity::query(const RowMatrixX3d& B, const RowMatrixX3d& Y, dou
       m_hint[i] = static_cast<int>(idx);
     }
   }
-  Proximity out;
-  out.distance = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-  out.point.resize(n, 3);
-  out.normal.resize(n, 3);
   m_steps = 0;
-  const double cull2 = cull * cull;
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d y = Y.row(i).transpose();
-    int v = m_hint[i];
-    double best = (B.row(v).transpose() - y).squaredNorm();
-    for (bool moved = true; moved;) {
-      moved = false;
-      for (int w : m_vertex_neighbours[v]) {
-        const double d2 = (B.row(w).transpose() - y).squaredNorm();
-        if (d2 < best) {
-          best = d2;
-          v = w;
-          moved = true;
-        }
+  for (int i : rows) query_row(Y, i, reach, out);
+}
+
+void BodyProximity::query_row(const RowMatrixX3d& Y, int i, double reach, Proximity& out) {
+  const RowMatrixX3d& B = m_B;
+  const RowMatrixX3d& N = m_N;
+  const Eigen::Vector3d y = Y.row(i).transpose();
+  int v = m_hint[i];
+  double best = (B.row(v).transpose() - y).squaredNorm();
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int w : m_vertex_neighbours[v]) {
+      const double d2 = (B.row(w).transpose() - y).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        v = w;
+        moved = true;
       }
-      m_steps += moved;
     }
-    m_hint[i] = v;
-    if (best > cull2 && (y - B.row(v).transpose()).dot(N.row(v).transpose()) > 0) continue;
-    // Exact closest point on the triangles around the nearest vertex.
-    const K::Point_3 q(y.x(), y.y(), y.z());
-    double bd = std::numeric_limits<double>::infinity();
-    Eigen::Vector3d bp = Eigen::Vector3d::Zero(), bn = Eigen::Vector3d::UnitY();
-    for (int f : m_vertex_faces[v]) {
-      const int a = m_faces(f, 0), b = m_faces(f, 1), c = m_faces(f, 2);
-      const K::Triangle_3 t(K::Point_3(B(a, 0), B(a, 1), B(a, 2)), K::Point_3(B(b, 0), B(b, 1), B(b, 2)),
-                            K::Point_3(B(c, 0), B(c, 1), B(c, 2)));
-      const K::Point_3 p = K::Construct_projected_point_3()(t, q);
-      const Eigen::Vector3d pe(p.x(), p.y(), p.z());
-      const double d2 = (pe - y).squaredNorm();
-      if (d2 >= bd) continue;
-      bd = d2;
-      bp = pe;
-      // Barycentric interpolation of the vertex normals at p.
-      const Eigen::Vector3d A = B.row(a), Bv = B.row(b), C = B.row(c);
-      const Eigen::Vector3d nrm = (Bv - A).cross(C - A);
-      const double area2 = nrm.squaredNorm();
-      Eigen::Vector3d w(1.0 / 3, 1.0 / 3, 1.0 / 3);
-      if (area2 > 0) {
-        w[0] = (Bv - pe).cross(C - pe).dot(nrm) / area2;
-        w[1] = (C - pe).cross(A - pe).dot(nrm) / area2;
-        w[2] = 1 - w[0] - w[1];
-      }
-      bn = (w[0] * N.row(a) + w[1] * N.row(b) + w[2] * N.row(c)).transpose();
-      if (bn.squaredNorm() < 1e-20) bn = nrm.normalized();
-      bn.normalize();
-    }
-    const double d = std::sqrt(bd);
-    out.distance[i] = (y - bp).dot(bn) < 0 ? -d : d;
-    out.point.row(i) = bp.transpose();
-    out.normal.row(i) = bn.transpose();
+    m_steps += moved;
   }
-  return out;
+  m_hint[i] = v;
+  out.distance[i] = std::numeric_limits<double>::infinity();
+  // Every point p of the triangles around v has (p − v)·n_v ≤ m_radius[v], so |y − p| ≥
+  // (y − v)·n_v − m_radius[v]: when that exceeds `reach`, none of them is within reach.
+  const double above = (y - B.row(v).transpose()).dot(N.row(v).transpose()) - m_radius[v];
+  if (above > reach) {
+    out.bound[i] = above;
+    return;
+  }
+  // Exact closest point on the triangles around the nearest vertex.
+  const K::Point_3 q(y.x(), y.y(), y.z());
+  double bd = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d bp = Eigen::Vector3d::Zero(), bn = Eigen::Vector3d::UnitY();
+  for (int f : m_vertex_faces[v]) {
+    const int a = m_faces(f, 0), b = m_faces(f, 1), c = m_faces(f, 2);
+    const K::Triangle_3 t(K::Point_3(B(a, 0), B(a, 1), B(a, 2)), K::Point_3(B(b, 0), B(b, 1), B(b, 2)),
+                          K::Point_3(B(c, 0), B(c, 1), B(c, 2)));
+    const K::Point_3 p = K::Construct_projected_point_3()(t, q);
+    const Eigen::Vector3d pe(p.x(), p.y(), p.z());
+    const double d2 = (pe - y).squaredNorm();
+    if (d2 >= bd) continue;
+    bd = d2;
+    bp = pe;
+    // Barycentric interpolation of the vertex normals at p.
+    const Eigen::Vector3d A = B.row(a), Bv = B.row(b), C = B.row(c);
+    const Eigen::Vector3d nrm = (Bv - A).cross(C - A);
+    const double area2 = nrm.squaredNorm();
+    Eigen::Vector3d w(1.0 / 3, 1.0 / 3, 1.0 / 3);
+    if (area2 > 0) {
+      w[0] = (Bv - pe).cross(C - pe).dot(nrm) / area2;
+      w[1] = (C - pe).cross(A - pe).dot(nrm) / area2;
+      w[2] = 1 - w[0] - w[1];
+    }
+    bn = (w[0] * N.row(a) + w[1] * N.row(b) + w[2] * N.row(c)).transpose();
+    if (bn.squaredNorm() < 1e-20) bn = nrm.normalized();
+    bn.normalize();
+  }
+  const double d = std::sqrt(bd);
+  out.distance[i] = (y - bp).dot(bn) < 0 ? -d : d;
+  out.bound[i] = d;
+  out.point.row(i) = bp.transpose();
+  out.normal.row(i) = bn.transpose();
 }
 
 }  // namespace vfit::refine

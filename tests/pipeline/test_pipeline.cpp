@@ -140,3 +140,52 @@ TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
   EXPECT_THROW(pipeline::read_drape_dataset(o.output), InputError);  // not assembled
   fs::remove_all(root);
 }
+
+#include "vfit/body/body_model.hpp"
+#include "vfit/core/paths.hpp"
+#include "vfit/pipeline/upsample.hpp"
+#include "vfit/refine/refiner.hpp"
+#include "vfit/sim/collider.hpp"
+#include "vfit/sim/drape.hpp"
+#include "vfit/sim/placement.hpp"
+
+TEST(Upsample, RowsAreConvexWeightsThatReproduceTheFinePatternFromTheCoarseOne) {
+  const auto coarse = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.06);
+  const auto fine = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.03);
+  const auto U = pipeline::upsampling_matrix(coarse, fine);
+  ASSERT_EQ(U.rows(), fine.rest.rows());
+  ASSERT_EQ(U.cols(), coarse.rest.rows());
+  const Eigen::VectorXd sums = U * Eigen::VectorXd::Ones(U.cols());
+  EXPECT_LT((sums.array() - 1).abs().maxCoeff(), 1e-12);
+  EXPECT_GE(Eigen::MatrixXd(U).minCoeff(), 0.0);
+  // Interpolating the coarse material coordinates lands each fine vertex where it is, except just
+  // outside the coarse outline (a few mm at 6 cm edges).
+  const RowMatrixX3d X = pipeline::upsample(U, coarse.rest);
+  const Eigen::VectorXd err = (X - fine.rest).rowwise().norm();
+  EXPECT_LT(err.mean(), 1e-3);
+  EXPECT_LT(err.maxCoeff(), 0.01);
+}
+
+TEST(Refiner, TheTwoLevelVariantRemovesPenetrationsOfAFineGarment) {
+  const auto coarse = sim::make_garment(pattern_dir() / "tshirt.json", "S", 0.08);
+  const auto fine = sim::make_garment(pattern_dir() / "tshirt.json", "S", 0.03);
+  const auto U = pipeline::upsampling_matrix(coarse, fine);
+  const body::Body b = body::BodyModel::shipped().build(body::BodyParams{});
+  // The placed garment, squeezed 35 % towards the body axis: much of it ends inside the body.
+  RowMatrixX3d Y = sim::place_garment(fine, b);
+  const Eigen::RowVector3d axis = b.joint("pelvis").transpose();
+  for (int i = 0; i < Y.rows(); ++i) {
+    Y(i, 0) = axis[0] + 0.65 * (Y(i, 0) - axis[0]);
+    Y(i, 2) = axis[2] + 0.65 * (Y(i, 2) - axis[2]);
+  }
+  const sim::MeshCollider collider(b.skin);
+  const int before = sim::count_penetrations(Y, collider);
+  ASSERT_GT(before, 100);
+  refine::Refiner two_level(fine.faces, b.skin.F, {}, &U);
+  const auto r = two_level.refine(b.skin.V, Y);
+  EXPECT_EQ(sim::count_penetrations(r.garment, collider), 0) << before << " inside before";
+  EXPECT_GT(r.projected, 0);
+  EXPECT_TRUE(r.garment.allFinite());
+  // The coarse space must fit the garment.
+  EXPECT_THROW(refine::Refiner(coarse.faces, b.skin.F, {}, &U), InputError);
+}

@@ -51,7 +51,9 @@ struct TimingEvaluation {
   double predict_time = 0, refine_time = 0;  ///< s
   int inside_before = 0, inside_after = 0;
 };
-TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX3d>& bodies, const EvaluateOptions& options = {});
+/// With `coarse_space`, the two-level refinement (refiner.hpp) is timed.
+TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX3d>& bodies, const EvaluateOptions& options = {},
+                           const Eigen::SparseMatrix<double>* coarse_space = nullptr);
 
 nlohmann::json to_json(const Evaluation& e);
 Evaluation evaluation_from_json(const nlohmann::json& j);

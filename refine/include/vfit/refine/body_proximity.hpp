@@ -9,8 +9,9 @@
 /// the exact closest point of the surface near that vertex; the refinement's tests check it
 /// against the exact CGAL AABB-tree distance.
 ///
-/// Vertices farther than `cull` from every body vertex and outside (by the nearest vertex's
-/// normal) are reported as far (distance = +inf) without a triangle projection.
+/// A vertex whose height above the tangent plane of its nearest body vertex v, less how far the
+/// triangles around v leave that plane, exceeds `reach` is reported as far (distance = +inf)
+/// without a triangle projection: it is provably farther than `reach` from those triangles.
 #include "vfit/core/mesh.hpp"
 
 #include <Eigen/Core>
@@ -23,15 +24,25 @@ struct Proximity {
   Eigen::VectorXd distance;  ///< signed, m (negative inside); +inf where culled as far
   RowMatrixX3d point;        ///< closest body point (valid where distance is finite)
   RowMatrixX3d normal;       ///< outward unit normal there (interpolated vertex normal)
+  Eigen::VectorXd bound;     ///< a lower bound of the unsigned distance, m (|distance| where not culled)
 };
 
 class BodyProximity {
 public:
   /// The body topology (faces); the body's vertex positions come with each query.
   explicit BodyProximity(const RowMatrixX3i& body_faces);
-  /// Queries every row of `Y` (garment positions, m) against the body `B` (#Vb×3, m).
-  /// Vertices outside and farther than `cull` (m) from the nearest body vertex are culled.
-  Proximity query(const RowMatrixX3d& B, const RowMatrixX3d& Y, double cull);
+  /// Sets the body positions (#Vb×3, m): normals and cull radii, once per body.
+  void set_body(const RowMatrixX3d& B);
+  /// Queries every row of `Y` (garment positions, m) against the body set last. Exact for
+  /// vertices inside the body or within `reach` (m) of it; the others may be culled as far.
+  Proximity query(const RowMatrixX3d& Y, double reach);
+  /// Re-queries only `rows` of `Y`, updating `result` in place.
+  void update(const RowMatrixX3d& Y, double reach, const std::vector<int>& rows, Proximity& result);
+  /// set_body(B) then query(Y, reach).
+  Proximity query(const RowMatrixX3d& B, const RowMatrixX3d& Y, double reach) {
+    set_body(B);
+    return query(Y, reach);
+  }
   /// Forgets the hints (the next query seeds them again).
   void reset() { m_hint.clear(); }
   /// Walk steps of the last query (diagnostics).
@@ -42,6 +53,9 @@ private:
   std::vector<std::vector<int>> m_vertex_neighbours, m_vertex_faces;
   std::vector<int> m_hint;
   long m_steps = 0;
+  RowMatrixX3d m_B, m_N;
+  Eigen::VectorXd m_radius;  ///< per body vertex: how far its triangles leave its tangent plane, m
+  void query_row(const RowMatrixX3d& Y, int i, double reach, Proximity& out);
 };
 
 }  // namespace vfit::refine

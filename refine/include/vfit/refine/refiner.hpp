@@ -17,6 +17,14 @@
 /// between solves; a vertex once active stays active, with its target at its own position once it
 /// is clear, so the set cannot oscillate. A garment already clear of the body is returned
 /// unchanged (no solve).
+///
+/// Two-level variant, for fine meshes: given a coarse space P (fine × coarse interpolation, e.g.
+/// from a coarser meshing of the same pattern, pipeline/upsample.hpp), the displacement is sought
+/// as u = P z, which turns the solves into coarse ones — (Pᵀ(w_s L + w_d I)P + w_p PᵀD_A P) z =
+/// w_p PᵀD_A (T − Ŷ), the constant part assembled once and its pattern analysed once — and the
+/// fine residual is removed by projecting every vertex still closer than ε out to ε along the
+/// body normal. The smooth, large-scale push comes from the coarse solve, the last millimetres
+/// from the projection; no vertex is left inside.
 #include "vfit/core/mesh.hpp"
 #include "vfit/refine/body_proximity.hpp"
 
@@ -31,8 +39,7 @@ struct RefineOptions {
   double w_penetration = 1e3;   ///< w_p, per active vertex (1/m² · energy units)
   double w_smoothness = 10;     ///< w_s, per edge
   double w_damping = 1;         ///< w_d, per vertex
-  int iterations = 3;           ///< solves (correspondences updated between them)
-  double cull = 0.05;           ///< m, garment vertices outside and farther than this from every body vertex skip the exact query
+  int iterations = 2;           ///< solves (correspondences updated between them)
 };
 
 struct RefineResult {
@@ -40,14 +47,18 @@ struct RefineResult {
   int inside_before = 0, inside_after = 0;  ///< vertices with signed distance < 0 (this class's measure)
   int close_before = 0;                      ///< vertices closer than ε (or inside) before
   int active = 0;                            ///< vertices in the final active set
+  int projected = 0;                         ///< vertices moved by the final projection (two-level variant)
   int solves = 0;
   double time = 0;                           ///< s, wall
+  double time_proximity = 0, time_factor = 0, time_solve = 0;  ///< s, the parts of `time`
 };
 
 class Refiner {
 public:
-  /// Analyses the garment and body topologies once.
-  Refiner(const RowMatrixX3i& garment_faces, const RowMatrixX3i& body_faces, const RefineOptions& options = {});
+  /// Analyses the garment and body topologies once. With `coarse_space` (#Vg × #Vc, rows summing
+  /// to 1) the two-level variant is used.
+  Refiner(const RowMatrixX3i& garment_faces, const RowMatrixX3i& body_faces, const RefineOptions& options = {},
+          const Eigen::SparseMatrix<double>* coarse_space = nullptr);
   ~Refiner();
   Refiner(Refiner&&) noexcept;
   Refiner& operator=(Refiner&&) noexcept;
