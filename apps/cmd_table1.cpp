@@ -172,7 +172,9 @@ void add_table1_command(CLI::App& app) {
       // The main rules also carried to the pattern's own (full) resolution, for the timings.
       const double edge = e.data.garment.value("edge_length_m", 0.0);
       if (entries.size() < 2 && edge > 0 && !a->no_full_res) {
-        const std::string pattern = e.data.garment.at("pattern").get<std::string>();
+        // The pattern as the dataset recorded it, else the shipped one of that name.
+        std::filesystem::path pattern = e.data.garment.at("pattern").get<std::string>();
+        if (!std::filesystem::exists(pattern)) pattern = pattern_dir() / pattern.filename();
         const sim::Garment coarse = sim::make_garment(pattern, e.rule.size, edge), fine = sim::make_garment(pattern, e.rule.size, 0);
         const auto U = pipeline::upsampling_matrix(coarse, fine);
         const learn::Rule fine_rule = pipeline::upsample_rule(e.rule, U, fine.faces);

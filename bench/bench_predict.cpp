@@ -5,6 +5,7 @@
 //   build/bench/bench_predict --rule out/table1/rules/tshirt-XL.rule --drapes out/table1/drapes/tshirt-XL [--repeats 21]
 #include "vfit/core/blas_threads.hpp"
 #include "vfit/body/body_model.hpp"
+#include "vfit/core/paths.hpp"
 #include "vfit/learn/rule.hpp"
 #include "vfit/pipeline/drape_dataset.hpp"
 #include "vfit/pipeline/upsample.hpp"
@@ -89,7 +90,8 @@ int main(int argc, char** argv) {
     run((rule.garment + "-" + rule.size + " (as trained)").c_str(), rule, bodies, reps);
     const double edge = data.garment.value("edge_length_m", 0.0);
     if (edge > 0) {
-      const std::string pattern = data.garment.at("pattern").get<std::string>();
+      std::filesystem::path pattern = data.garment.at("pattern").get<std::string>();
+      if (!std::filesystem::exists(pattern)) pattern = pattern_dir() / pattern.filename();
       const auto coarse = sim::make_garment(pattern, rule.size, edge), fine = sim::make_garment(pattern, rule.size, 0);
       const auto U = pipeline::upsampling_matrix(coarse, fine);
       const learn::Rule fr = pipeline::upsample_rule(rule, U, fine.faces);
