@@ -180,7 +180,11 @@ void add_table1_command(CLI::App& app) {
         const learn::Rule fine_rule = pipeline::upsample_rule(e.rule, U, fine.faces);
         std::vector<RowMatrixX3d> bodies;
         for (int k : e.data.rows_of("test")) bodies.push_back(e.data.body(k));
-        e.full = pipeline::time_rule(fine_rule, bodies, eo, &U);  // two-level refinement, coarse space = the rule's mesh
+        // Two-level refinement; its coarse space is the pattern's 5 cm meshing (or the rule's own
+        // mesh if that is coarser), whatever resolution the rule was learned at.
+        constexpr double kCoarseSpaceEdge = 0.05;
+        const auto P = edge >= kCoarseSpaceEdge ? U : pipeline::upsampling_matrix(sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge), fine);
+        e.full = pipeline::time_rule(fine_rule, bodies, eo, &P);
       }
       entries.push_back(std::move(e));
       bar.advance(1, entries.back().label);

@@ -105,6 +105,18 @@ void BodyProximity::query_row(const RowMatrixX3d& Y, int i, double reach, Proxim
         moved = true;
       }
     }
+    // At a local minimum over the 1-ring, look one ring further before stopping: in folds (under
+    // the bust) the 1-ring minimum is often on the wrong side.
+    if (!moved)
+      for (int u : m_vertex_neighbours[v])
+        for (int w : m_vertex_neighbours[u]) {
+          const double d2 = (B.row(w).transpose() - y).squaredNorm();
+          if (d2 < best) {
+            best = d2;
+            v = w;
+            moved = true;
+          }
+        }
     m_steps += moved;
   }
   m_hint[i] = v;

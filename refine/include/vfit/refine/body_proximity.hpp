@@ -2,12 +2,14 @@
 /// \file body_proximity.hpp
 /// Nearest body-surface points for many garment vertices, fast, by exploiting that body and
 /// garment topologies are fixed: each garment vertex keeps a hint (a body vertex index) from
-/// the previous query, walks greedily over the body's vertex adjacency to the nearest vertex,
-/// then projects onto that vertex's incident triangles (CGAL's point–triangle projection).
+/// the previous query, walks greedily over the body's vertex adjacency to the nearest vertex
+/// (looking over the 2-ring at each local minimum of the 1-ring: in folds such as the one under
+/// the bust the 1-ring minimum is often on the wrong side), then projects onto that vertex's incident triangles (CGAL's point–triangle projection).
 /// The first query of a garment seeds the hints with an exact nearest-vertex search in a
 /// nanoflann k-d tree. A walk ends in a local minimum of the vertex distance, so the result is
 /// the exact closest point of the surface near that vertex; the refinement's tests check it
-/// against the exact CGAL AABB-tree distance.
+/// against the exact CGAL AABB-tree distance, and the Table 1 evaluation counts the vertices left
+/// inside with an independent winding-number test.
 ///
 /// A vertex whose height above the tangent plane of its nearest body vertex v, less how far the
 /// triangles around v leave that plane, exceeds `reach` is reported as far (distance = +inf)
