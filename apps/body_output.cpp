@@ -30,4 +30,17 @@ std::vector<render::Image> body_views(const body::Body& b, int h) {
   return out;
 }
 
+void write_fit_png(const std::string& file, const TriMesh& body, const TriMesh& garment) {
+  render::RenderOptions ro;
+  ro.width = 400;
+  ro.height = 700;
+  const std::vector<render::RenderItem> items = {{&body, {222, 190, 170}, {}}, {&garment, {70, 110, 190}, {}}};
+  render::Image img(2 * ro.width, ro.height);
+  ro.view = render::View::Front;
+  render::blit(img, render::render(items, ro), 0, 0);
+  ro.view = render::View::Side;
+  render::blit(img, render::render(items, ro), ro.width, 0);
+  render::write_png(file, img);
+}
+
 }  // namespace vfit::app

@@ -14,4 +14,7 @@ std::string format_measurements(const body::Measurements& m);
 /// Front and side renders of a body at a common scale (a 2.0 m tall frame), `h` pixels high.
 std::vector<render::Image> body_views(const body::Body& b, int h);
 
+/// Writes a PNG of a garment on a body, front and side (400 × 700 pixels each).
+void write_fit_png(const std::string& file, const TriMesh& body, const TriMesh& garment);
+
 }  // namespace vfit::app

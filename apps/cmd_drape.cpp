@@ -1,6 +1,8 @@
 // `vfit drape`: physically based drape of one garment size on one body.
 #include "commands.hpp"
 
+#include "body_output.hpp"
+
 #include "vfit/body/body_model.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/mesh_io.hpp"
@@ -98,18 +100,7 @@ void add_drape_command(CLI::App& app) {
     std::printf("max seam gap %.2f mm, %d penetrating vertices, strain max %.1f%% mean %.2f%%\n", 1000 * r.max_seam_gap,
                 r.penetrations, 100 * r.max_strain, 100 * r.mean_strain);
     if (!a->png.empty()) {
-      render::RenderOptions ro;
-      ro.width = 400;
-      ro.height = 700;
-      const std::vector<render::RenderItem> items = {{&b.skin, {222, 190, 170}, {}}, {&r.garment, {70, 110, 190}, {}}};
-      ro.view = render::View::Front;
-      const auto front = render::render(items, ro);
-      ro.view = render::View::Side;
-      const auto sideimg = render::render(items, ro);
-      render::Image img(2 * ro.width, ro.height);
-      render::blit(img, front, 0, 0);
-      render::blit(img, sideimg, ro.width, 0);
-      render::write_png(a->png, img);
+      write_fit_png(a->png, b.skin, r.garment);
       std::printf("wrote %s\n", a->png.c_str());
     }
     std::printf("wrote %s\n", a->output.c_str());

@@ -1,6 +1,8 @@
 // `vfit predict`: a garment size on a body by its learned rule (the fitting service's path).
 #include "commands.hpp"
 
+#include "body_output.hpp"
+
 #include "vfit/body/body_fit.hpp"
 #include "vfit/body/body_model.hpp"
 #include "vfit/core/error.hpp"
@@ -81,16 +83,7 @@ void add_predict_command(CLI::App& app) {
     side["seed"] = nullptr;
     write_sidecar(a->output, side);
     if (!a->png.empty()) {
-      render::RenderOptions ro;
-      ro.width = 400;
-      ro.height = 700;
-      const std::vector<render::RenderItem> items = {{&body, {222, 190, 170}, {}}, {&garment, {70, 110, 190}, {}}};
-      render::Image img(2 * ro.width, ro.height);
-      ro.view = render::View::Front;
-      render::blit(img, render::render(items, ro), 0, 0);
-      ro.view = render::View::Side;
-      render::blit(img, render::render(items, ro), ro.width, 0);
-      render::write_png(a->png, img);
+      write_fit_png(a->png, body, garment);
       std::printf("wrote %s\n", a->png.c_str());
     }
     std::printf("wrote %s\n", a->output.c_str());

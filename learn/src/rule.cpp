@@ -109,11 +109,29 @@ void Rule::validate(const std::string& what) const {
   if (garment_faces.size() > 0 && garment_faces.maxCoeff() >= garment_vertices()) fail("garment faces out of range");
 }
 
+void Rule::prepare() {
+  auto f = std::make_shared<Fast>();
+  f->body_basis = body_pca.basis.cast<float>();
+  f->garment_basis = garment_pca.basis.cast<float>();
+  f->body_offset = (body_pca.basis.transpose() * body_pca.mean).cast<float>();
+  f->garment_mean = garment_pca.mean.cast<float>();
+  fast = std::move(f);
+}
+
 RowMatrixX3d Rule::predict(const RowMatrixX3d& body) const {
   if (body.rows() != body_vertices())
     throw InputError("the body has " + std::to_string(body.rows()) + " vertices; the rule " + garment + "-" + size +
                      " expects " + std::to_string(body_vertices()));
   check_finite(body, "body positions");
+  if (fast && fast->body_basis.rows() == body.size() && fast->garment_basis.rows() == garment_pca.dimension()) {
+    const Eigen::VectorXf x = Eigen::Map<const Eigen::VectorXd>(body.data(), body.size()).cast<float>();
+    const Eigen::RowVectorXd c = (fast->body_basis.transpose() * x - fast->body_offset).cast<double>().transpose();
+    const Eigen::VectorXf g = garment_scale.invert(net.evaluate(body_scale.apply(c))).row(0).transpose().cast<float>();
+    const Eigen::VectorXf y = fast->garment_mean + fast->garment_basis * g;
+    RowMatrixX3d out(garment_vertices(), 3);
+    Eigen::Map<Eigen::VectorXd>(out.data(), out.size()) = y.cast<double>();
+    return out;
+  }
   const Eigen::Map<const Eigen::VectorXd> x(body.data(), body.size());
   const Eigen::RowVectorXd c = body_pca.project(x).transpose();
   const Eigen::RowVectorXd g = garment_scale.invert(net.evaluate(body_scale.apply(c)));
@@ -170,6 +188,7 @@ Rule read_rule(const fs::path& file) {
   rule.garment_faces = r.mat<int>();
   if (r.pos != r.end) throw InputError(file, "corrupted rule file (trailing bytes)");
   rule.validate(file.string());
+  rule.prepare();
   return rule;
 }
 

@@ -20,6 +20,29 @@ double median_of(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
 }
+/// Medians over `reps` runs of the prediction and the refinement of one body; the last results.
+struct TimedRun {
+  RowMatrixX3d prediction;
+  refine::RefineResult refined;
+  double predict_time = 0, refine_time = 0, refine_first_time = 0;
+};
+TimedRun time_one(const learn::Rule& rule, refine::Refiner& refiner, const RowMatrixX3d& body, int reps) {
+  TimedRun t;
+  std::vector<double> tp, tr;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    t.prediction = rule.predict(body);
+    tp.push_back(seconds_since(t0));
+  }
+  for (int r = 0; r < reps; ++r) {
+    t.refined = refiner.refine(body, t.prediction);
+    tr.push_back(t.refined.time);
+  }
+  t.predict_time = median_of(tp);
+  t.refine_first_time = tr.front();
+  t.refine_time = median_of(tr);
+  return t;
+}
 }  // namespace
 
 double Evaluation::mean(double BodyEvaluation::*field, const std::string& c) const {
@@ -59,21 +82,12 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
     b.pbs_time = data.rows[i].wall_time;
     const RowMatrixX3d body = data.body(i);
     const Eigen::VectorXd truth = data.garments.row(i).transpose();
-    RowMatrixX3d pred;
-    std::vector<double> tp, tr;
-    for (int r = 0; r < reps; ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
-      pred = rule.predict(body);
-      tp.push_back(seconds_since(t0));
-    }
-    refine::RefineResult rr;
-    for (int r = 0; r < reps; ++r) {
-      rr = refiner.refine(body, pred);
-      tr.push_back(rr.time);
-    }
-    b.predict_time = median_of(tp);
-    b.refine_first_time = tr.front();
-    b.refine_time = median_of(tr);
+    const TimedRun run = time_one(rule, refiner, body, reps);
+    const RowMatrixX3d& pred = run.prediction;
+    const refine::RefineResult& rr = run.refined;
+    b.predict_time = run.predict_time;
+    b.refine_first_time = run.refine_first_time;
+    b.refine_time = run.refine_time;
     b.shape_error_raw = shape_error(flat(pred), truth);
     b.position_error_raw = position_error(flat(pred), truth);
     b.shape_error = shape_error(flat(rr.garment), truth);
@@ -97,20 +111,11 @@ TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX
   refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine, coarse_space);
   const int reps = std::max(1, opt.repeats);
   for (const auto& body : bodies) {
-    std::vector<double> tp, tr;
-    RowMatrixX3d pred;
-    for (int r = 0; r < reps; ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
-      pred = rule.predict(body);
-      tp.push_back(seconds_since(t0));
-    }
-    refine::RefineResult rr;
-    for (int r = 0; r < reps; ++r) {
-      rr = refiner.refine(body, pred);
-      tr.push_back(rr.time);
-    }
-    t.predict_time += median_of(tp) / bodies.size();
-    t.refine_time += median_of(tr) / bodies.size();
+    const TimedRun run = time_one(rule, refiner, body, reps);
+    const RowMatrixX3d& pred = run.prediction;
+    const refine::RefineResult& rr = run.refined;
+    t.predict_time += run.predict_time / bodies.size();
+    t.refine_time += run.refine_time / bodies.size();
     const sim::MeshCollider collider(TriMesh{body, body_faces});
     t.inside_before += sim::count_penetrations(pred, collider);
     t.inside_after += sim::count_penetrations(rr.garment, collider);

@@ -155,6 +155,7 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
   Ridge ridge;
   ridge.fit(X, Y, rep.ridge);
   rule.validate("train");
+  rule.prepare();
   rep.train_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // Test errors of the rule and the baselines.

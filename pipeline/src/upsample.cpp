@@ -61,6 +61,7 @@ learn::Rule upsample_rule(const learn::Rule& r, const Eigen::SparseMatrix<double
   out.garment_pca.basis.resize(3 * U.rows(), r.garment_pca.components());
   for (int k = 0; k < r.garment_pca.components(); ++k) out.garment_pca.basis.col(k) = map(r.garment_pca.basis.col(k));
   out.garment_faces = fine_faces;
+  out.prepare();
   return out;
 }
 

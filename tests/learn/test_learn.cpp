@@ -115,7 +115,8 @@ fs::path tmp(const std::string& name) { return fs::temp_directory_path() / ("vfi
 }  // namespace
 
 TEST(Rule, RoundTripsBitExactlyAndPredictsTheSame) {
-  const Rule r = small_rule();
+  Rule r = small_rule();
+  r.prepare();
   write_rule(tmp("a.rule"), r);
   const Rule back = read_rule(tmp("a.rule"));
   write_rule(tmp("b.rule"), back);
@@ -127,6 +128,11 @@ TEST(Rule, RoundTripsBitExactlyAndPredictsTheSame) {
   const RowMatrixX3d body = Eigen::Map<const RowMatrixX3d>(r.body_pca.mean.data(), 10, 3);
   EXPECT_EQ(back.predict(body), r.predict(body));
   EXPECT_EQ(r.predict(body).rows(), 8);
+  // The single-precision path agrees with the double one to float rounding.
+  Rule plain = small_rule();
+  const RowMatrixX3d bumped = body.array() + 0.01;
+  EXPECT_LT((plain.predict(bumped) - r.predict(bumped)).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_GT((plain.predict(bumped) - r.predict(body)).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(Rule, CorruptedTruncatedAndMismatchedInputsAreRejected) {

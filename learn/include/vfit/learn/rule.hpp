@@ -15,6 +15,7 @@
 #include "vfit/learn/standardizer.hpp"
 
 #include <filesystem>
+#include <memory>
 #include <string>
 
 namespace vfit::learn {
@@ -25,6 +26,19 @@ struct Rule {
   Standardizer body_scale, garment_scale;
   Mlp net;
   RowMatrixX3i garment_faces;
+
+  /// Single-precision copies of the PCA bases and means that predict() reads: prediction is
+  /// memory-bound (the two bases are ~11 MB at the study's resolutions), and floats halve the
+  /// traffic at ~1e-7 m of rounding. Built by prepare() (read_rule and training call it);
+  /// without them predict() computes in double. Shared, immutable: copies of a rule share them.
+  struct Fast {
+    Eigen::MatrixXf body_basis, garment_basis;
+    Eigen::VectorXf body_offset;  ///< body_basisᵀ · body mean
+    Eigen::VectorXf garment_mean;
+  };
+  std::shared_ptr<const Fast> fast;
+  /// (Re)builds `fast`; call after changing the PCAs.
+  void prepare();
 
   int body_vertices() const { return body_pca.dimension() / 3; }
   int garment_vertices() const { return garment_pca.dimension() / 3; }
