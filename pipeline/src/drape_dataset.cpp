@@ -158,7 +158,6 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"faces", garment.faces.rows()},
                       {"fabric", garment.fabric.name},
                       {"bodies", opt.bodies.string()},
-                      {"body_vertices", manifest.bodies.empty() ? 0 : -1},
                       {"accept_seam_gap_mm", 1000 * opt.accept_seam_gap},
                       {"accept_penetrating", opt.accept_penetrating},
                       {"sew_time_s", opt.drape.sew_time},
@@ -166,7 +165,6 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                                 {"max_time_s", opt.drape.rest.max_time}, {"moving_fraction", opt.drape.rest.moving_fraction}}},
                       {"seed", nullptr},
                       {"vfit_version", version_string()}};
-  g.erase("body_vertices");
   check_or_write_garment(opt.output, g, garment);
   fs::create_directories(opt.output / "drapes");
   // The manifest travels with the drapes, so the folder is self-contained.
