@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include "body_output.hpp"
+#include "frame_writer.hpp"
 
 #include "vfit/body/body_model.hpp"
 #include "vfit/core/error.hpp"
@@ -68,20 +69,14 @@ void add_drape_command(CLI::App& app) {
     opt.rest.max_time = a->max_drape;
     ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time)), !a->quiet);
     long shown = 0;
-    double next_frame = 0;
-    int frame = 0;
+    FrameWriter frames(a->frames);
     const auto r = sim::drape(g, b, opt, [&](const char* phase, const sim::ClothStepper& s) {
       const long now = static_cast<long>(1000 * s.time());
       char status[96];
       std::snprintf(status, sizeof status, "%s, gap %.1f mm, v %.3f m/s", phase, 1000 * s.max_stitch_gap(), s.max_speed());
       bar.advance(now - shown, status);
       shown = now;
-      if (!a->frames.empty() && s.time() >= next_frame) {
-        char name[64];
-        std::snprintf(name, sizeof name, "/frame_%04d.ply", frame++);
-        write_mesh(a->frames + name, TriMesh{s.positions(), s.model().faces});
-        next_frame += 0.1;
-      }
+      frames(s);
     });
     bar.finish();
     write_mesh(a->output, r.garment);

@@ -33,8 +33,7 @@ void add_refine_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("refine", "Move a garment just outside a body, keeping its shape (DRAPE refinement).");
   cmd->footer(
       "Example: vfit refine --body out/bodies/body_038.obj --garment pred.ply -o refined.ply\n"
-      "The garment keeps its vertex order; --like gives a mesh of the same topology whose faces fix the vertex\n"
-      "order if the garment file came from another tool.");
+      "The garment is refined with its own faces and written with them; the body must have the vfit topology.");
   cmd->add_option("--body", a->body, "body mesh (vfit topology)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--garment", a->garment, "garment mesh to refine")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", a->output, "refined garment")->required();

@@ -1,5 +1,6 @@
 // `vfit sim SCENE.json`: the cloth simulator on a general scene.
 #include "commands.hpp"
+#include "frame_writer.hpp"
 
 #include "vfit/core/mesh_io.hpp"
 #include "vfit/core/progress.hpp"
@@ -32,19 +33,13 @@ void add_sim_command(CLI::App& app) {
     for (int p : scene.pinned) simulator.pin(p);
     if (!scene.stop_at_rest) scene.rule.rest_speed = -1;
     ProgressBar bar("simulating", static_cast<long>(scene.rule.max_time * 1000), !a->quiet);
-    double next_frame = 0;
-    int frame = 0;
+    FrameWriter frames(a->frames);
     long shown = 0;
     const auto stats = sim::run_to_rest(simulator, scene.rule, [&](const sim::ClothStepper& s) {
       const long now = static_cast<long>(s.time() * 1000);  // ms of simulated time
       bar.advance(now - shown);
       shown = now;
-      if (!a->frames.empty() && s.time() >= next_frame) {
-        char name[64];
-        std::snprintf(name, sizeof name, "/frame_%04d.ply", frame++);
-        write_mesh(a->frames + name, TriMesh{s.positions(), s.model().faces});
-        next_frame += 0.1;
-      }
+      frames(s);
       return true;
     });
     bar.finish();

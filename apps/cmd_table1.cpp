@@ -88,19 +88,20 @@ void write_figures(const std::vector<Entry>& main, const fs::path& dir, std::vec
       ++per_class[r.size_class];
     }
   }
+  std::vector<refine::Refiner> refiners;  // one per rule: the analysis is per garment, not per body
+  for (const auto& e : main) refiners.emplace_back(e.rule.garment_faces, BF);
   std::vector<render::SheetCell> cells;
   for (const auto& id : ids) {
     render::SheetCell cell;
     std::string cls;
-    for (const auto& e : main) {
-      const auto test = e.data.rows_of("test");
-      for (int k : test) {
+    for (size_t m = 0; m < main.size(); ++m) {
+      const auto& e = main[m];
+      for (int k : e.data.rows_of("test")) {
         if (e.data.rows[k].id != id) continue;
         cls = e.data.rows[k].size_class;
         const TriMesh body{e.data.body(k), BF};
         if (cell.images.empty()) cell.images.push_back(view(body, nullptr, {}, 180, 330));
-        refine::Refiner refiner(e.rule.garment_faces, BF);
-        const TriMesh g{refiner.refine(body.V, e.rule.predict(body.V)).garment, e.rule.garment_faces};
+        const TriMesh g{refiners[m].refine(body.V, e.rule.predict(body.V)).garment, e.rule.garment_faces};
         cell.images.push_back(view(body, &g, {}, 180, 330));
       }
     }
@@ -112,13 +113,13 @@ void write_figures(const std::vector<Entry>& main, const fs::path& dir, std::vec
     written.push_back((dir / "figure3.png").string());
   }
   // Learned vs PBS on one body, with the per-vertex error as a colour map (0–20 mm).
-  for (const auto& e : main) {
+  for (size_t m = 0; m < main.size(); ++m) {
+    const auto& e = main[m];
     const auto test = e.data.rows_of("test");
     if (test.empty()) continue;
     const int k = test[test.size() / 2];
     const TriMesh body{e.data.body(k), BF};
-    refine::Refiner refiner(e.rule.garment_faces, BF);
-    const TriMesh learned{refiner.refine(body.V, e.rule.predict(body.V)).garment, e.rule.garment_faces};
+    const TriMesh learned{refiners[m].refine(body.V, e.rule.predict(body.V)).garment, e.rule.garment_faces};
     const TriMesh pbs{e.data.drape(k), e.rule.garment_faces};
     Eigen::VectorXd err = (learned.V - pbs.V).rowwise().norm();
     const auto colors = render::colormap(err, 0.02);

@@ -85,7 +85,6 @@ void BodyProximity::update(const RowMatrixX3d& Y, double reach, const std::vecto
       m_hint[i] = static_cast<int>(idx);
     }
   }
-  m_steps = 0;
   for (int i : rows) query_row(Y, i, reach, out);
 }
 
@@ -117,7 +116,6 @@ void BodyProximity::query_row(const RowMatrixX3d& Y, int i, double reach, Proxim
             moved = true;
           }
         }
-    m_steps += moved;
   }
   m_hint[i] = v;
   out.distance[i] = std::numeric_limits<double>::infinity();

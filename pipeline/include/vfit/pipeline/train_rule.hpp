@@ -3,8 +3,8 @@
 /// Learning one garment size's deformation rule from its drape dataset, after the original
 /// study: PCA of the training bodies (20 components) and of their drapes (10 components), and a
 /// single-hidden-layer MLP from body coefficients to garment coefficients (each side centred and
-/// scaled by one common factor, so that the training loss is the squared vertex error). The hidden size H and the weight decay λ are chosen by k-fold cross-validation
-/// on the training bodies (error measured in mm on reconstructed garments; the PCA bases are fitted
+/// scaled by one common factor, so that the training loss is the squared vertex error). The
+/// hidden size H and the weight decay λ are chosen by k-fold cross-validation on the training bodies (error measured in mm on reconstructed garments; the PCA bases are fitted
 /// once on all training bodies). Baselines evaluated on the same test bodies:
 ///  - mean: the mean training drape, whatever the body;
 ///  - ridge: ridge regression body → garment coefficients (λ by the same cross-validation);

@@ -47,14 +47,11 @@ public:
   }
   /// Forgets the hints (the next query seeds them again).
   void reset() { m_hint.clear(); }
-  /// Walk steps of the last query (diagnostics).
-  long last_walk_steps() const { return m_steps; }
 
 private:
   RowMatrixX3i m_faces;
   std::vector<std::vector<int>> m_vertex_neighbours, m_vertex_faces;
   std::vector<int> m_hint;
-  long m_steps = 0;
   RowMatrixX3d m_B, m_N;
   Eigen::VectorXd m_radius;  ///< per body vertex: how far its triangles leave its tangent plane, m
   void query_row(const RowMatrixX3d& Y, int i, double reach, Proximity& out);
