@@ -29,9 +29,6 @@ struct ClothSimulator::Assembly {
   std::vector<int> contact_vertex;
   std::vector<Contact> contact;
   std::vector<double> safe;  // per vertex: lower bound of its distance to every obstacle
-  std::vector<double> normal_dv;  // per vertex: normal velocity change from its contact this step
-  std::vector<char> released;     // per vertex: its contact pulled last step, so it is free now
-  std::vector<Eigen::Vector3d> constraint_normal;
   Eigen::VectorXd last_y;  // previous solution, warm start for PCG
 };
 
@@ -65,8 +62,6 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
   A.solver = SpdSolver(n > opt.pcg_above ? SolverKind::Pcg : opt.solver, opt.pcg_tolerance);
   A.solver.analyze(A.A);
   A.safe.assign(n, -1.0);
-  A.normal_dv.assign(n, 0.0);
-  A.released.assign(n, 0);
 }
 
 ClothSimulator::~ClothSimulator() = default;
@@ -154,113 +149,78 @@ bool ClothSimulator::try_step(double h) {
       Hv.row(b.v[a]) += b.K(a) * sv;
     }
   }
-  // Right-hand side of the unconstrained system.
-  Eigen::VectorXd b(3 * n);
-  for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
-  // Constraints by filtering (Baraff & Witkin 1998, section 5.3, applied to the matrix so that a
-  // direct solver can be used): a constrained vertex has its velocity change prescribed along
-  // its constraint directions. For contacts the direction is the obstacle normal and the vertex
-  // ends the step at the collision thickness; for pinned vertices all three are fixed. With S the
-  // per-vertex filter (I - n n^T, or 0 when pinned) and z the prescribed part:
-  //     (S A S + P) y = S (b - A z),   dv = y + z,   P = m n n^T (or m I) on constrained vertices.
-  // Active set: contacts predicted to end inside the band start constrained; after a solve, a
-  // free contact that ends inside the band is added and a constrained one that pulls (negative
-  // reaction) is dropped, and the system is solved again (at most `active_set_passes` solves).
-  std::vector<char> constrained(n, 0);
-  std::vector<int> contact_of(n, -1);
+  // Body contacts: a penalty inside the implicit solve (Baraff & Witkin 1998, section 5, with
+  // the stiffness and friction treated implicitly). A vertex closer than the thickness δ to an
+  // obstacle feels E = ½·k·(δ − n·(x − p))² against the tangent plane at its closest point p
+  // (normal n, frozen for the step), k = m·contact_rate; its force is capped at a depth of δ
+  // (deeper vertices leave over several steps). Coulomb friction, lagged in the normal force
+  // f_n of the step's start (Bridson, Fedkiw & Anderson 2002; Li et al. 2020, IPC), acts as a
+  // tangential damper c = μ·f_n / max(|v_t|, ε_v): sliding vertices feel μ·f_n, slower ones
+  // stick; being linear in v it enters the matrix (h·c·T) and keeps the step implicit. Smooth
+  // in x, so a resting garment has no active set to toggle and settles.
   for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
     const int i = A.contact_vertex[c];
-    contact_of[i] = static_cast<int>(c);
     const Contact& ct = A.contact[c];
-    const double v0n = m_v.row(i).dot(ct.normal);
-    const double target = std::min((m_opt.thickness - ct.distance) / h, m_opt.max_push_speed);
-    const double v_pred = v0n + h * f.row(i).dot(ct.normal) / m_model.mass(i);  // explicit estimate
-    if (v_pred < target && !A.released[i]) constrained[i] = 1;
-  }
-  for (int i = 0; i < n; ++i)
-    if (m_pinned[i]) constrained[i] = 2;
-  std::copy(values.begin(), values.end(), A.A.valuePtr());
-  const Eigen::VectorXd b_full = b;
-  const std::vector<double> values_full = values;
-  m_timers.assembly += since(t_asm);
-  Eigen::VectorXd dv, reaction;
-  for (int pass = 0; pass < m_opt.active_set_passes; ++pass) {
-    const auto t_filter = Clock::now();
-    std::vector<Eigen::Matrix3d> S(n, Eigen::Matrix3d::Identity());
-    Eigen::VectorXd z = Eigen::VectorXd::Zero(3 * n);
-    for (int i = 0; i < n; ++i) {
-      if (constrained[i] == 1) {
-        const Contact& ct = A.contact[contact_of[i]];
-        S[i] -= ct.normal * ct.normal.transpose();
-        const double target = std::min((m_opt.thickness - ct.distance) / h, m_opt.max_push_speed);
-        z.segment<3>(3 * i) = (target - m_v.row(i).dot(ct.normal)) * ct.normal;
-      } else if (constrained[i] == 2) {
-        S[i].setZero();
-        z.segment<3>(3 * i) = -m_v.row(i).transpose();
-      }
+    const double depth = m_opt.thickness - ct.distance;
+    if (depth <= 0) continue;
+    const double k = m_model.mass(i) * m_opt.contact_rate;
+    const Eigen::Vector3d& nrm = ct.normal;
+    const Eigen::Vector3d xi = m_x.row(i).transpose();
+    const double fn = k * std::min(depth, m_opt.thickness);
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    if (depth < m_opt.thickness) {
+      f.row(i) -= contact_gradient(xi, nrm, ct.point, m_opt.thickness, k).transpose();
+      H = contact_hessian(xi, nrm, ct.point, m_opt.thickness, k);
+    } else {
+      f.row(i) += fn * nrm.transpose();  // capped
     }
-    values = values_full;
-    std::copy(values_full.begin(), values_full.end(), A.A.valuePtr());
-    const Eigen::VectorXd Az = A.A.selfadjointView<Eigen::Lower>() * z;
-    b = b_full - Az;
+    Hv.row(i) += (H * m_v.row(i).transpose()).transpose();
+    const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
+    const Eigen::Vector3d vt = T * m_v.row(i).transpose();
+    const double cf = m_opt.friction * fn / std::max(vt.norm(), m_opt.friction_slip_speed);
+    f.row(i) -= cf * vt.transpose();
+    A.sparsity->add(values, A.diag_blk[i], h * h * H + h * cf * T);
+  }
+  // Right-hand side.
+  Eigen::VectorXd b(3 * n);
+  for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
+  // Pinned vertices by constraint filtering (Baraff & Witkin 1998, section 5.3, applied to the
+  // matrix so that a direct solver can be used): their velocity change is prescribed (z), their
+  // rows and columns replaced by the mass:  (S A S + (I − S) M) y = S (b − A z),  dv = y + z.
+  bool any_pinned = false;
+  Eigen::VectorXd z;
+  for (int i = 0; i < n && !any_pinned; ++i) any_pinned = m_pinned[i];
+  if (any_pinned) {
+    z = Eigen::VectorXd::Zero(3 * n);
+    for (int i = 0; i < n; ++i)
+      if (m_pinned[i]) z.segment<3>(3 * i) = -m_v.row(i).transpose();
+    std::copy(values.begin(), values.end(), A.A.valuePtr());
+    b -= A.A.selfadjointView<Eigen::Lower>() * z;
     for (int i = 0; i < n; ++i) {
-      if (!constrained[i]) continue;
-      b.segment<3>(3 * i) = S[i] * b.segment<3>(3 * i);
+      if (!m_pinned[i]) continue;
+      b.segment<3>(3 * i).setZero();
       for (int blk : A.sparsity->blocks_of(i)) {
         const auto [r, col] = A.sparsity->vertices(blk);
-        const int other = r == i ? col : r;
-        if (other != i && constrained[other] && other < i) continue;  // done from the other vertex
-        Eigen::Matrix3d H = S[r] * A.sparsity->get(values_full, blk) * S[col];
-        if (r == col) H += m_model.mass(i) * (Eigen::Matrix3d::Identity() - S[i]);
-        A.sparsity->set(values, blk, H);
+        A.sparsity->set(values, blk, r == col ? Eigen::Matrix3d(m_model.mass(i) * Eigen::Matrix3d::Identity())
+                                              : Eigen::Matrix3d::Zero());
       }
     }
-    std::copy(values.begin(), values.end(), A.A.valuePtr());
-    m_timers.assembly += since(t_filter);
-    const auto t_fac = Clock::now();
-    const bool ok = A.solver.factorize(A.A);
-    m_timers.factorization += since(t_fac);
-    if (!ok) return false;
-    const auto t_sol = Clock::now();
-    dv = A.solver.solve(b, A.last_y) + z;
-    A.last_y = dv - z;
-    m_timers.solve += since(t_sol);
-    if (!dv.allFinite()) return false;
-    // Reactions (momentum along the normal; > 0 pushes the cloth out).
-    std::copy(values_full.begin(), values_full.end(), A.A.valuePtr());
-    reaction = A.A.selfadjointView<Eigen::Lower>() * dv - b_full;
-    bool changed = false;
-    for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
-      const int i = A.contact_vertex[c];
-      if (constrained[i] == 2) continue;
-      const Contact& ct = A.contact[c];
-      if (constrained[i] == 1 && ct.normal.dot(reaction.segment<3>(3 * i)) < 0) {
-        constrained[i] = 0;
-        changed = true;
-      } else if (!constrained[i]) {
-        const double d1 = ct.distance + h * (m_v.row(i).dot(ct.normal) + ct.normal.dot(dv.segment<3>(3 * i)));
-        if (d1 < 0.5 * m_opt.thickness) {
-          constrained[i] = 1;
-          changed = true;
-        }
-      }
-    }
-    if (!changed) break;
   }
-  for (int i = 0; i < n; ++i) {
-    A.released[i] = 0;
-    A.normal_dv[i] = 0;
-    if (constrained[i] != 1) continue;
-    const double lambda = A.contact[contact_of[i]].normal.dot(reaction.segment<3>(3 * i));
-    if (lambda < 0)
-      A.released[i] = 1;
-    else
-      A.normal_dv[i] = lambda / m_model.mass(i);
-  }
+  std::copy(values.begin(), values.end(), A.A.valuePtr());
+  m_timers.assembly += since(t_asm);
+  const auto t_fac = Clock::now();
+  const bool ok = A.solver.factorize(A.A);
+  m_timers.factorization += since(t_fac);
+  if (!ok) return false;
+  const auto t_sol = Clock::now();
+  Eigen::VectorXd dv = A.solver.solve(b, A.last_y);
+  A.last_y = dv;
+  if (any_pinned) dv += z;
+  m_timers.solve += since(t_sol);
+  if (!dv.allFinite()) return false;
   const RowMatrixX3d x_before = m_x, v_before = m_v;
   const double strain_before = strain().first;
   m_v += Eigen::Map<const RowMatrixX3d>(dv.data(), n, 3);
-  apply_friction();
   m_x += h * m_v;
   for (int i = 0; i < n; ++i)
     if (m_pinned[i]) {
@@ -278,22 +238,6 @@ bool ClothSimulator::try_step(double h) {
   return true;
 }
 
-void ClothSimulator::apply_friction() {
-  auto& A = *m_asm;
-  // Coulomb friction on the constrained contacts: the tangential velocity drops by at most
-  // μ·|Δv_n|, with Δv_n the normal velocity change the contact imposed.
-  for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
-    const int i = A.contact_vertex[c];
-    if (A.normal_dv[i] <= 0) continue;
-    const Eigen::Vector3d n = A.contact[c].normal;
-    Eigen::Vector3d v = m_v.row(i).transpose();
-    const Eigen::Vector3d vt = v - v.dot(n) * n;
-    const double vtn = vt.norm();
-    if (vtn > 0) v -= vt * std::min(1.0, m_opt.friction * A.normal_dv[i] / vtn);
-    m_v.row(i) = v.transpose();
-  }
-}
-
 void ClothSimulator::resolve_contacts(const RowMatrixX3d& x_before) {
   const auto t0 = Clock::now();
   auto& A = *m_asm;
@@ -302,7 +246,6 @@ void ClothSimulator::resolve_contacts(const RowMatrixX3d& x_before) {
   const double band = 0.5 * m_opt.thickness;
   const double reach = band + 0.002;
   for (int i = 0; i < m_model.num_vertices; ++i) {
-    A.normal_dv[i] = 0.0;
     if (m_pinned[i] || A.safe[i] - (m_x.row(i) - x_before.row(i)).norm() > reach) continue;
     for (const Collider* c : m_colliders) {
       Contact ct;

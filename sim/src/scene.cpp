@@ -6,6 +6,7 @@
 #include "vfit/patterns/panel_mesh.hpp"
 
 #include <cmath>
+#include <random>
 
 namespace vfit::sim {
 namespace fs = std::filesystem;
@@ -85,6 +86,15 @@ Scene load_scene(const fs::path& file) {
     }
     s.start = s.rest;
     if (type != "obj") s.start.col(1).array() += c.value("height", 1.0);
+    if (j.contains("perturbation")) {
+      // Seeded uniform jitter of the start along y: the imperfections that let a real specimen
+      // buckle (a perfectly flat disc on a perfectly round support has no preferred fold).
+      const json& p = j["perturbation"];
+      const double a = p.at("amplitude").get<double>();
+      std::mt19937 rng(p.value("seed", 1u));
+      std::uniform_real_distribution<double> u(-a, a);
+      for (Eigen::Index i = 0; i < s.start.rows(); ++i) s.start(i, 1) += u(rng);
+    }
     s.fabric = load_fabric(j.value("fabric", std::string("cotton_jersey")));
     s.options.damping = s.fabric.damping;
     s.options.friction = s.fabric.friction;

@@ -79,6 +79,39 @@ TEST(ClothSim, SheetPinnedAtTwoCornersConvergesToRest) {
   EXPECT_LT(sim.positions().col(1).minCoeff(), scene.start.col(1).maxCoeff() - 0.3);
 }
 
+TEST(ClothSim, SheetDroppedOnASphereRestsOnItWithoutPenetration) {
+  // sim/scenes/sphere_drop.json: a 30 cm knit sheet dropped 3 cm onto a 40 cm sphere, μ = 0.8.
+  const Scene scene = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/sphere_drop.json");
+  std::vector<const Collider*> colliders;
+  for (const auto& o : scene.obstacles) colliders.push_back(o.get());
+  ASSERT_EQ(colliders.size(), 1u);
+  ClothSimulator sim(make_cloth_model(scene.rest, scene.faces, scene.fabric), scene.start, colliders, scene.options);
+  const RunStats st = run_to_rest(sim, scene.rule);
+  EXPECT_TRUE(st.converged);
+  const Eigen::RowVector3d centre(0, 0.3, 0);
+  const double radius = 0.2;
+  auto centroid = [&] { return Eigen::RowVector3d(sim.positions().colwise().mean()); };
+  const Eigen::RowVector3d c_rest = centroid();
+  // It stays at rest: another second of simulation moves nothing and nothing slides off.
+  RestRule more;
+  more.max_time = 1.0;
+  more.rest_speed = -1;
+  run_to_rest(sim, more);
+  EXPECT_LT(sim.max_speed(), 0.001);
+  EXPECT_LT((centroid() - c_rest).norm(), 0.001);
+  EXPECT_LT(std::hypot(centroid().x(), centroid().z()), 0.01);  // still centred on the sphere
+  // On the sphere and not through it (the exact distance to the analytic sphere), draped
+  // round it rather than lying flat: the corners hang well below the top.
+  int touching = 0;
+  for (int i = 0; i < sim.positions().rows(); ++i) {
+    const double d = (sim.positions().row(i) - centre).norm() - radius;
+    EXPECT_GT(d, 0.0) << "vertex " << i;
+    touching += d < 0.005;
+  }
+  EXPECT_GT(touching, 0.5 * sim.positions().rows());
+  EXPECT_LT(sim.positions().col(1).minCoeff(), centre.y() + radius - 0.05);
+}
+
 TEST(ClothSim, TwoPanelTubeSewsClosed) {
   // Two 20 × 20 cm panels facing each other 6 cm apart, stitched along both side edges.
   Sheet a = sheet(0.2, 0.03);

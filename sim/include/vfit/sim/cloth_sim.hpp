@@ -9,13 +9,12 @@
 /// positive semi-definite), f0 = −∇E + M·g − α·M·v0 (Rayleigh mass damping α) and M the lumped
 /// masses. The sparsity pattern is fixed, so CHOLMOD analyses it once and factorises per step.
 ///
-/// Contacts: constraint filtering (Baraff & Witkin 1998, section 5.3) applied to the matrix, so
-/// the direct solver still applies: a vertex near an obstacle that would end the step inside
-/// the collision thickness has its normal velocity prescribed so that it ends exactly at the
-/// thickness; an active-set pass adds vertices that still end inside and releases constraints
-/// whose reaction pulls. Coulomb friction then reduces the tangential velocity of each
-/// constrained vertex by at most μ·|Δv_n| before positions are advanced. A vertex that still
-/// ends inside half the thickness is projected out (a safety net, rarely active).
+/// Contacts: a stiff penalty inside the implicit solve against the tangent plane at each
+/// vertex's closest obstacle point, with Coulomb friction lagged in the normal force and
+/// treated as an implicit tangential damper (details in cloth_sim.cpp). The energy is smooth,
+/// so a resting garment has no contact set to toggle. Pinned vertices by constraint filtering
+/// (Baraff & Witkin 1998, section 5.3). A vertex that still ends inside half the thickness is
+/// projected out (a safety net for fast impacts, rarely active).
 ///
 /// Adaptive step: a step with non-finite values, or one that stretches a spring beyond
 /// `max_strain` (and beyond 1.2× the largest stretch before the step), is rolled back and retried at half the step; the step grows back after successes.
@@ -36,13 +35,18 @@ struct SimOptions {
   double damping = 0.5;            ///< α, 1/s (mass-proportional)
   double thickness = 0.003;        ///< m, collision thickness
   double friction = 0.5;           ///< Coulomb coefficient
+  /// Contact stiffness per unit vertex mass, 1/s² (N/m per kg): 2e6 sinks a vertex 5 µm under
+  /// its weight and 0.1 mm under a cloth pressure of 40 Pa (0.19 kg/m² knit).
+  double contact_rate = 2e6;
+  /// m/s: below this tangential speed friction is viscous (the vertex sticks), above it the
+  /// full μ·f_n opposes sliding.
+  double friction_slip_speed = 0.001;
   double max_push_speed = 0.3;     ///< m/s, fastest a penetrating vertex is pushed out (deep ones leave over several steps)
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
   /// Linear solver: CHOLMOD below `pcg_above` vertices, Jacobi-PCG above (measured by
   /// bench_sim: PCG wins on the full-size garments).
   int pcg_above = 1 << 30;
   SolverKind solver = SolverKind::Cholmod;  ///< backend up to pcg_above vertices (LaggedCholmod: measured slower on drapes)
-  int active_set_passes = 2;       ///< solves per step at most while the contact set changes
   double pcg_tolerance = 1e-5;     ///< relative residual of the PCG solve
 };
 
@@ -77,7 +81,6 @@ private:
   bool try_step(double h);
   void gather_contacts(double h);
   void resolve_contacts(const RowMatrixX3d& x_before);
-  void apply_friction();
 
   ClothModel m_model;
   RowMatrixX3d m_x, m_v;

@@ -11,9 +11,9 @@
 ///   model for inextensible surfaces"): for each interior edge with vertices (x0, x1) and
 ///   opposite vertices x2, x3, E = ½ · B · 3/(A0 + A1) · |Σ_i K_i x_i|² with cotangent weights K
 ///   from the flat rest state. The Hessian is constant; Σ K_i x_i = 0 for any flat state.
-/// - Contact penalty against a plane (n, c) at thickness δ (for penalty-based contact; the
-///   integrators use constraints instead): E = ½ k (δ − n·(x − c))² when the
-///   vertex is closer than δ, else 0.
+/// - Contact penalty against a plane (n, c) at thickness δ (the tangent plane at the closest
+///   obstacle point; ClothSimulator's body contact): E = ½ k (δ − n·(x − c))² when the vertex
+///   is closer than δ, else 0.
 #include <Eigen/Core>
 
 namespace vfit::sim {

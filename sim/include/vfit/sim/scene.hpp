@@ -11,11 +11,13 @@
 ///  "obstacles": [{"type": "sphere", "centre": [0, 0.6, 0], "radius": 0.2}],
 ///  "pin": "corners" | [vertex, …], "pin_count": 2, "pin_radius": 0.015, "gravity": [0, -9.81, 0],
 ///  "duration": 3.0, "stop_at_rest": true, "rest_speed": 0.001, "dt": 0.0333, "thickness": 0.003,
-///  "damping": 0.5, "friction": 0.5, "solver": "cholmod" | "pcg"}
+///  "damping": 0.5, "friction": 0.5, "solver": "cholmod" | "pcg",
+///  "perturbation": {"amplitude": 0.001, "seed": 1}}
 /// ```
 /// Generated cloths lie horizontally (in the x–z plane) at `height`, centred on x = z = 0;
 /// `"type": "disc"` takes `"radius"`; `"type": "obj"` takes `"file"` (its positions are the rest
-/// shape and the start). Lengths in m, time in s.
+/// shape and the start). `perturbation` jitters the start heights uniformly within ±amplitude
+/// (seeded): the imperfections that let a flat specimen choose its folds. Lengths in m, time in s.
 #include "vfit/sim/cloth_sim.hpp"
 #include "vfit/sim/sim_loop.hpp"
 
