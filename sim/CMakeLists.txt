@@ -11,6 +11,7 @@ add_library(vfit_sim
   src/fabric.cpp
   src/garment.cpp
   src/placement.cpp
+  src/sewn_model.cpp
   src/projective_sim.cpp
   src/scene.cpp
   src/sim_loop.cpp

@@ -152,8 +152,8 @@ bool ClothSimulator::try_step(double h) {
   // Body contacts: a penalty inside the implicit solve (Baraff & Witkin 1998, section 5, with
   // the stiffness and friction treated implicitly). A vertex closer than the thickness δ to an
   // obstacle feels E = ½·k·(δ − n·(x − p))² against the tangent plane at its closest point p
-  // (normal n, frozen for the step), k = m·contact_rate; its force is capped at a depth of δ
-  // (deeper vertices leave over several steps). Coulomb friction, lagged in the normal force
+  // (normal n, frozen for the step), k = m·contact_rate; deeper vertices leave over several
+  // steps, at most max_push_speed. Coulomb friction, lagged in the normal force
   // f_n of the step's start (Bridson, Fedkiw & Anderson 2002; Li et al. 2020, IPC), acts as a
   // tangential damper c = μ·f_n / max(|v_t|, ε_v): sliding vertices feel μ·f_n, slower ones
   // stick; being linear in v it enters the matrix (h·c·T) and keeps the step implicit. Smooth
@@ -161,19 +161,17 @@ bool ClothSimulator::try_step(double h) {
   for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
     const int i = A.contact_vertex[c];
     const Contact& ct = A.contact[c];
-    const double depth = m_opt.thickness - ct.distance;
+    // A deep vertex (placement, a fast impact) is pushed out by at most max_push_speed·h per
+    // step: the plane's offset d* = min(δ, d + max_push_speed·h).
+    const double offset = std::min(m_opt.thickness, ct.distance + m_opt.max_push_speed * h);
+    const double depth = offset - ct.distance;
     if (depth <= 0) continue;
     const double k = m_model.mass(i) * m_opt.contact_rate;
     const Eigen::Vector3d& nrm = ct.normal;
     const Eigen::Vector3d xi = m_x.row(i).transpose();
-    const double fn = k * std::min(depth, m_opt.thickness);
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    if (depth < m_opt.thickness) {
-      f.row(i) -= contact_gradient(xi, nrm, ct.point, m_opt.thickness, k).transpose();
-      H = contact_hessian(xi, nrm, ct.point, m_opt.thickness, k);
-    } else {
-      f.row(i) += fn * nrm.transpose();  // capped
-    }
+    const double fn = k * depth;
+    f.row(i) -= contact_gradient(xi, nrm, ct.point, offset, k).transpose();
+    const Eigen::Matrix3d H = contact_hessian(xi, nrm, ct.point, offset, k);
     Hv.row(i) += (H * m_v.row(i).transpose()).transpose();
     const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
     const Eigen::Vector3d vt = T * m_v.row(i).transpose();

@@ -1,19 +1,20 @@
 #include "vfit/sim/cloth_stepper.hpp"
 
+#include "vfit/core/error.hpp"
+
 #include <algorithm>
 #include <vector>
 
 namespace vfit::sim {
 
-void ClothStepper::weld_stitches() {
-  RowMatrixX3d& x = state_positions();
-  RowMatrixX3d& v = state_velocities();
-  for (int sweep = 0; sweep < 4; ++sweep)
-    for (const auto& s : model().stitches) {
-      const Eigen::RowVector3d xm = 0.5 * (x.row(s.i) + x.row(s.j)), vm = 0.5 * (v.row(s.i) + v.row(s.j));
-      x.row(s.i) = x.row(s.j) = xm;
-      v.row(s.i) = v.row(s.j) = vm;
-    }
+void ClothStepper::set_state(const RowMatrixX3d& x, const RowMatrixX3d& v, double time) {
+  if (x.rows() != model().num_vertices || v.rows() != model().num_vertices)
+    throw Error("cloth stepper: state does not match the model");
+  check_finite(x, "cloth stepper positions");
+  check_finite(v, "cloth stepper velocities");
+  state_positions() = x;
+  state_velocities() = v;
+  state_time() = time;
 }
 
 double ClothStepper::max_speed() const {

@@ -67,7 +67,7 @@ Eigen::Vector4d bending_weights(const Eigen::Vector3d& x0, const Eigen::Vector3d
   const double c01 = cot(e0, e1), c02 = cot(e0, e2), c03 = cot(-e0, e3), c04 = cot(-e0, e4);
   const double A0 = 0.5 * e0.cross(e1).norm(), A1 = 0.5 * e0.cross(e2).norm();
   Eigen::Vector4d K(c03 + c04, c01 + c02, -c01 - c03, -c02 - c04);
-  return K * std::sqrt(B * 3.0 / (A0 + A1));
+  return K * std::sqrt(B / bending_calibration * 3.0 / (A0 + A1));
 }
 
 double bending_energy(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& K) {

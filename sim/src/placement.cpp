@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace vfit::sim {
 
@@ -23,8 +24,29 @@ RowMatrixX3d place_garment(const Garment& g, const body::Body& b, const Placemen
     zmax = std::max(zmax, V(i, 2));
   }
   const double zc = 0.5 * (zmin + zmax);
+  // The panel tops go above the shoulders (the highest skin beside the neck, outside the head's
+  // width, below the neck joint + 15 cm), so that the shoulder seams close over the shoulders
+  // instead of pulling the straps against them.
+  double y_top = y_neck;
+  for (int i = 0; i < V.rows(); ++i)
+    if (std::abs(V(i, 0)) > 0.09 && std::abs(V(i, 0)) < shoulder_x && V(i, 1) < y_neck + 0.15 && V(i, 2) > zmin && V(i, 2) < zmax)
+      y_top = std::max(y_top, V(i, 1));
+  y_top += 0.5 * opt.clearance;
   const double ax = half_w + opt.clearance, az = 0.5 * (zmax - zmin) + opt.clearance;
-  const double r_wrap = 0.5 * (ax + az);
+  // Arc length along the ellipse (x, z) = (ax·sin θ, az·cos θ) from θ = 0, tabulated on
+  // [0, π/2]; theta_of_arc inverts it (beyond the quarter: π/2).
+  constexpr int steps = 512;
+  std::vector<double> arc(steps + 1, 0.0);
+  for (int k = 1; k <= steps; ++k) {
+    const double th = (k - 0.5) * 0.5 * M_PI / steps;
+    arc[k] = arc[k - 1] + std::hypot(ax * std::cos(th), az * std::sin(th)) * 0.5 * M_PI / steps;
+  }
+  const double quarter = arc[steps];
+  auto theta_of_arc = [&](double s) {
+    if (s >= quarter) return 0.5 * M_PI;
+    const int k = static_cast<int>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin()) - 1;
+    return (k + (s - arc[k]) / (arc[k + 1] - arc[k])) * 0.5 * M_PI / steps;
+  };
 
   RowMatrixX3d X(g.rest.rows(), 3);
   const auto offsets = g.meshed.vertex_offsets();
@@ -35,10 +57,28 @@ RowMatrixX3d place_garment(const Garment& g, const body::Body& b, const Placemen
     const std::string& region = panel.placement.region;
     if (region == "torso_front" || region == "torso_back") {
       const double sign = region == "torso_front" ? 1.0 : -1.0;
+      // Horizontal material distance maps to arc length on the ellipse (no stretch or squeeze
+      // round the sides). Where the panel is wider than the quarter ellipse (a flared skirt,
+      // a wide size), the ellipse grows there, so that front and back still meet at the side
+      // seams: the growth needed per 1 cm of height, spread as a cone whose semi-axis changes
+      // by at most 0.3 cm per cm of height (4 % vertical stretch at most).
+      const double y0 = pm.X.col(1).minCoeff(), band = 0.01, slope = 0.3;
+      const int bands = static_cast<int>((vmax - y0) / band) + 1;
+      auto band_of = [&](double y) { return std::clamp(static_cast<int>((y - y0) / band), 0, bands - 1); };
+      std::vector<double> need(bands, 1.0), smooth(bands, 1.0);
       for (Eigen::Index i = 0; i < pm.X.rows(); ++i) {
-        const double th = std::clamp(pm.X(i, 0) / r_wrap, -0.5 * M_PI, 0.5 * M_PI);
-        X.row(offsets[p] + i) << sign * ax * std::sin(th), y_neck - (vmax - pm.X(i, 1)),
-            zc + sign * az * std::cos(th);
+        double& s = need[band_of(pm.X(i, 1))];
+        s = std::max(s, std::abs(pm.X(i, 0)) / quarter);
+      }
+      for (int k = 0; k < bands; ++k)
+        for (int l = 0; l < bands; ++l) smooth[k] = std::max(smooth[k], need[l] - slope * std::abs(k - l) * band / ax);
+      for (Eigen::Index i = 0; i < pm.X.rows(); ++i) {
+        const double t = std::clamp((pm.X(i, 1) - y0) / band - 0.5, 0.0, bands - 1.0);
+        const int k = std::min(static_cast<int>(t), bands - 2 < 0 ? 0 : bands - 2);
+        const double scale = bands > 1 ? smooth[k] + (t - k) * (smooth[k + 1] - smooth[k]) : smooth[0];
+        const double th = std::copysign(theta_of_arc(std::abs(pm.X(i, 0)) / scale), pm.X(i, 0));
+        X.row(offsets[p] + i) << sign * scale * ax * std::sin(th), y_top - (vmax - pm.X(i, 1)),
+            zc + sign * scale * az * std::cos(th);
       }
     } else {
       const bool left = region == "arm_left";

@@ -1,4 +1,6 @@
 #include "vfit/sim/energies.hpp"
+#include "vfit/sim/cloth_model.hpp"
+#include "vfit/sim/scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -110,4 +112,34 @@ TEST(Contact, PenaltyDerivativesMatchAndVanishOutside) {
   EXPECT_LT((Eigen::MatrixXd(contact_hessian(inside, n, c, t, k)) - fd_jacobian(G, x)).norm(), 1e-5);
   EXPECT_EQ(contact_energy(c + 0.01 * n, n, c, t, k), 0.0);
   EXPECT_EQ(contact_gradient(c + 0.01 * n, n, c, t, k).norm(), 0.0);
+}
+
+TEST(Bending, SheetBentToACylinderStoresHalfBKappaSquaredPerArea) {
+  // B is the bending rigidity in N·m: a 60 × 60 cm sheet (CGAL meshing, 2 cm edges) rolled
+  // onto a cylinder of radius R, about either material axis, stores ½·B·A/R² (within 10 %:
+  // the missing stencils along the border and the triangulation's own variation).
+  vfit::RowMatrixX3d V, rest;
+  vfit::RowMatrixX3i F;
+  make_rectangle(0.6, 0.6, 0.02, V, F);
+  rest = vfit::RowMatrixX3d::Zero(V.rows(), 3);
+  rest.col(0) = V.col(0);
+  rest.col(1) = V.col(2);
+  Fabric fab;
+  fab.bending = 2e-5;
+  const ClothModel m = make_cloth_model(rest, F, fab);
+  for (int axis : {0, 1})
+    for (double R : {0.1, 0.25}) {
+      vfit::RowMatrixX3d X(rest.rows(), 3);
+      for (Eigen::Index i = 0; i < rest.rows(); ++i) {
+        const double u = rest(i, axis), w = rest(i, 1 - axis), th = u / R;
+        X.row(i) << R * std::sin(th), w, R * (1 - std::cos(th));
+      }
+      double E = 0;
+      for (const auto& b : m.bends) {
+        Eigen::Matrix<double, 4, 3> P;
+        for (int a = 0; a < 4; ++a) P.row(a) = X.row(b.v[a]);
+        E += bending_energy(P, b.K);
+      }
+      EXPECT_NEAR(E / (0.5 * fab.bending * 0.36 / (R * R)), 1.0, 0.1) << "axis " << axis << ", R " << R;
+    }
 }

@@ -65,7 +65,6 @@ public:
 
   const RowMatrixX3d& positions() const override { return m_x; }
   const RowMatrixX3d& velocities() const override { return m_v; }
-  void set_velocities(const RowMatrixX3d& v) { m_v = v; }
   const ClothModel& model() const override { return m_model; }
   double time() const override { return m_time; }
   int steps() const override { return m_steps; }
@@ -78,6 +77,7 @@ public:
 private:
   RowMatrixX3d& state_positions() override { return m_x; }
   RowMatrixX3d& state_velocities() override { return m_v; }
+  double& state_time() override { return m_time; }
   bool try_step(double h);
   void gather_contacts(double h);
   void resolve_contacts(const RowMatrixX3d& x_before);

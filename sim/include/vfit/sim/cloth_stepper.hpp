@@ -22,9 +22,9 @@ public:
   virtual void pin(int vertex) = 0;
   virtual void set_gravity_scale(double s) = 0;
   virtual void set_stitch_scale(double s) = 0;
-  /// Moves both ends of every stitch to their midpoint (velocities averaged): the seam is sewn
-  /// shut. Chains of stitches (four panels meet at an underarm) converge over a few sweeps.
-  void weld_stitches();
+  /// Replaces the state (positions m, velocities m/s, clock s): a drape continues on the sewn
+  /// model (sewn_model.hpp) from where the sewing stepper stopped.
+  void set_state(const RowMatrixX3d& x, const RowMatrixX3d& v, double time);
 
   virtual const RowMatrixX3d& positions() const = 0;
   virtual const RowMatrixX3d& velocities() const = 0;
@@ -42,9 +42,10 @@ public:
   std::pair<double, double> strain() const;
 
 protected:
-  /// Write access to the state, for weld_stitches.
+  /// Write access to the state, for set_state.
   virtual RowMatrixX3d& state_positions() = 0;
   virtual RowMatrixX3d& state_velocities() = 0;
+  virtual double& state_time() = 0;
 };
 
 }  // namespace vfit::sim

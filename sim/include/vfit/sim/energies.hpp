@@ -9,8 +9,13 @@
 ///   compressed spring (Choi & Ko 2002), which keeps the implicit system SPD.
 /// - Quadratic bending (Bergou, Wardetzky, Harmon, Zorin & Grinspun 2006, "A quadratic bending
 ///   model for inextensible surfaces"): for each interior edge with vertices (x0, x1) and
-///   opposite vertices x2, x3, E = ½ · B · 3/(A0 + A1) · |Σ_i K_i x_i|² with cotangent weights K
+///   opposite vertices x2, x3, E = ½ · B/c · 3/(A0 + A1) · |Σ_i K_i x_i|² with cotangent weights K
 ///   from the flat rest state. The Hessian is constant; Σ K_i x_i = 0 for any flat state.
+///   c = bending_calibration makes B the plate's bending rigidity in N·m (moment B·κ): summed
+///   over a CGAL Delaunay meshing, the uncalibrated energy of a flat sheet bent to a cylinder of
+///   radius R is 3.45 × ½·B·A/R² (measured, independent of R and the edge length; the edge
+///   Laplacian's cotangents lack the ½ of the vertex Laplacian and a generic triangulation
+///   adds its own constant). tests/sim/test_energies.cpp checks the calibrated cylinder.
 /// - Contact penalty against a plane (n, c) at thickness δ (the tangent plane at the closest
 ///   obstacle point; ClothSimulator's body contact): E = ½ k (δ − n·(x − c))² when the vertex
 ///   is closer than δ, else 0.
@@ -41,7 +46,8 @@ Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vec
                                      bool project, double k2 = 0, double limit = 0, double compression = 1);
 
 /// Quadratic-bending weights of an edge stencil from rest positions (2D material space or 3D):
-/// returns K (length 4) scaled so that E = ½ · |Σ K_i x_i|² already includes B·3/(A0+A1).
+/// returns K (length 4) scaled so that E = ½ · |Σ K_i x_i|² already includes B/c·3/(A0+A1).
+inline constexpr double bending_calibration = 3.45;
 Eigen::Vector4d bending_weights(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                                 const Eigen::Vector3d& x3, double bending_stiffness);
 double bending_energy(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& K);

@@ -61,6 +61,7 @@ public:
 private:
   RowMatrixX3d& state_positions() override { return m_x; }
   RowMatrixX3d& state_velocities() override { return m_v; }
+  double& state_time() override { return m_time; }
   void refactor();
   ClothModel m_model;
   RowMatrixX3d m_x, m_v;
