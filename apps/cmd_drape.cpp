@@ -37,6 +37,7 @@ void add_drape_command(CLI::App& app) {
   struct Args {
     std::string pattern, size, body, output, frames, png;
     double edge_cm = 0, damping = sim::DrapeOptions{}.damping, max_drape = sim::DrapeOptions{}.rest.max_time;
+    double coarse_cm = 100 * sim::DrapeOptions{}.coarse_edge;
     bool quiet = false;
     std::string integrator = "newton";
   };
@@ -45,7 +46,9 @@ void add_drape_command(CLI::App& app) {
   cmd->footer(
       "Example: vfit drape --pattern patterns/tshirt.json --size M --body out/bodies/body_030.obj --edge-cm 3 \\\n"
       "             -o drape.ply --png drape.png\n"
-      "At the default (full) resolution a drape takes many minutes; --edge-cm 3 takes about 15 s.");
+      "At the default (full) resolution the garment is sewn and draped meshed at --coarse-cm, then relaxed at\n"
+      "full resolution: about 12 s for the T-shirt XL (35k vertices), 6 s for the dress M; --edge-cm 3 takes 2-5 s.\n"
+      "Frames (--frames) of the coarse phases have the coarse mesh.");
   cmd->add_option("--pattern", a->pattern, "pattern file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--size", a->size, "garment size (default: the file's default)");
   cmd->add_option("--body", a->body, "body mesh written by vfit body / vfit bodies (with its .json sidecar)")->required();
@@ -58,6 +61,11 @@ void add_drape_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--damping", a->damping, "mass damping while sewing and draping, 1/s")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--max-drape-s", a->max_drape, "longest draping phase, simulated s")->capture_default_str()->check(CLI::Range(0.1, 100.0));
+  cmd->add_option("--coarse-cm", a->coarse_cm,
+                  "sew and drape meshed at this edge length first, then relax at the garment's own mesh (0: off; "
+                  "used when the coarse mesh has under half the vertices)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 20.0));
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
     const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
@@ -67,7 +75,8 @@ void add_drape_command(CLI::App& app) {
     opt.newton = a->integrator == "newton";
     opt.damping = a->damping;
     opt.rest.max_time = a->max_drape;
-    ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time)), !a->quiet);
+    opt.coarse_edge = a->coarse_cm / 100.0;
+    ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time + opt.fine_rest.max_time)), !a->quiet);
     long shown = 0;
     FrameWriter frames(a->frames);
     const auto r = sim::drape(g, b, opt, [&](const char* phase, const sim::ClothStepper& s) {
@@ -88,10 +97,13 @@ void add_drape_command(CLI::App& app) {
     side["fabric"] = g.fabric.name;
     side["seed"] = nullptr;  // deterministic: no random numbers
     write_sidecar(a->output, side);
-    std::printf("%s %s on %s: %d vertices; sewing %.2f s (%s), draping %.2f s simulated (%s); %d steps, %.1f s wall\n",
-                g.pattern.garment.c_str(), size.c_str(), a->body.c_str(), r.garment.num_vertices(), r.sewing.simulated_time,
-                r.seams_closed ? "seams closed" : "SEAMS OPEN", r.draping.simulated_time, r.converged ? "at rest" : "not converged",
-                r.sewing.steps + r.draping.steps, r.wall_time);
+    std::printf("%s %s on %s: %d vertices; ", g.pattern.garment.c_str(), size.c_str(), a->body.c_str(), r.garment.num_vertices());
+    if (r.coarse_vertices > 0) std::printf("sewn and draped at %d vertices, ", r.coarse_vertices);
+    std::printf("sewing %.2f s (%s), draping %.2f s simulated", r.sewing.simulated_time, r.seams_closed ? "seams closed" : "SEAMS OPEN",
+                r.draping.simulated_time);
+    if (r.coarse_vertices > 0) std::printf(", fine relaxation %.2f s", r.fine.simulated_time);
+    std::printf(" (%s); %d steps, %.1f s wall\n", r.converged ? "at rest" : "not converged",
+                r.sewing.steps + r.draping.steps + r.fine.steps, r.wall_time);
     std::printf("max seam gap %.2f mm, %d penetrating vertices, strain max %.1f%% mean %.2f%%\n", 1000 * r.max_seam_gap,
                 r.penetrations, 100 * r.max_strain, 100 * r.mean_strain);
     if (!a->png.empty()) {

@@ -1,6 +1,7 @@
 // End-to-end PBS figures: drapes the XL T-shirt and the M dress (default resolutions, or
-// --edge-cm) on the medium body of a body dataset and prints wall time, steps, time per step,
-// the share of assembly / factorisation / solve / collision, and peak memory.
+// --edge-cm) on the medium body of a body dataset and prints wall time, and per phase (sewing
+// and draping of the coarse meshing, relaxation of the fine one) steps, time per step, the
+// share of assembly / factorisation / solve / collision, and peak memory.
 //
 //   build/bench/bench_drape [--bodies out/bodies] [--body body_040] [--edge-cm 0]
 #include "vfit/core/blas_threads.hpp"
@@ -42,20 +43,24 @@ int main(int argc, char** argv) {
     for (const auto& [garment, size] : {std::pair{"tshirt", "XL"}, std::pair{"dress", "M"}}) {
       const sim::Garment g = sim::make_garment(pattern_dir() / (std::string(garment) + ".json"), size, edge_cm / 100);
       const auto r = sim::drape(g, b);
-      const int steps = r.sewing.steps + r.draping.steps;
-      const double a = r.sewing.timers.assembly + r.draping.timers.assembly,
-                   f = r.sewing.timers.factorization + r.draping.timers.factorization,
-                   s = r.sewing.timers.solve + r.draping.timers.solve,
-                   c = r.sewing.timers.collision + r.draping.timers.collision;
-      const double total = a + f + s + c;
       struct rusage ru;
       getrusage(RUSAGE_SELF, &ru);
-      std::printf("%-6s %-2s %6d vertices: %.1f s wall, %d steps (%.3f s/step), %s, %s, seam gap %.2f mm, %d penetrating;"
-                  " assembly %.0f%%, factorisation %.0f%%, solve %.0f%%, collision %.0f%%; peak RSS %.0f MB\n",
-                  garment, size, r.garment.num_vertices(), r.wall_time, steps, r.wall_time / std::max(1, steps),
-                  r.seams_closed ? "seams closed" : "seams OPEN", r.converged ? "at rest" : "not converged",
-                  1000 * r.max_seam_gap, r.penetrations, 100 * a / total, 100 * f / total, 100 * s / total,
-                  100 * c / total, ru.ru_maxrss / 1024.0);
+      std::printf("%-6s %-2s %6d vertices: %.1f s wall, %s, %s, seam gap %.2f mm, %d penetrating, peak RSS %.0f MB\n",
+                  garment, size, r.garment.num_vertices(), r.wall_time, r.seams_closed ? "seams closed" : "seams OPEN",
+                  r.converged ? "at rest" : "not converged", 1000 * r.max_seam_gap, r.penetrations, ru.ru_maxrss / 1024.0);
+      auto phase = [](const char* name, const sim::RunStats& p, int vertices) {
+        const double total = p.timers.assembly + p.timers.factorization + p.timers.solve + p.timers.collision;
+        if (p.steps == 0) return;
+        std::printf("  %-8s %6d vertices: %5.1f s wall, %3d steps (%.3f s/step), %.2f s simulated, %s (net motion %.1f mm/s);"
+                    " assembly %.0f%%, factorisation %.0f%%, solve %.0f%%, collision %.0f%%\n",
+                    name, vertices, p.wall_time, p.steps, p.wall_time / p.steps, p.simulated_time,
+                    p.converged ? "at rest" : "not at rest", 1000 * p.window_speed, 100 * p.timers.assembly / total,
+                    100 * p.timers.factorization / total, 100 * p.timers.solve / total, 100 * p.timers.collision / total);
+      };
+      const int coarse = r.coarse_vertices > 0 ? r.coarse_vertices : r.garment.num_vertices();
+      phase("sewing", r.sewing, coarse);
+      phase("draping", r.draping, coarse);
+      phase("fine", r.fine, r.garment.num_vertices());
       std::fflush(stdout);
     }
   } catch (const std::exception& e) {

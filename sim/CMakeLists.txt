@@ -10,10 +10,11 @@ add_library(vfit_sim
   src/drape.cpp
   src/fabric.cpp
   src/garment.cpp
+  src/garment_upsampling.cpp
   src/placement.cpp
-  src/sewn_model.cpp
   src/projective_sim.cpp
   src/scene.cpp
+  src/sewn_model.cpp
   src/sim_loop.cpp
   src/spd_solver.cpp)
 add_library(vfit::sim ALIAS vfit_sim)

@@ -1,9 +1,11 @@
 #include "vfit/sim/drape.hpp"
 
+#include "vfit/sim/garment_upsampling.hpp"
 #include "vfit/sim/sewn_model.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 
 namespace vfit::sim {
@@ -15,40 +17,86 @@ int count_penetrations(const RowMatrixX3d& X, const MeshCollider& body) {
   return n;
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::unique_ptr<ClothStepper> make_stepper(const DrapeOptions& opt, ClothModel m, const RowMatrixX3d& x,
+                                           const Collider& body, double friction) {
+  if (opt.newton) {
+    SimOptions so = opt.sim;
+    so.damping = opt.damping;
+    so.friction = friction;
+    return std::make_unique<ClothSimulator>(std::move(m), x, std::vector<const Collider*>{&body}, so);
+  }
+  ProjectiveOptions po = opt.projective;
+  po.damping = opt.damping;
+  po.friction = friction;
+  return std::make_unique<ProjectiveClothSimulator>(std::move(m), x, std::vector<const Collider*>{&body}, po);
+}
+
+/// Stitch stiffness: ×0.25 m / largest gap (wide gaps close gently, the last millimetres
+/// quickly), doubled every 0.5 s of sewing (a seam held open by a snug fit still closes), the
+/// first factor up to ×1000 and the doubling up to ×100.
+double stitch_scale(double gap, double t = 0.0) {
+  return std::clamp(0.25 / std::max(gap, 1e-6), 1.0, 1000.0) * std::min(100.0, std::exp2(t / 0.5));
+}
+
+/// The final state's statistics.
+void finish(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim, const MeshCollider& body) {
+  r.garment = TriMesh{X, g.faces};
+  r.max_seam_gap = 0;
+  for (const auto& [i, j] : g.stitches) r.max_seam_gap = std::max(r.max_seam_gap, (X.row(i) - X.row(j)).norm());
+  r.penetrations = count_penetrations(X, body);
+  std::tie(r.max_strain, r.mean_strain) = sim.strain();
+}
+
+}  // namespace
+
 DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt,
                   const std::function<void(const char*, const ClothStepper&)>& frame) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   const MeshCollider collider(b.skin);
-  const RowMatrixX3d x0 = place_garment(g, b, opt.placement);
   ClothModel model = make_cloth_model(g.rest, g.faces, g.fabric, g.stitches, opt.stitch_stiffness);
-  auto make_stepper = [&](ClothModel m, const RowMatrixX3d& x, double friction) -> std::unique_ptr<ClothStepper> {
-    if (opt.newton) {
-      SimOptions so = opt.sim;
-      so.damping = opt.damping;
-      so.friction = friction;
-      return std::make_unique<ClothSimulator>(std::move(m), x, std::vector<const Collider*>{&collider}, so);
-    }
-    ProjectiveOptions po = opt.projective;
-    po.damping = opt.damping;
-    po.friction = friction;
-    return std::make_unique<ProjectiveClothSimulator>(std::move(m), x, std::vector<const Collider*>{&collider}, po);
-  };
   const SewnModel sewn = sew_model(model, g.rest, g.fabric);
+  DrapeResult r;
+  // Coarse to fine: sew and drape a coarser meshing of the same pattern, carry it here, relax.
+  if (opt.coarse_edge > 0) {
+    const Garment coarse = make_garment(g.pattern, opt.coarse_edge);
+    if (coarse.rest.rows() < opt.coarse_share * g.rest.rows()) {
+      DrapeOptions copt = opt;
+      copt.coarse_edge = 0;
+      const DrapeResult rc = drape(coarse, b, copt, frame);
+      r.sewing = rc.sewing;
+      r.draping = rc.draping;
+      r.seams_closed = rc.seams_closed;
+      r.coarse_vertices = static_cast<int>(coarse.rest.rows());
+      const RowMatrixX3d X = upsample(upsampling_matrix(coarse, g), rc.garment.V);
+      const double t = rc.sewing.simulated_time + rc.draping.simulated_time;
+      DrapeOptions fopt = opt;
+      fopt.sim.dt = opt.fine_dt;
+      auto sim = make_stepper(fopt, r.seams_closed ? sewn.model : model, r.seams_closed ? sewn.gather(X) : X, collider,
+                              g.fabric.friction);
+      sim->set_state(r.seams_closed ? sewn.gather(X) : X, RowMatrixX3d::Zero(sim->model().num_vertices, 3), t);
+      sim->set_stitch_scale(stitch_scale(0.0));
+      r.fine = run_to_rest(*sim, opt.fine_rest, [&](const ClothStepper& s) {
+        if (frame) frame("fine", s);
+        return true;
+      });
+      r.converged = r.fine.converged;  // the coarse drape only has to come close
+      finish(r, g, r.seams_closed ? sewn.scatter(sim->positions()) : sim->positions(), *sim, collider);
+      r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+      return r;
+    }
+  }
+  const RowMatrixX3d x0 = place_garment(g, b, opt.placement);
   // Sewing without friction: stitches pull panel edges over the shoulders, and sticking skin
   // would hold them apart (as cloth is slid into place on a dress form before it is pinned).
-  std::unique_ptr<ClothStepper> stepper = make_stepper(model, x0, 0.0);
-  DrapeResult r;
-  // Sewing: no gravity, stop when the seams are closed.
+  std::unique_ptr<ClothStepper> stepper = make_stepper(opt, model, x0, collider, 0.0);
   stepper->set_gravity_scale(0.0);
   RestRule sew;
   sew.max_time = opt.sew_time;
   sew.rest_speed = -1;  // never "at rest": the frame callback stops the phase
-  // Stitch stiffness: ×0.25 m / largest gap (wide gaps close gently, the last millimetres
-  // quickly), doubled every 0.5 s of sewing (a seam held open by a snug fit still closes),
-  // up to ×1000 (×10⁵ with the doubling).
-  auto stitch_scale = [](double gap, double t = 0.0) {
-    return std::clamp(0.25 / std::max(gap, 1e-6), 1.0, 1000.0) * std::min(100.0, std::exp2(t / 0.5));
-  };
   stepper->set_stitch_scale(stitch_scale(stepper->max_stitch_gap()));
   r.sewing = run_to_rest(*stepper, sew, [&](const ClothStepper& s) {
     if (frame) frame("sewing", s);
@@ -58,42 +106,41 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
   r.seams_closed = stepper->max_stitch_gap() <= opt.seam_gap;
   // Draping under gravity to rest, with the fabric's friction: on the sewn model (stitched
   // vertices merged, seams shut exactly) once the seams are closed, else on the stitched one
-  // with stitches at full strength.
+  // with its stitches as stiff as sewing left them.
   {
     const RowMatrixX3d x = r.seams_closed ? sewn.gather(stepper->positions()) : stepper->positions();
     const RowMatrixX3d v = r.seams_closed ? sewn.gather(stepper->velocities()) : stepper->velocities();
-    std::unique_ptr<ClothStepper> next = make_stepper(r.seams_closed ? sewn.model : model, x, g.fabric.friction);
+    std::unique_ptr<ClothStepper> next = make_stepper(opt, r.seams_closed ? sewn.model : model, x, collider, g.fabric.friction);
     next->set_state(x, v, stepper->time());
+    next->set_stitch_scale(stitch_scale(0.0));
     stepper = std::move(next);
   }
   ClothStepper& sim = *stepper;
-  sim.set_gravity_scale(1.0);
-  sim.set_stitch_scale(stitch_scale(0.0));
   r.draping = run_to_rest(sim, opt.rest, [&](const ClothStepper& s) {
     if (frame) frame("draping", s);
     return true;
   });
-  const RowMatrixX3d X = r.seams_closed ? sewn.scatter(sim.positions()) : sim.positions();
   r.converged = r.draping.converged;
-  r.garment = TriMesh{X, g.faces};
-  r.max_seam_gap = 0;
-  for (const auto& [i, j] : g.stitches) r.max_seam_gap = std::max(r.max_seam_gap, (X.row(i) - X.row(j)).norm());
-  r.penetrations = count_penetrations(X, collider);
-  std::tie(r.max_strain, r.mean_strain) = sim.strain();
-  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  finish(r, g, r.seams_closed ? sewn.scatter(sim.positions()) : sim.positions(), sim, collider);
+  r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }
 
 nlohmann::json to_json(const DrapeResult& r) {
-  return {{"converged", r.converged},
-          {"seams_closed", r.seams_closed},
-          {"max_seam_gap_mm", 1000 * r.max_seam_gap},
-          {"penetrations", r.penetrations},
-          {"max_strain", r.max_strain},
-          {"mean_strain", r.mean_strain},
-          {"wall_time_s", r.wall_time},
-          {"sewing", to_json(r.sewing)},
-          {"draping", to_json(r.draping)}};
+  nlohmann::json j = {{"converged", r.converged},
+                      {"seams_closed", r.seams_closed},
+                      {"max_seam_gap_mm", 1000 * r.max_seam_gap},
+                      {"penetrations", r.penetrations},
+                      {"max_strain", r.max_strain},
+                      {"mean_strain", r.mean_strain},
+                      {"wall_time_s", r.wall_time},
+                      {"sewing", to_json(r.sewing)},
+                      {"draping", to_json(r.draping)}};
+  if (r.coarse_vertices > 0) {
+    j["coarse_vertices"] = r.coarse_vertices;
+    j["fine"] = to_json(r.fine);
+  }
+  return j;
 }
 
 }  // namespace vfit::sim

@@ -3,8 +3,12 @@
 namespace vfit::sim {
 
 Garment make_garment(const std::filesystem::path& file, const std::string& size, double edge_length) {
+  return make_garment(patterns::load_pattern(file, size), edge_length);
+}
+
+Garment make_garment(const patterns::Pattern& pattern, double edge_length) {
   Garment g;
-  g.pattern = patterns::load_pattern(file, size);
+  g.pattern = pattern;
   patterns::MeshOptions opt;
   opt.edge_length = edge_length;
   g.meshed = patterns::mesh_pattern(g.pattern, opt);

@@ -1,6 +1,7 @@
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/sim/drape.hpp"
+#include "vfit/sim/garment_upsampling.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,19 +23,17 @@ const body::BodyDataset& bodies() {
 
 class CoarseDrape : public ::testing::TestWithParam<std::pair<int, const char*>> {};
 
-// A coarse T-shirt (4 cm edges), size S on a small body and XL on a large one: the seams sew shut, nothing ends
-// inside the body (independent winding-number test), and the shirt hangs from the shoulders.
+// A coarse T-shirt (4 cm edges), size S on a small body and XL on a large one: the seams sew shut and stay
+// shut (the sewn model merges them), the drape comes to rest, nothing ends inside the body (independent
+// winding-number test), and the shirt hangs from the shoulders.
 TEST_P(CoarseDrape, TshirtSewsShutAndStaysOutsideTheBody) {
   const auto& rec = bodies().bodies[GetParam().first];
   const body::Body b = body::BodyModel::shipped().build(rec.params);
   const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", GetParam().second, 0.04);
-  sim::DrapeOptions opt;
-  opt.rest.max_time = 2.0;
-  const sim::DrapeResult r = sim::drape(g, b, opt);
+  const sim::DrapeResult r = sim::drape(g, b);
   EXPECT_TRUE(r.seams_closed);
-  // After draping; sewing itself ends below 1 mm. Seams reopen by a few mm under gravity (open in
-  // issue 4; 3.8 mm for XL with the pthread OpenBLAS build, 2.x mm with the serial one).
-  EXPECT_LT(r.max_seam_gap, 0.005);
+  EXPECT_EQ(r.max_seam_gap, 0.0);
+  EXPECT_TRUE(r.converged) << "net motion " << 1000 * r.draping.window_speed << " mm/s";
   EXPECT_EQ(r.penetrations, 0);
   EXPECT_TRUE(r.garment.V.allFinite());
   const auto [lo, hi] = bounding_box(r.garment.V);
@@ -46,6 +45,34 @@ TEST_P(CoarseDrape, TshirtSewsShutAndStaysOutsideTheBody) {
 
 INSTANTIATE_TEST_SUITE_P(SmallAndLarge, CoarseDrape,
                          ::testing::Values(std::pair{0, "S"}, std::pair{2, "XL"}));
+
+// Coarse to fine: a 2 cm T-shirt M is sewn and draped at 4 cm, carried over and relaxed: seams shut, at
+// rest, outside the body, and the relaxation only adds detail (it stays close to the carried coarse drape).
+TEST(CoarseToFineDrape, RelaxesTheCarriedCoarseDrapeAtRest) {
+  const auto& rec = bodies().bodies[1];
+  const body::Body b = body::BodyModel::shipped().build(rec.params);
+  const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.02);
+  sim::DrapeOptions opt;
+  opt.coarse_edge = 0.04;
+  const sim::DrapeResult r = sim::drape(g, b, opt);
+  ASSERT_GT(r.coarse_vertices, 0);
+  EXPECT_LT(r.coarse_vertices, g.rest.rows() / 2);
+  EXPECT_EQ(r.garment.num_vertices(), g.rest.rows());
+  EXPECT_GT(r.fine.steps, 0);
+  EXPECT_TRUE(r.seams_closed);
+  EXPECT_EQ(r.max_seam_gap, 0.0);
+  EXPECT_TRUE(r.converged) << "net motion " << 1000 * r.fine.window_speed << " mm/s";
+  EXPECT_EQ(r.penetrations, 0);
+  // The same garment draped at 4 cm, carried to 2 cm without relaxing: within a few cm everywhere.
+  sim::DrapeOptions copt;
+  copt.coarse_edge = 0;
+  const sim::Garment coarse = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.04);
+  const sim::DrapeResult rc = sim::drape(coarse, b, copt);
+  const RowMatrixX3d carried = sim::upsample(sim::upsampling_matrix(coarse, g), rc.garment.V);
+  const double mean = (r.garment.V - carried).rowwise().norm().mean();
+  EXPECT_GT(mean, 0.0);
+  EXPECT_LT(mean, 0.01);
+}
 
 TEST(Placement, PanelsStartOutsideTheTorsoAndSleevesAroundTheArms) {
   const body::Body b = body::BodyModel::shipped().build({});

@@ -35,12 +35,14 @@ struct SimOptions {
   double damping = 0.5;            ///< α, 1/s (mass-proportional)
   double thickness = 0.003;        ///< m, collision thickness
   double friction = 0.5;           ///< Coulomb coefficient
-  /// Contact stiffness per unit vertex mass, 1/s² (N/m per kg): 2e6 sinks a vertex 5 µm under
-  /// its weight and 0.1 mm under a cloth pressure of 40 Pa (0.19 kg/m² knit).
-  double contact_rate = 2e6;
+  /// Contact stiffness per unit vertex mass, 1/s² (N/m per kg): 1e7 sinks a vertex 1 µm under
+  /// its weight and 1.3 mm under the 2 kPa a snug woven (0.15 kg/m²) presses on a hip; measured
+  /// on the 3 cm dress S on a large body: 32 vertices inside at 2e6, 2 at 1e7, while 3e7 holds
+  /// the seams of that tight fit 6 mm open.
+  double contact_rate = 1e7;
   /// m/s: below this tangential speed friction is viscous (the vertex sticks), above it the
   /// full μ·f_n opposes sliding.
-  double friction_slip_speed = 0.001;
+  double friction_slip_speed = 1e-4;
   double max_push_speed = 0.3;     ///< m/s, fastest a penetrating vertex is pushed out (deep ones leave over several steps)
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
   /// Linear solver: CHOLMOD below `pcg_above` vertices, Jacobi-PCG above (measured by

@@ -1,8 +1,9 @@
 #pragma once
 /// \file drape.hpp
-/// Physically based drape of a garment on a body: place the panels, sew (gravity off, stitches
-/// pull the seams closed until every seam gap is under `seam_gap`), then drape under gravity to
-/// static equilibrium (the rest rule of sim_loop.hpp), with the body as a static collider.
+/// Physically based drape of a garment on a body: place the panels, sew (gravity and friction
+/// off, stitches pull the seams closed until every seam gap is under `seam_gap`), merge the
+/// stitched vertices (sewn_model.hpp), then drape under gravity to static equilibrium (the rest
+/// rule of sim_loop.hpp), with the body as a static collider. Optionally coarse to fine.
 #include "vfit/body/body_model.hpp"
 #include "vfit/sim/garment.hpp"
 #include "vfit/sim/cloth_sim.hpp"
@@ -18,11 +19,12 @@ namespace vfit::sim {
 
 struct DrapeOptions {
   /// N/m per stitch at the start; it grows as the seams close (×0.25 m / largest gap, up to
-  /// ×1000), so that wide gaps close gently and the last millimetres quickly.
+  /// ×1000), so that wide gaps close gently and the last millimetres quickly, and doubles
+  /// every 0.5 s of sewing (up to ×100), so that a seam held open by a snug fit still closes.
   double stitch_stiffness = 0.5;
   double seam_gap = 0.001;         ///< m, sewing ends when every stitch is shorter
   double sew_time = 3.0;           ///< s, longest sewing phase
-  RestRule rest{0.002, 1.0, 5.0, 0.015};  ///< drape: rest speed (m/s), window (s), max time (s), moving share
+  RestRule rest{0.001, 1.0, 20.0, 0.005};  ///< drape: rest speed (m/s), window (s), max time (s), moving share
   /// Mass damping during sewing and draping, 1/s (the fabric's own value is for dynamics; only
   /// the rest shape matters here, and stronger damping reaches it sooner).
   double damping = 4.0;
@@ -30,14 +32,33 @@ struct DrapeOptions {
   /// local/global projective integrator (one factorisation per garment, about 15× faster per
   /// step, but its contact handling does not yet sew reliably on bodies: experimental).
   bool newton = true;
-  SimOptions sim;                  ///< Newton integrator settings; friction from the fabric
+  /// Newton integrator settings; friction from the fabric. Steps of up to 0.1 s: only the rest
+  /// shape matters, and backward Euler's large steps reach it in a third of the steps of 1/30 s
+  /// (measured on the 3 cm T-shirt XL / dress M: 2.4 / 2.3 s instead of 5.1 / 3.9 s wall; the rest
+  /// shapes differ by 4.3 / 2.0 mm on average, the spread of the folds friction picks).
+  SimOptions sim = [] {
+    SimOptions s;
+    s.dt = 0.1;
+    return s;
+  }();
   ProjectiveOptions projective;    ///< local/global integrator settings; friction from the fabric
   PlacementOptions placement;
+  /// Coarse to fine, m (0: off): a garment finer than this is first sewn and draped meshed at
+  /// `coarse_edge` (when that meshing has fewer than `coarse_share` × its vertices), carried to
+  /// its own mesh by the barycentric map of garment_upsampling.hpp (seams stay matched) and
+  /// relaxed there under `fine_rest`: the fine mesh only adds the folds the coarse one cannot
+  /// hold, so a few fine steps replace the whole drape at full resolution.
+  double coarse_edge = 0.03;
+  double coarse_share = 0.5;
+  RestRule fine_rest{0.002, 1.0, 8.0, 0.005};
+  double fine_dt = 0.5;  ///< s, largest step of the fine relaxation (one factorisation each)
 };
 
 struct DrapeResult {
   TriMesh garment;          ///< the draped garment (all panels, fixed vertex order)
-  RunStats sewing, draping;
+  RunStats sewing, draping;  ///< of the coarse garment when draped coarse to fine
+  RunStats fine;             ///< the relaxation on the garment's own mesh (coarse to fine only)
+  int coarse_vertices = 0;   ///< vertices of the coarse meshing (0: draped at its own mesh)
   bool seams_closed = false, converged = false;
   double max_seam_gap = 0;  ///< m
   int penetrations = 0;     ///< garment vertices inside the body (winding number test)

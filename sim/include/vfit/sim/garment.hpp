@@ -25,5 +25,7 @@ struct Garment {
 
 /// Loads, meshes (`edge_length` m, 0 = the pattern's default) and assembles a garment.
 Garment make_garment(const std::filesystem::path& pattern_file, const std::string& size, double edge_length = 0);
+/// The same from a pattern already loaded at its size (e.g. another meshing of a garment).
+Garment make_garment(const patterns::Pattern& pattern, double edge_length = 0);
 
 }  // namespace vfit::sim
