@@ -58,7 +58,8 @@ void add_dataset_command(CLI::App& app) {
       ->default_str("2");
   cmd->add_option("--max-drape-s", a->opt.drape.rest.max_time, "longest draping phase, simulated s")->capture_default_str();
   cmd->add_option("--rest-speed-mm-s", a->opt.drape.rest.rest_speed,
-                  "at rest when the net motion over the rest window stays below this (98.5% of vertices), mm/s")
+                  "at rest when the net motion over the 1 s rest window stays below this (99.5% of vertices), mm/s; "
+                  "drapes coarse to fine (the default at full resolution) are judged by their fine relaxation (2 mm/s)")
       ->transform([](std::string s) { return std::to_string(std::stod(s) / 1000); })
       ->default_str(std::to_string(1000 * a->opt.drape.rest.rest_speed).substr(0, 3));
   cmd->add_option("--accept-penetrating", a->opt.accept_penetrating, "most vertices inside the body in a usable drape")

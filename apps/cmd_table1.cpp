@@ -169,13 +169,22 @@ void add_table1_command(CLI::App& app) {
       if (fs::exists(sidecar_path(a->rules[i]))) e.train = read_json(sidecar_path(a->rules[i]));
       pipeline::EvaluateOptions eo;
       eo.repeats = a->repeats;
-      e.eval = pipeline::evaluate_rule(e.rule, e.data, eo);
-      // The main rules also carried to the pattern's own (full) resolution, for the timings.
+      // The pattern as the dataset recorded it, else the shipped one of that name.
+      std::filesystem::path pattern = e.data.garment.at("pattern").get<std::string>();
+      if (!std::filesystem::exists(pattern)) pattern = pattern_dir() / pattern.filename();
+      // Two-level refinement, its coarse space the pattern's 5 cm meshing, for rules finer than that.
+      constexpr double kCoarseSpaceEdge = 0.05;
       const double edge = e.data.garment.value("edge_length_m", 0.0);
+      std::optional<Eigen::SparseMatrix<double>> space;
+      if (edge == 0 || edge < kCoarseSpaceEdge) {
+        const sim::Garment g5 = sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge),
+                           own = sim::make_garment(pattern, e.rule.size, edge);
+        if (own.rest.rows() == e.rule.garment_vertices() && g5.rest.rows() < own.rest.rows() / 4)
+          space = pipeline::upsampling_matrix(g5, own);
+      }
+      e.eval = pipeline::evaluate_rule(e.rule, e.data, eo, space ? &*space : nullptr);
+      // The main rules also carried to the pattern's own (full) resolution, for the timings.
       if (entries.size() < 2 && edge > 0 && !a->no_full_res) {
-        // The pattern as the dataset recorded it, else the shipped one of that name.
-        std::filesystem::path pattern = e.data.garment.at("pattern").get<std::string>();
-        if (!std::filesystem::exists(pattern)) pattern = pattern_dir() / pattern.filename();
         const sim::Garment coarse = sim::make_garment(pattern, e.rule.size, edge), fine = sim::make_garment(pattern, e.rule.size, 0);
         const auto U = pipeline::upsampling_matrix(coarse, fine);
         const learn::Rule fine_rule = pipeline::upsample_rule(e.rule, U, fine.faces);
@@ -183,7 +192,6 @@ void add_table1_command(CLI::App& app) {
         for (int k : e.data.rows_of("test")) bodies.push_back(e.data.body(k));
         // Two-level refinement; its coarse space is the pattern's 5 cm meshing (or the rule's own
         // mesh if that is coarser), whatever resolution the rule was learned at.
-        constexpr double kCoarseSpaceEdge = 0.05;
         const auto P = edge >= kCoarseSpaceEdge ? U : pipeline::upsampling_matrix(sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge), fine);
         e.full = pipeline::time_rule(fine_rule, bodies, eo, &P);
       }

@@ -2,10 +2,11 @@
 # Drapes every size of both garments on one small, one medium and one large body of a body
 # dataset and prints a table (status, seam gap, penetrations, wall time per drape).
 #   bench/drape_matrix.sh [BODIES_DIR=out/bodies] [EDGE_CM=3] [OUT=out/drape_matrix]
+# EDGE_CM=0: the patterns' own resolution (draped coarse to fine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BODIES=${1:-out/bodies}; EDGE=${2:-3}; OUT=${3:-out/drape_matrix}
-VFIT=build/apps/vfit
+VFIT=${VFIT:-build/apps/vfit}
 [ -f "$BODIES/manifest.json" ] || $VFIT bodies -o "$BODIES" -q
 mkdir -p "$OUT"
 # The first test body of each class.
@@ -23,14 +24,16 @@ run() {
   set -- $1
   local out="$OUT/$3-$4-$1-$2.ply"
   [ -f "$out.json" ] && return 0  # resume: finished drapes are kept
-  if ! build/apps/vfit drape --pattern patterns/$3.json --size $4 --body "$BODIES/$2.obj" --edge-cm "$EDGE" \
+  local edge=(--edge-cm "$EDGE")
+  [ "$EDGE" = 0 ] && edge=()
+  if ! "$VFIT" drape --pattern patterns/$3.json --size $4 --body "$BODIES/$2.obj" "${edge[@]}" \
       -o "$out" -q > /dev/null 2> "$out.err"; then
     echo "FAILED $3 $4 on $2 ($1): $(tail -1 "$out.err")"
   fi
   rm -f "$out.err"
   return 0
 }
-export -f run; export OUT BODIES EDGE
+export -f run; export OUT BODIES EDGE VFIT
 printf '%s\n' "${jobs[@]}" | xargs -P "${VFIT_JOBS:-2}" -I{} bash -c 'run "{}"'
 python3 - "$OUT" <<'PY'
 import json, glob, os, sys

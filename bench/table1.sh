@@ -6,13 +6,13 @@
 # and rules are kept.
 #
 #   bench/table1.sh            reduced default (the README's main job): 33 bodies (8 training +
-#                              3 test per class), XL T-shirt and M dress on 5 cm meshes, relaxed
-#                              drape acceptance; about 4 minutes on 2 cores after the build.
+#                              3 test per class), XL T-shirt and M dress on 5 cm meshes; about
+#                              1.5 minutes on 2 cores after the build.
 #   bench/table1.sh --full     81 bodies (72 + 9), all 8 garment sizes at the patterns' own
-#                              resolution (~35k-vertex XL T-shirt, ~19k-vertex M dress), strict
-#                              acceptance. Not feasible on 2 cores with the present simulator
-#                              (a full-resolution drape takes many minutes; see README).
-# Options: --edge-cm E  --per-class N  --all-sizes  -j N (parallel drapes)  -o DIR
+#                              resolution (~35k-vertex XL T-shirt, ~19k-vertex M dress; drapes
+#                              coarse to fine), into out/table1-full.
+#   bench/table1.sh --full --main-sizes   the same for the XL T-shirt and the M dress only.
+# Options: --edge-cm E  --per-class N  --all-sizes  --main-sizes  -j N (parallel drapes)  -o DIR
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VFIT=${VFIT:-build/apps/vfit}
@@ -22,20 +22,22 @@ PER_CLASS=11
 TEST_PER_CLASS=3
 SIZES=main
 JOBS=()
-ACCEPT=(--rest-speed-mm-s 10 --accept-seam-gap-mm 5 --accept-penetrating 3)
+MAIN_ONLY=
 while [ $# -gt 0 ]; do
   case "$1" in
-    --full) PER_CLASS=27; EDGE=; SIZES=all; OUT=out/table1-full; ACCEPT=() ;;
+    --full) PER_CLASS=27; EDGE=; SIZES=all; OUT=out/table1-full ;;
     --edge-cm) EDGE=$2; shift ;;
     --per-class) PER_CLASS=$2; shift ;;
     --all-sizes) SIZES=all ;;
+    --main-sizes) MAIN_ONLY=1 ;;
     -j) JOBS=(-j "$2"); shift ;;
     -o) OUT=$2; shift ;;
-    -h|--help) sed -n 2,18p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,17p "$0"; exit 0 ;;
     *) echo "table1.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
 done
+[ -n "$MAIN_ONLY" ] && SIZES=main
 [ -x "$VFIT" ] || { echo "table1.sh: $VFIT not built; run scripts/build.sh" >&2; exit 1; }
 start=$(date +%s)
 EDGE_OPT=()
@@ -56,7 +58,7 @@ for gs in "${GARMENTS[@]}"; do
   set -- $gs
   g=$1; s=$2
   echo "== drapes: $g $s =="
-  "$VFIT" dataset --pattern "patterns/$g.json" --size "$s" --bodies "$OUT/bodies" "${EDGE_OPT[@]}" "${ACCEPT[@]}" \
+  "$VFIT" dataset --pattern "patterns/$g.json" --size "$s" --bodies "$OUT/bodies" "${EDGE_OPT[@]}" \
     "${JOBS[@]}" -o "$OUT/drapes/$g-$s"
   echo "== rule: $g $s =="
   if [ ! -f "$OUT/rules/$g-$s.rule" ] || [ "$OUT/drapes/$g-$s/positions.npy" -nt "$OUT/rules/$g-$s.rule" ]; then

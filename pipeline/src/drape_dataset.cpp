@@ -90,14 +90,16 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
     r.wall_time = d.wall_time;
     r.max_seam_gap = d.max_seam_gap;
     r.penetrations = d.penetrations;
-    r.steps = d.sewing.steps + d.draping.steps;
-    r.window_speed = d.draping.window_speed;
+    r.steps = d.sewing.steps + d.draping.steps + d.fine.steps;
+    // The last phase decides: the fine relaxation when draped coarse to fine.
+    const sim::RunStats& last = d.coarse_vertices > 0 ? d.fine : d.draping;
+    r.window_speed = last.window_speed;
     if (!d.garment.V.allFinite()) throw Error("non-finite garment positions");
     char why[160];
     if (!d.converged) {
       r.status = "not_at_rest";
-      std::snprintf(why, sizeof why, "not at rest after %.1f s of draping (window speed %.1f mm/s)",
-                    d.draping.simulated_time, 1000 * d.draping.window_speed);
+      std::snprintf(why, sizeof why, "not at rest after %.1f s of %s (window speed %.1f mm/s)", last.simulated_time,
+                    d.coarse_vertices > 0 ? "fine relaxation" : "draping", 1000 * last.window_speed);
       r.reason = why;
     } else if (d.penetrations > opt.accept_penetrating) {
       r.status = "penetrating";

@@ -62,7 +62,8 @@ double Evaluation::median(double BodyEvaluation::*field) const {
   return median_of(v);
 }
 
-Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, const EvaluateOptions& opt) {
+Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, const EvaluateOptions& opt,
+                         const Eigen::SparseMatrix<double>* coarse_space) {
   if (data.garments.cols() != 3 * rule.garment_vertices() || data.faces != rule.garment_faces)
     throw InputError("evaluate: the drapes (" + std::to_string(data.garments.cols() / 3) + " vertices) are not of the rule's garment (" +
                      std::to_string(rule.garment_vertices()) + " vertices)");
@@ -73,7 +74,7 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
   ev.size = rule.size;
   ev.vertices = rule.garment_vertices();
   const RowMatrixX3i& body_faces = body::BodyModel::shipped().faces();
-  refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine);
+  refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine, coarse_space);
   const int reps = std::max(1, opt.repeats);
   for (int i : test) {
     BodyEvaluation b;

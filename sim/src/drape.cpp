@@ -75,6 +75,7 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
       const double t = rc.sewing.simulated_time + rc.draping.simulated_time;
       DrapeOptions fopt = opt;
       fopt.sim.dt = opt.fine_dt;
+      fopt.sim.contact_rate = opt.fine_contact_rate;
       auto sim = make_stepper(fopt, r.seams_closed ? sewn.model : model, r.seams_closed ? sewn.gather(X) : X, collider,
                               g.fabric.friction);
       sim->set_state(r.seams_closed ? sewn.gather(X) : X, RowMatrixX3d::Zero(sim->model().num_vertices, 3), t);

@@ -41,7 +41,9 @@ struct Evaluation {
 };
 
 /// Throws InputError when the dataset has no usable test drape or does not match the rule.
-Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, const EvaluateOptions& options = {});
+/// With `coarse_space`, the two-level refinement (refiner.hpp) is used and timed.
+Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, const EvaluateOptions& options = {},
+                         const Eigen::SparseMatrix<double>* coarse_space = nullptr);
 
 /// Timing only (no reference drape), e.g. of a rule carried to the pattern's full resolution:
 /// median prediction and refinement times per body, averaged over `bodies`, and the vertices

@@ -45,10 +45,12 @@ struct SimOptions {
   double friction_slip_speed = 1e-4;
   double max_push_speed = 0.3;     ///< m/s, fastest a penetrating vertex is pushed out (deep ones leave over several steps)
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
-  /// Linear solver: CHOLMOD below `pcg_above` vertices, Jacobi-PCG above (measured by
-  /// bench_sim: PCG wins on the full-size garments).
+  /// Linear solver: `solver` below `pcg_above` vertices, Jacobi-PCG above. Measured on a 3 cm
+  /// dress L drape (5 s simulated, one thread): CHOLMOD 6.1 s, lagged CHOLMOD 8.2 s (the friction
+  /// damper changes the matrix every step, so the old factor rarely preconditions well), PCG
+  /// 13.7 s; CHOLMOD is the default everywhere.
   int pcg_above = 1 << 30;
-  SolverKind solver = SolverKind::Cholmod;  ///< backend up to pcg_above vertices (LaggedCholmod: measured slower on drapes)
+  SolverKind solver = SolverKind::Cholmod;  ///< backend up to pcg_above vertices
   double pcg_tolerance = 1e-5;     ///< relative residual of the PCG solve
 };
 

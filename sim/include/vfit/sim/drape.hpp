@@ -52,6 +52,10 @@ struct DrapeOptions {
   double coarse_share = 0.5;
   RestRule fine_rest{0.002, 1.0, 8.0, 0.005};
   double fine_dt = 0.5;  ///< s, largest step of the fine relaxation (one factorisation each)
+  /// 1/s², contact stiffness per unit mass of the fine relaxation (SimOptions::contact_rate). A
+  /// cloth point load (tension × edge length) over a contact stiffness ∝ vertex area sinks deeper
+  /// as the mesh refines, so the fine mesh gets a stiffer contact than the coarse one.
+  double fine_contact_rate = 1e8;
 };
 
 struct DrapeResult {

@@ -12,9 +12,10 @@ namespace vfit::sim {
 
 /// Static when the net displacement over a window of `rest_hold` seconds, divided by the window,
 /// stays below `rest_speed` for all but a fraction `moving_fraction` of the vertices (after
-/// GarmentCode, which allows 1.5 % still moving). Measuring net motion over a window rather than
-/// instantaneous speed keeps contact chatter of a tenth of a millimetre from reading as motion,
-/// while sliding or sagging still does. Otherwise the run stops at `max_time`: "not converged".
+/// GarmentCode, which allows 1.5 % still moving; drapes use 0.5 %, the vertices caught between
+/// arm and torso). Measuring net motion over a window rather than instantaneous speed keeps
+/// jitter of a tenth of a millimetre from reading as motion, while sliding or sagging still
+/// does. Otherwise the run stops at `max_time`: "not converged".
 struct RestRule {
   double rest_speed = 0.001;     ///< m/s
   double rest_hold = 0.2;        ///< s
