@@ -47,7 +47,7 @@ void add_drape_command(CLI::App& app) {
       "Example: vfit drape --pattern patterns/tshirt.json --size M --body out/bodies/body_030.obj --edge-cm 3 \\\n"
       "             -o drape.ply --png drape.png\n"
       "At the default (full) resolution the garment is sewn and draped meshed at --coarse-cm, then relaxed at\n"
-      "full resolution: about 12 s for the T-shirt XL (35k vertices), 6 s for the dress M; --edge-cm 3 takes 2-5 s.\n"
+      "full resolution: about 13 s for the T-shirt XL (35k vertices), 6 s for the dress M; --edge-cm 3 takes 2-5 s.\n"
       "Frames (--frames) of the coarse phases have the coarse mesh.");
   cmd->add_option("--pattern", a->pattern, "pattern file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--size", a->size, "garment size (default: the file's default)");
