@@ -50,7 +50,7 @@ struct DrapeRecord {
   std::string status;  ///< ok, not_at_rest, seams_open, penetrating, failed
   std::string reason;  ///< empty for ok
   double wall_time = 0, max_seam_gap = 0;  ///< s, m
-  double window_speed = 0;                 ///< m/s, net motion over the last rest window (98.5 % quantile)
+  double window_speed = 0;                 ///< m/s, net motion over the last rest window (99.5 % quantile; of the fine relaxation when draped coarse to fine)
   int penetrations = 0, steps = 0;
   bool usable() const { return status == "ok"; }
 };
