@@ -96,26 +96,23 @@ void BodyProximity::query_row(const RowMatrixX3d& Y, int i, double reach, Proxim
   double best = (B.row(v).transpose() - y).squaredNorm();
   for (bool moved = true; moved;) {
     moved = false;
-    for (int w : m_vertex_neighbours[v]) {
+    // `next`: the closest body vertex seen so far; the rings searched stay those of v.
+    int next = v;
+    auto consider = [&](int w) {
       const double d2 = (B.row(w).transpose() - y).squaredNorm();
       if (d2 < best) {
         best = d2;
-        v = w;
+        next = w;
         moved = true;
       }
-    }
+    };
+    for (int w : m_vertex_neighbours[v]) consider(w);
     // At a local minimum over the 1-ring, look one ring further before stopping: in folds (under
     // the bust) the 1-ring minimum is often on the wrong side.
     if (!moved)
       for (int u : m_vertex_neighbours[v])
-        for (int w : m_vertex_neighbours[u]) {
-          const double d2 = (B.row(w).transpose() - y).squaredNorm();
-          if (d2 < best) {
-            best = d2;
-            v = w;
-            moved = true;
-          }
-        }
+        for (int w : m_vertex_neighbours[u]) consider(w);
+    v = next;
   }
   m_hint[i] = v;
   out.distance[i] = std::numeric_limits<double>::infinity();

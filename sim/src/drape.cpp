@@ -60,6 +60,17 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
   ClothModel model = make_cloth_model(g.rest, g.faces, g.fabric, g.stitches, opt.stitch_stiffness);
   const SewnModel sewn = sew_model(model, g.rest, g.fabric);
   DrapeResult r;
+  // A stepper that goes on from garment state (x, v) at `time`: on the sewn model (stitched
+  // vertices merged, seams shut exactly) once the seams are closed, else on the stitched one
+  // with stitches at full strength; and the garment positions of such a stepper.
+  auto continue_from = [&](const DrapeOptions& o, const RowMatrixX3d& x, const RowMatrixX3d& v, double time) {
+    const RowMatrixX3d xs = r.seams_closed ? sewn.gather(x) : x;
+    auto next = make_stepper(o, r.seams_closed ? sewn.model : model, xs, collider, g.fabric.friction);
+    next->set_state(xs, r.seams_closed ? sewn.gather(v) : v, time);
+    next->set_stitch_scale(stitch_scale(0.0));
+    return next;
+  };
+  auto garment_positions = [&](const ClothStepper& s) { return r.seams_closed ? sewn.scatter(s.positions()) : s.positions(); };
   // Coarse to fine: sew and drape a coarser meshing of the same pattern, carry it here, relax.
   if (opt.coarse_edge > 0) {
     const Garment coarse = make_garment(g.pattern, opt.coarse_edge);
@@ -76,16 +87,13 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
       DrapeOptions fopt = opt;
       fopt.sim.dt = opt.fine_dt;
       fopt.sim.contact_rate = opt.fine_contact_rate;
-      auto sim = make_stepper(fopt, r.seams_closed ? sewn.model : model, r.seams_closed ? sewn.gather(X) : X, collider,
-                              g.fabric.friction);
-      sim->set_state(r.seams_closed ? sewn.gather(X) : X, RowMatrixX3d::Zero(sim->model().num_vertices, 3), t);
-      sim->set_stitch_scale(stitch_scale(0.0));
+      const auto sim = continue_from(fopt, X, RowMatrixX3d::Zero(X.rows(), 3), t);
       r.fine = run_to_rest(*sim, opt.fine_rest, [&](const ClothStepper& s) {
         if (frame) frame("fine", s);
         return true;
       });
       r.converged = r.fine.converged;  // the coarse drape only has to come close
-      finish(r, g, r.seams_closed ? sewn.scatter(sim->positions()) : sim->positions(), *sim, collider);
+      finish(r, g, garment_positions(*sim), *sim, collider);
       r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
       return r;
     }
@@ -105,24 +113,15 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
     return s.max_stitch_gap() > opt.seam_gap;
   });
   r.seams_closed = stepper->max_stitch_gap() <= opt.seam_gap;
-  // Draping under gravity to rest, with the fabric's friction: on the sewn model (stitched
-  // vertices merged, seams shut exactly) once the seams are closed, else on the stitched one
-  // with its stitches as stiff as sewing left them.
-  {
-    const RowMatrixX3d x = r.seams_closed ? sewn.gather(stepper->positions()) : stepper->positions();
-    const RowMatrixX3d v = r.seams_closed ? sewn.gather(stepper->velocities()) : stepper->velocities();
-    std::unique_ptr<ClothStepper> next = make_stepper(opt, r.seams_closed ? sewn.model : model, x, collider, g.fabric.friction);
-    next->set_state(x, v, stepper->time());
-    next->set_stitch_scale(stitch_scale(0.0));
-    stepper = std::move(next);
-  }
+  // Draping under gravity to rest, with the fabric's friction.
+  stepper = continue_from(opt, stepper->positions(), stepper->velocities(), stepper->time());
   ClothStepper& sim = *stepper;
   r.draping = run_to_rest(sim, opt.rest, [&](const ClothStepper& s) {
     if (frame) frame("draping", s);
     return true;
   });
   r.converged = r.draping.converged;
-  finish(r, g, r.seams_closed ? sewn.scatter(sim.positions()) : sim.positions(), sim, collider);
+  finish(r, g, garment_positions(sim), sim, collider);
   r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }
