@@ -44,7 +44,10 @@ void add_dataset_command(CLI::App& app) {
       "Resumable: rerun the same command after an interruption and finished drapes are skipped.\n"
       "Cluster: run with --shard K/N for K = 0…N-1 (e.g. a Slurm array, SLURM_ARRAY_TASK_ID), all into one folder or\n"
       "into one folder each, then 'vfit dataset merge DIR… -o DIR'. Drapes that fail, do not come to rest, leave a seam\n"
-      "open or cut into the body are listed in summary.md and excluded from positions.npy.");
+      "open or cut into the body are listed in summary.md and excluded from positions.npy.\n"
+      "Drapes are continued from one reference drape (the garment sewn and draped once on the model's default body,\n"
+      "cached in DIR/reference/; the body morphs from that shape to each target): a drape is a smooth function of\n"
+      "its body and independent of the other bodies. --from-scratch sews and drapes every body anew instead.");
   cmd->add_option("--pattern", a->pattern, "pattern file")->check(CLI::ExistingFile);
   cmd->add_option("--size", a->opt.size, "garment size (default: the file's default)");
   cmd->add_option("--bodies", a->bodies, "body dataset folder (from vfit bodies)")->capture_default_str();
@@ -65,6 +68,8 @@ void add_dataset_command(CLI::App& app) {
   cmd->add_option("--accept-penetrating", a->opt.accept_penetrating, "most vertices inside the body in a usable drape")
       ->capture_default_str()->check(CLI::Range(0, 1 << 30));
   cmd->add_flag("--retry-failed", a->opt.retry_failed, "rerun bodies whose earlier drape failed");
+  cmd->add_flag("--from-scratch", a->opt.from_scratch,
+                "sew and drape every body from scratch (default: continue from the reference drape)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   CLI::App* merge = cmd->add_subcommand("merge", "Join shard folders (or re-assemble one) into positions.npy & co.");
   merge->add_option("inputs", a->merge_inputs, "shard folders")->required()->check(CLI::ExistingDirectory);

@@ -2,6 +2,8 @@
 #include "commands.hpp"
 
 #include "body_output.hpp"
+
+#include "vfit/sim/continuation.hpp"
 #include "frame_writer.hpp"
 
 #include "vfit/body/body_model.hpp"
@@ -35,7 +37,7 @@ body::Body load_body_with_joints(const std::filesystem::path& file) {
 
 void add_drape_command(CLI::App& app) {
   struct Args {
-    std::string pattern, size, body, output, frames, png;
+    std::string pattern, size, body, output, frames, png, from;
     double edge_cm = 0, damping = sim::DrapeOptions{}.damping, max_drape = sim::DrapeOptions{}.rest.max_time;
     double coarse_cm = 100 * sim::DrapeOptions{}.coarse_edge;
     bool quiet = false;
@@ -66,6 +68,10 @@ void add_drape_command(CLI::App& app) {
                   "used when the coarse mesh has under half the vertices)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 20.0));
+  cmd->add_option("--from", a->from,
+                  "continue from this reference drape (a vfit drape output of the same pattern and size; its sidecar names "
+                  "its body): the body morphs from the reference's to --body with the cloth in contact, then settles")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
     const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
@@ -79,14 +85,28 @@ void add_drape_command(CLI::App& app) {
     ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time + opt.fine_rest.max_time)), !a->quiet);
     long shown = 0;
     FrameWriter frames(a->frames);
-    const auto r = sim::drape(g, b, opt, [&](const char* phase, const sim::ClothStepper& s) {
+    auto frame = [&](const char* phase, const sim::ClothStepper& s) {
       const long now = static_cast<long>(1000 * s.time());
       char status[96];
       std::snprintf(status, sizeof status, "%s, gap %.1f mm, v %.3f m/s", phase, 1000 * s.max_stitch_gap(), s.max_speed());
       bar.advance(now - shown, status);
       shown = now;
       frames(s);
-    });
+    };
+    sim::DrapeResult r;
+    if (a->from.empty()) {
+      r = sim::drape(g, b, opt, frame);
+    } else {
+      const TriMesh ref_mesh = read_mesh_like(a->from, g.faces, static_cast<int>(g.rest.rows()),
+                                              "the garment " + g.pattern.garment + " " + size + " at this resolution");
+      const auto ref_sidecar = sidecar_path(a->from);
+      if (!std::filesystem::exists(ref_sidecar)) throw InputError(a->from, "no sidecar naming its body (write it with vfit drape)");
+      const nlohmann::json ref_side = read_json(ref_sidecar);
+      if (!ref_side.contains("body")) throw InputError(ref_sidecar, "names no body (write the reference with vfit drape)");
+      const body::Body ref_body = load_body_with_joints(ref_side["body"].get<std::string>());
+      const sim::DrapeReference ref = sim::reference_from_positions(g, ref_mesh.V, ref_body.skin, opt);
+      r = sim::drape_from(g, ref, b, opt, frame);
+    }
     bar.finish();
     write_mesh(a->output, r.garment);
     nlohmann::json side = sim::to_json(r);
@@ -96,11 +116,13 @@ void add_drape_command(CLI::App& app) {
     side["vertices"] = r.garment.num_vertices();
     side["fabric"] = g.fabric.name;
     side["seed"] = nullptr;  // deterministic: no random numbers
+    side["mode"] = a->from.empty() ? "from_scratch" : "continuation";
+    if (!a->from.empty()) side["reference"] = a->from;
     write_sidecar(a->output, side);
     std::printf("%s %s on %s: %d vertices; ", g.pattern.garment.c_str(), size.c_str(), a->body.c_str(), r.garment.num_vertices());
     if (r.coarse_vertices > 0) std::printf("sewn and draped at %d vertices, ", r.coarse_vertices);
-    std::printf("sewing %.2f s (%s), draping %.2f s simulated", r.sewing.simulated_time, r.seams_closed ? "seams closed" : "SEAMS OPEN",
-                r.draping.simulated_time);
+    std::printf("%s %.2f s (%s), %s %.2f s simulated", a->from.empty() ? "sewing" : "morphing", r.sewing.simulated_time, r.seams_closed ? "seams closed" : "SEAMS OPEN",
+                a->from.empty() ? "draping" : "settling", r.draping.simulated_time);
     if (r.coarse_vertices > 0) std::printf(", fine relaxation %.2f s", r.fine.simulated_time);
     std::printf(" (%s); %d steps, %.1f s wall\n", r.converged ? "at rest" : "not converged",
                 r.sewing.steps + r.draping.steps + r.fine.steps, r.wall_time);

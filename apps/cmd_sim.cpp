@@ -26,7 +26,7 @@ void add_sim_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
     sim::Scene scene = sim::load_scene(a->scene);
-    sim::ClothModel model = sim::make_cloth_model(scene.rest, scene.faces, scene.fabric);
+    sim::ClothModel model = sim::make_cloth_model(scene.rest, scene.faces, scene.grain, scene.fabric);
     std::vector<const sim::Collider*> colliders;
     for (const auto& o : scene.obstacles) colliders.push_back(o.get());
     sim::ClothSimulator simulator(std::move(model), scene.start, colliders, scene.options);

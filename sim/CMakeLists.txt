@@ -6,6 +6,7 @@ add_library(vfit_sim
   src/cloth_sim.cpp
   src/cloth_stepper.cpp
   src/collider.cpp
+  src/continuation.cpp
   src/energies.cpp
   src/drape.cpp
   src/fabric.cpp

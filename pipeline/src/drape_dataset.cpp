@@ -7,6 +7,7 @@
 #include "vfit/core/paths.hpp"
 #include "vfit/core/sidecar.hpp"
 #include "vfit/patterns/pattern.hpp"
+#include "vfit/sim/continuation.hpp"
 #include "vfit/sim/garment.hpp"
 
 #include <tbb/parallel_for.h>
@@ -14,6 +15,7 @@
 
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -60,7 +62,8 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
   return {{"garment", g.at("garment")}, {"size", g.at("size")}, {"edge_length_m", g.at("edge_length_m")},
           {"vertices", g.at("vertices")}, {"faces", g.at("faces")}, {"fabric", g.at("fabric")},
           {"accept_seam_gap_mm", g.value("accept_seam_gap_mm", 2.0)}, {"accept_penetrating", g.value("accept_penetrating", 0)},
-          {"rest", g.value("rest", nlohmann::json())}};
+          {"rest", g.value("rest", nlohmann::json())}, {"mode", g.value("mode", std::string("from_scratch"))},
+          {"continuation", g.value("continuation", nlohmann::json())}};
 }
 
 void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
@@ -79,14 +82,15 @@ void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const 
 }
 
 DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const body::BodyRecord& rec,
-                      const DatasetOptions& opt) {
+                      const DatasetOptions& opt, const sim::DrapeReference* reference) {
   DrapeRecord r;
   r.id = rec.id;
   r.split = rec.split;
   r.size_class = body::to_string(rec.size);
   try {
     const body::Body b = body::load_dataset_body(bodies, rec);
-    const sim::DrapeResult d = sim::drape(garment, b, opt.drape);
+    const sim::DrapeResult d =
+        reference ? sim::drape_from(garment, *reference, b, opt.drape) : sim::drape(garment, b, opt.drape);
     r.wall_time = d.wall_time;
     r.max_seam_gap = d.max_seam_gap;
     r.penetrations = d.penetrations;
@@ -118,6 +122,7 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
     side["drape"] = sim::to_json(d);
     side["body"] = (bodies / (rec.id + ".obj")).string();
     side["seed"] = nullptr;  // deterministic: no random numbers
+    side["mode"] = reference ? "continuation" : "from_scratch";
     side["vfit_version"] = version_string();
     write_json_atomic(record_file(opt.output, rec.id), side);
   } catch (const std::exception& e) {
@@ -146,6 +151,30 @@ std::string md_table(const std::vector<DrapeRecord>& rows) {
 
 }  // namespace
 
+sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& garment, const sim::DrapeOptions& opt) {
+  const fs::path npy = dir / "reference" / "garment.npy", side = dir / "reference" / "garment.json";
+  const body::Body ref_body = body::BodyModel::shipped().build({});
+  const sim::Garment c = sim::continued_garment(garment, opt);
+  if (fs::exists(npy) && fs::exists(side)) {
+    const auto a = read_npy_f64(npy);
+    if (a.shape != std::vector<std::size_t>{static_cast<std::size_t>(c.rest.rows()), 3})
+      throw InputError(npy, "expected " + std::to_string(c.rest.rows()) + "×3 positions (the continued mesh); delete the folder to remake it");
+    sim::DrapeReference ref;
+    ref.body = ref_body.skin;
+    ref.garment = Eigen::Map<const RowMatrixX3d>(a.data.data(), c.rest.rows(), 3);
+    check_finite(ref.garment, npy.string());
+    return ref;
+  }
+  sim::DrapeReference ref = sim::make_drape_reference(garment, ref_body, opt);
+  fs::create_directories(dir / "reference");
+  write_npy(npy, ref.garment.data(), {static_cast<std::size_t>(ref.garment.rows()), 3});
+  nlohmann::json j = {{"body", "BodyParams{} (the model's default female body)"},
+                      {"garment", garment.pattern.garment}, {"vertices", ref.garment.rows()},
+                      {"drape", sim::to_json(ref.drape)}, {"seed", nullptr}, {"vfit_version", version_string()}};
+  write_json_atomic(side, j);
+  return ref;
+}
+
 DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void(int, int, const DrapeRecord*)>& progress) {
   if (opt.shards < 1 || opt.shard < 0 || opt.shard >= opt.shards)
     throw InputError("--shard: expected K/N with 0 <= K < N, got " + std::to_string(opt.shard) + "/" + std::to_string(opt.shards));
@@ -165,8 +194,15 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"sew_time_s", opt.drape.sew_time},
                       {"rest", {{"speed_m_s", opt.drape.rest.rest_speed}, {"window_s", opt.drape.rest.rest_hold},
                                 {"max_time_s", opt.drape.rest.max_time}, {"moving_fraction", opt.drape.rest.moving_fraction}}},
+                      {"mode", opt.from_scratch ? "from_scratch" : "continuation"},
                       {"seed", nullptr},
                       {"vfit_version", version_string()}};
+  if (!opt.from_scratch) {
+    const auto& c = opt.drape.continuation;
+    g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},
+                         {"settle_time_s", c.settle_time}, {"fine_settle_time_s", c.fine_settle_time},
+                         {"contact_ramp_m", opt.drape.sim.contact_ramp}, {"reference_body", "BodyParams{} (the model's default)"}};
+  }
   check_or_write_garment(opt.output, g, garment);
   fs::create_directories(opt.output / "drapes");
   // The manifest travels with the drapes, so the folder is self-contained.
@@ -200,6 +236,8 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     }
     todo.push_back(k);
   }
+  std::optional<sim::DrapeReference> reference;
+  if (!opt.from_scratch && !todo.empty()) reference = dataset_reference(opt.output, garment, opt.drape);
   std::mutex mutex;
   int done = run.skipped;
   if (progress) progress(done, run.total, nullptr);
@@ -208,7 +246,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
   arena.execute([&] {
     tbb::parallel_for(0, static_cast<int>(todo.size()), 1, [&](int t) {
       const int k = todo[t];
-      DrapeRecord r = drape_one(garment, opt.bodies, manifest.bodies[mine[k]], opt);
+      DrapeRecord r = drape_one(garment, opt.bodies, manifest.bodies[mine[k]], opt, reference ? &*reference : nullptr);
       std::lock_guard lock(mutex);
       run.records[k] = r;
       ++run.ran;

@@ -1,15 +1,32 @@
 #include "vfit/sim/cloth_model.hpp"
 
+#include "vfit/core/error.hpp"
 #include "vfit/sim/energies.hpp"
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <map>
 
 namespace vfit::sim {
 
-ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, const Fabric& fab,
-                            const std::vector<std::pair<int, int>>& stitches, double stitch_k) {
+RowMatrixX3d grain_field(const RowMatrixX3d& rest, const RowMatrixX3i& F, const Eigen::Vector3d& grain) {
+  RowMatrixX3d G(F.rows(), 3);
+  for (int f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = rest.row(F(f, 0)), b = rest.row(F(f, 1)), c = rest.row(F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    const Eigen::Vector3d t = grain - grain.dot(n) * n;
+    if (!(t.norm() > 1e-3 * grain.norm()))
+      throw Error("grain direction (" + std::to_string(grain.x()) + ", " + std::to_string(grain.y()) + ", " +
+                  std::to_string(grain.z()) + ") is normal to cloth face " + std::to_string(f));
+    G.row(f) = t.normalized().transpose();
+  }
+  return G;
+}
+
+ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, const RowMatrixX3d& face_grain,
+                            const Fabric& fab, const std::vector<std::pair<int, int>>& stitches, double stitch_k) {
+  if (face_grain.rows() != F.rows()) throw Error("cloth model: one grain direction per face expected");
   ClothModel m;
   m.num_vertices = static_cast<int>(rest.rows());
   m.faces = F;
@@ -19,6 +36,7 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, con
   struct EdgeInfo {
     double area = 0;
     std::vector<int> opposite;
+    Eigen::Vector3d grain = Eigen::Vector3d::Zero();  // sum of the faces' warp directions, signs aligned
   };
   std::map<std::pair<int, int>, EdgeInfo> edges;
   for (int f = 0; f < F.rows(); ++f) {
@@ -28,6 +46,8 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, con
       auto& e = edges[{std::min(a, b), std::max(a, b)}];
       e.area += area(f);
       e.opposite.push_back(c);
+      const Eigen::Vector3d g = face_grain.row(f).transpose();
+      e.grain += e.grain.dot(g) < 0 ? Eigen::Vector3d(-g) : g;
     }
   }
   for (const auto& [key, info] : edges) {
@@ -35,8 +55,10 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, con
     const Eigen::Vector3d d = rest.row(i) - rest.row(j);
     const double L = d.norm();
     if (L <= 0) continue;
-    const double c = d.y() / L, s = d.x() / L;  // grain along material +y
-    const double Y = fab.stretch_warp * c * c * c * c + fab.stretch_weft * s * s * s * s + 4 * fab.shear * s * s * c * c;
+    // cos θ, sin θ of the angle between the edge and the warp, in the cloth's own plane.
+    const Eigen::Vector3d g = info.grain.normalized();
+    const double c = std::clamp(std::abs(d.dot(g)) / L, 0.0, 1.0), s2 = 1.0 - c * c;
+    const double Y = fab.stretch_warp * c * c * c * c + fab.stretch_weft * s2 * s2 + 4 * fab.shear * s2 * c * c;
     const double k = Y * info.area / (L * L);
     m.springs.push_back({i, j, L, k, fab.stiffening * k, fab.stretch_limit, fab.compression});
     if (info.opposite.size() == 2) {

@@ -66,6 +66,11 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
 
 ClothSimulator::~ClothSimulator() = default;
 
+void ClothSimulator::set_colliders(std::vector<const Collider*> colliders) {
+  m_colliders = std::move(colliders);
+  m_asm->safe.assign(m_model.num_vertices, -1.0);
+}
+
 void ClothSimulator::pin(int v) {
   m_pinned.at(v) = true;
   m_v.row(v).setZero();
@@ -169,9 +174,9 @@ bool ClothSimulator::try_step(double h) {
     const double k = m_model.mass(i) * m_opt.contact_rate;
     const Eigen::Vector3d& nrm = ct.normal;
     const Eigen::Vector3d xi = m_x.row(i).transpose();
-    const double fn = k * depth;
-    f.row(i) -= contact_gradient(xi, nrm, ct.point, offset, k).transpose();
-    const Eigen::Matrix3d H = contact_hessian(xi, nrm, ct.point, offset, k);
+    const double fn = contact_force(depth, k, m_opt.contact_ramp);
+    f.row(i) -= contact_gradient(xi, nrm, ct.point, offset, k, m_opt.contact_ramp).transpose();
+    const Eigen::Matrix3d H = contact_hessian(xi, nrm, ct.point, offset, k, m_opt.contact_ramp);
     Hv.row(i) += (H * m_v.row(i).transpose()).transpose();
     const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
     const Eigen::Vector3d vt = T * m_v.row(i).transpose();

@@ -42,8 +42,9 @@ double stitch_scale(double gap, double t = 0.0) {
   return std::clamp(0.25 / std::max(gap, 1e-6), 1.0, 1000.0) * std::min(100.0, std::exp2(t / 0.5));
 }
 
-/// The final state's statistics.
-void finish(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim, const MeshCollider& body) {
+}  // namespace
+
+void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim, const MeshCollider& body) {
   r.garment = TriMesh{X, g.faces};
   r.max_seam_gap = 0;
   for (const auto& [i, j] : g.stitches) r.max_seam_gap = std::max(r.max_seam_gap, (X.row(i) - X.row(j)).norm());
@@ -51,13 +52,18 @@ void finish(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const Cloth
   std::tie(r.max_strain, r.mean_strain) = sim.strain();
 }
 
-}  // namespace
+std::optional<Garment> coarse_garment(const Garment& g, const DrapeOptions& opt) {
+  if (opt.coarse_edge <= 0) return std::nullopt;
+  Garment coarse = make_garment(g.pattern, opt.coarse_edge);
+  if (coarse.rest.rows() >= opt.coarse_share * g.rest.rows()) return std::nullopt;
+  return coarse;
+}
 
 DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt,
                   const std::function<void(const char*, const ClothStepper&)>& frame) {
   const auto t0 = Clock::now();
   const MeshCollider collider(b.skin);
-  ClothModel model = make_cloth_model(g.rest, g.faces, g.fabric, g.stitches, opt.stitch_stiffness);
+  ClothModel model = make_cloth_model(g.rest, g.faces, g.grain, g.fabric, g.stitches, opt.stitch_stiffness);
   const SewnModel sewn = sew_model(model, g.rest, g.fabric);
   DrapeResult r;
   // A stepper that goes on from garment state (x, v) at `time`: on the sewn model (stitched
@@ -72,9 +78,9 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
   };
   auto garment_positions = [&](const ClothStepper& s) { return r.seams_closed ? sewn.scatter(s.positions()) : s.positions(); };
   // Coarse to fine: sew and drape a coarser meshing of the same pattern, carry it here, relax.
-  if (opt.coarse_edge > 0) {
-    const Garment coarse = make_garment(g.pattern, opt.coarse_edge);
-    if (coarse.rest.rows() < opt.coarse_share * g.rest.rows()) {
+  if (const auto coarse_g = coarse_garment(g, opt)) {
+    const Garment& coarse = *coarse_g;
+    {
       DrapeOptions copt = opt;
       copt.coarse_edge = 0;
       const DrapeResult rc = drape(coarse, b, copt, frame);
@@ -93,7 +99,7 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
         return true;
       });
       r.converged = r.fine.converged;  // the coarse drape only has to come close
-      finish(r, g, garment_positions(*sim), *sim, collider);
+      finish_drape(r, g, garment_positions(*sim), *sim, collider);
       r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
       return r;
     }
@@ -121,7 +127,7 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
     return true;
   });
   r.converged = r.draping.converged;
-  finish(r, g, garment_positions(sim), sim, collider);
+  finish_drape(r, g, garment_positions(sim), sim, collider);
   r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

@@ -88,21 +88,35 @@ Matrix12d bending_hessian(const Eigen::Vector4d& K) {
   return H;
 }
 
-double contact_energy(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double t, double k) {
-  const double gap = t - n.dot(x - c);
-  return gap > 0 ? 0.5 * k * gap * gap : 0.0;
+namespace {
+/// The penalty as a function of the depth p = t − n·(x − c) into the contact band, and its
+/// first two derivatives: cubic on [0, w] (stiffness ramps from 0 to k), quadratic beyond.
+struct Ramp {
+  double e, de, dde;
+};
+Ramp ramp(double p, double k, double w) {
+  if (p <= 0) return {0, 0, 0};
+  if (w <= 0) return {0.5 * k * p * p, k * p, k};
+  if (p < w) return {k * p * p * p / (6 * w), 0.5 * k * p * p / w, k * p / w};
+  return {k * (0.5 * p * p - 0.5 * w * p + w * w / 6), k * (p - 0.5 * w), k};
+}
+}  // namespace
+
+double contact_force(double depth, double k, double w) { return ramp(depth, k, w).de; }
+
+double contact_energy(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double t, double k,
+                      double w) {
+  return ramp(t - n.dot(x - c), k, w).e;
 }
 
 Eigen::Vector3d contact_gradient(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double t,
-                                 double k) {
-  const double gap = t - n.dot(x - c);
-  return gap > 0 ? Eigen::Vector3d(-k * gap * n) : Eigen::Vector3d::Zero();
+                                 double k, double w) {
+  return -ramp(t - n.dot(x - c), k, w).de * n;
 }
 
 Eigen::Matrix3d contact_hessian(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double t,
-                                double k) {
-  const double gap = t - n.dot(x - c);
-  return gap > 0 ? Eigen::Matrix3d(k * n * n.transpose()) : Eigen::Matrix3d::Zero();
+                                double k, double w) {
+  return ramp(t - n.dot(x - c), k, w).dde * n * n.transpose();
 }
 
 }  // namespace vfit::sim

@@ -1,5 +1,7 @@
 #include "vfit/sim/garment.hpp"
 
+#include "vfit/core/error.hpp"
+
 namespace vfit::sim {
 
 Garment make_garment(const std::filesystem::path& file, const std::string& size, double edge_length) {
@@ -20,6 +22,7 @@ Garment make_garment(const patterns::Pattern& pattern, double edge_length) {
   g.rest.resize(nv, 3);
   g.faces.resize(nf, 3);
   g.panel_of.resize(nv);
+  g.grain.resize(nf, 3);
   int f0 = 0;
   for (size_t p = 0; p < g.meshed.panels.size(); ++p) {
     const auto& pm = g.meshed.panels[p];
@@ -28,6 +31,12 @@ Garment make_garment(const patterns::Pattern& pattern, double edge_length) {
       g.panel_of[offsets[p] + i] = static_cast<int>(p);
     }
     g.faces.middleRows(f0, pm.F.rows()) = pm.F.array() + offsets[p];
+    // The panel's grain line (pattern `grain`, material +y when absent) is the warp direction.
+    const auto& panel = g.pattern.panels[p];
+    const Eigen::Vector2d d = panel.grain_to - panel.grain_from;
+    if (!(d.norm() > 1e-6))
+      throw InputError("pattern " + g.pattern.garment + ", panel " + panel.name + ": grain line has no length");
+    for (Eigen::Index f = 0; f < pm.F.rows(); ++f) g.grain.row(f0 + f) << d.x() / d.norm(), d.y() / d.norm(), 0.0;
     f0 += static_cast<int>(pm.F.rows());
   }
   for (const auto& s : g.meshed.stitches) g.stitches.emplace_back(offsets[s.pa] + s.va, offsets[s.pb] + s.vb);

@@ -15,11 +15,14 @@ RowMatrixX3d place_garment(const Garment& g, const body::Body& b, const Placemen
   const double y_neck = b.joint("neck").y();
   const double y_hip = 0.5 * (b.joint("l-upper-leg").y() + b.joint("r-upper-leg").y());
   const double shoulder_x = 0.5 * (b.joint("l-shoulder").x() - b.joint("r-shoulder").x());
+  // The body's own mid-plane (between the shoulder joints), so that a body shifted sideways
+  // gets the same placement, shifted: every body-derived quantity below is relative to it.
+  const double cx = 0.5 * (b.joint("l-shoulder").x() + b.joint("r-shoulder").x());
   // Torso extents between the hips and the shoulders, inside the shoulder joints (no arms).
   double half_w = 0, zmin = 1e9, zmax = -1e9;
   for (int i = 0; i < V.rows(); ++i) {
-    if (V(i, 1) < y_hip - 0.1 || V(i, 1) > y_neck || std::abs(V(i, 0)) > shoulder_x) continue;
-    half_w = std::max(half_w, std::abs(V(i, 0)));
+    if (V(i, 1) < y_hip - 0.1 || V(i, 1) > y_neck || std::abs(V(i, 0) - cx) > shoulder_x) continue;
+    half_w = std::max(half_w, std::abs(V(i, 0) - cx));
     zmin = std::min(zmin, V(i, 2));
     zmax = std::max(zmax, V(i, 2));
   }
@@ -29,7 +32,7 @@ RowMatrixX3d place_garment(const Garment& g, const body::Body& b, const Placemen
   // instead of pulling the straps against them.
   double y_top = y_neck;
   for (int i = 0; i < V.rows(); ++i)
-    if (std::abs(V(i, 0)) > 0.09 && std::abs(V(i, 0)) < shoulder_x && V(i, 1) < y_neck + 0.15 && V(i, 2) > zmin && V(i, 2) < zmax)
+    if (std::abs(V(i, 0) - cx) > 0.09 && std::abs(V(i, 0) - cx) < shoulder_x && V(i, 1) < y_neck + 0.15 && V(i, 2) > zmin && V(i, 2) < zmax)
       y_top = std::max(y_top, V(i, 1));
   y_top += 0.5 * opt.clearance;
   const double ax = half_w + opt.clearance, az = 0.5 * (zmax - zmin) + opt.clearance;
@@ -55,8 +58,15 @@ RowMatrixX3d place_garment(const Garment& g, const body::Body& b, const Placemen
     const auto& pm = g.meshed.panels[p];
     const double vmax = pm.X.col(1).maxCoeff();
     const std::string& region = panel.placement.region;
-    if (region == "torso_front" || region == "torso_back") {
-      const double sign = region == "torso_front" ? 1.0 : -1.0;
+    const std::string& wrap = panel.placement.wrap;
+    const bool torso = region == "torso_front" || region == "torso_back";
+    const bool arm = region == "arm_left" || region == "arm_right";
+    // The wrap picks the strategy; the region names where it goes. They must agree.
+    if (!((torso && (wrap == "cylinder_front" || wrap == "cylinder_back")) || (arm && wrap == "cylinder_arm")))
+      throw Error("placement of panel '" + panel.name + "': region '" + region + "' cannot take wrap '" + wrap +
+                  "' (torso_front/torso_back: cylinder_front or cylinder_back; arm_left/arm_right: cylinder_arm)");
+    if (torso) {
+      const double sign = wrap == "cylinder_front" ? 1.0 : -1.0;
       // Horizontal material distance maps to arc length on the ellipse (no stretch or squeeze
       // round the sides). Where the panel is wider than the quarter ellipse (a flared skirt,
       // a wide size), the ellipse grows there, so that front and back still meet at the side
@@ -77,7 +87,7 @@ RowMatrixX3d place_garment(const Garment& g, const body::Body& b, const Placemen
         const int k = std::min(static_cast<int>(t), bands - 2 < 0 ? 0 : bands - 2);
         const double scale = bands > 1 ? smooth[k] + (t - k) * (smooth[k + 1] - smooth[k]) : smooth[0];
         const double th = std::copysign(theta_of_arc(std::abs(pm.X(i, 0)) / scale), pm.X(i, 0));
-        X.row(offsets[p] + i) << sign * scale * ax * std::sin(th), y_top - (vmax - pm.X(i, 1)),
+        X.row(offsets[p] + i) << cx + sign * scale * ax * std::sin(th), y_top - (vmax - pm.X(i, 1)),
             zc + sign * scale * az * std::cos(th);
       }
     } else {

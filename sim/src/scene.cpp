@@ -64,6 +64,28 @@ void make_disc(double r, double h, RowMatrixX3d& V, RowMatrixX3i& F) {
   from_panel(m.panels[0], V, F);
 }
 
+TriMesh make_cylinder(const Eigen::Vector3d& c0, double r, double hgt) {
+  const int n = 128;
+  TriMesh m;
+  m.V.resize(2 * n + 2, 3);
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * M_PI * k / n;
+    m.V.row(k) << c0.x() + r * std::cos(a), c0.y() - hgt, c0.z() + r * std::sin(a);
+    m.V.row(n + k) << c0.x() + r * std::cos(a), c0.y(), c0.z() + r * std::sin(a);
+  }
+  m.V.row(2 * n) << c0.x(), c0.y() - hgt, c0.z();
+  m.V.row(2 * n + 1) << c0.x(), c0.y(), c0.z();
+  m.F.resize(4 * n, 3);
+  for (int k = 0; k < n; ++k) {
+    const int l = (k + 1) % n;
+    m.F.row(4 * k) << k, n + l, l;
+    m.F.row(4 * k + 1) << k, n + k, n + l;
+    m.F.row(4 * k + 2) << 2 * n, k, l;
+    m.F.row(4 * k + 3) << 2 * n + 1, n + l, n + k;
+  }
+  return m;
+}
+
 Scene load_scene(const fs::path& file) {
   const json j = read_json(file);
   Scene s;
@@ -83,6 +105,15 @@ Scene load_scene(const fs::path& file) {
       s.faces = m.F;
     } else {
       throw InputError(file, "cloth type must be rectangle, disc or obj (got '" + type + "')");
+    }
+    // Warp direction: generated cloths have their material +y along −z (from_panel).
+    const Eigen::Vector3d grain = c.contains("grain") ? vec3(c["grain"], file, "grain")
+                                  : type == "obj"     ? Eigen::Vector3d::UnitZ()
+                                                      : Eigen::Vector3d(0, 0, -1);
+    try {
+      s.grain = grain_field(s.rest, s.faces, grain);
+    } catch (const Error& e) {
+      throw InputError(file, std::string("cloth.grain: ") + e.what() + "; give a \"grain\" tangent to the cloth");
     }
     s.start = s.rest;
     if (type != "obj") s.start.col(1).array() += c.value("height", 1.0);
@@ -118,34 +149,23 @@ Scene load_scene(const fs::path& file) {
       else if (ot == "box")
         s.obstacles.push_back(std::make_unique<BoxCollider>(vec3(o.at("min"), file, "min"), vec3(o.at("max"), file, "max")));
       else if (ot == "cylinder") {
-        // A vertical closed cylinder as a box-free mesh: built from a disc-capped polygon prism.
-        const Eigen::Vector3d c0 = vec3(o.at("centre"), file, "centre");
-        const double r = o.at("radius").get<double>(), hgt = o.at("height").get<double>();
-        const int n = 128;
-        TriMesh m;
-        m.V.resize(2 * n + 2, 3);
-        for (int k = 0; k < n; ++k) {
-          const double a = 2 * M_PI * k / n;
-          m.V.row(k) << c0.x() + r * std::cos(a), c0.y() - hgt, c0.z() + r * std::sin(a);
-          m.V.row(n + k) << c0.x() + r * std::cos(a), c0.y(), c0.z() + r * std::sin(a);
-        }
-        m.V.row(2 * n) << c0.x(), c0.y() - hgt, c0.z();
-        m.V.row(2 * n + 1) << c0.x(), c0.y(), c0.z();
-        m.F.resize(4 * n, 3);
-        for (int k = 0; k < n; ++k) {
-          const int l = (k + 1) % n;
-          m.F.row(4 * k) << k, n + l, l;
-          m.F.row(4 * k + 1) << k, n + k, n + l;
-          m.F.row(4 * k + 2) << 2 * n, k, l;
-          m.F.row(4 * k + 3) << 2 * n + 1, n + l, n + k;
-        }
-        s.obstacles.push_back(std::make_unique<MeshCollider>(m));
+        s.obstacles.push_back(std::make_unique<MeshCollider>(
+            make_cylinder(vec3(o.at("centre"), file, "centre"), o.at("radius").get<double>(), o.at("height").get<double>())));
       } else if (ot == "mesh") {
         fs::path mesh = o.at("file").get<std::string>();
         if (mesh.is_relative()) mesh = file.parent_path() / mesh;
         s.obstacles.push_back(std::make_unique<MeshCollider>(read_mesh(mesh)));
       } else
         throw InputError(file, "obstacle type must be sphere, box, cylinder or mesh (got '" + ot + "')");
+    }
+    if (j.contains("clamp_radius")) {
+      // The clamping top disc of ISO 9073-9: every cloth vertex within this horizontal distance
+      // of the cloth's centre is held (the specimen is pressed flat between the two discs).
+      const double r = j["clamp_radius"].get<double>();
+      if (!(r > 0)) throw InputError(file, "clamp_radius must be positive");
+      const Eigen::RowVector3d c = s.rest.colwise().mean();
+      for (int i = 0; i < s.rest.rows(); ++i)
+        if (std::hypot(s.rest(i, 0) - c.x(), s.rest(i, 2) - c.z()) <= r) s.pinned.push_back(i);
     }
     if (j.contains("pin")) {
       if (j["pin"].is_string() && j["pin"] == "corners") {

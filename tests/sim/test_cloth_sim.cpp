@@ -14,6 +14,8 @@ using namespace vfit;
 using namespace vfit::sim;
 
 namespace {
+/// The warp of a generated (x–z) sheet.
+const Eigen::Vector3d kWarp(0, 0, -1);
 struct Sheet {
   RowMatrixX3d V;
   RowMatrixX3i F;
@@ -32,7 +34,7 @@ TEST(ClothSim, FreeFallMatchesTheAnalyticSolution) {
   o.dt = 0.01;
   RowMatrixX3d x0 = s.V;
   x0.col(1).array() += 2.0;
-  ClothSimulator sim(make_cloth_model(s.V, s.F, load_fabric("cotton_jersey")), x0, {}, o);
+  ClothSimulator sim(make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey")), x0, {}, o);
   for (int i = 0; i < 50; ++i) sim.step();
   const double t = sim.time();
   // Backward Euler on constant gravity: v_n = g·t exactly, y_n = y0 − g·h²·n(n+1)/2.
@@ -54,7 +56,7 @@ TEST(ClothSim, EnergyDoesNotIncreaseUnderDampingWithoutExternalForces) {
   SimOptions o;
   o.gravity.setZero();
   o.damping = 1.0;
-  ClothSimulator sim(make_cloth_model(s.V, s.F, load_fabric("cotton_jersey")), x0, {}, o);
+  ClothSimulator sim(make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey")), x0, {}, o);
   double e = sim.kinetic_energy() + sim.potential_energy();
   const double e0 = e;
   for (int i = 0; i < 60; ++i) {
@@ -68,7 +70,7 @@ TEST(ClothSim, EnergyDoesNotIncreaseUnderDampingWithoutExternalForces) {
 
 TEST(ClothSim, SheetPinnedAtTwoCornersConvergesToRest) {
   const Scene scene = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/pinned_sheet.json");
-  ClothSimulator sim(make_cloth_model(scene.rest, scene.faces, scene.fabric), scene.start, {}, scene.options);
+  ClothSimulator sim(make_cloth_model(scene.rest, scene.faces, scene.grain, scene.fabric), scene.start, {}, scene.options);
   for (int p : scene.pinned) sim.pin(p);
   ASSERT_GE(scene.pinned.size(), 2u);
   const RunStats st = run_to_rest(sim, scene.rule);
@@ -85,7 +87,7 @@ TEST(ClothSim, SheetDroppedOnASphereRestsOnItWithoutPenetration) {
   std::vector<const Collider*> colliders;
   for (const auto& o : scene.obstacles) colliders.push_back(o.get());
   ASSERT_EQ(colliders.size(), 1u);
-  ClothSimulator sim(make_cloth_model(scene.rest, scene.faces, scene.fabric), scene.start, colliders, scene.options);
+  ClothSimulator sim(make_cloth_model(scene.rest, scene.faces, scene.grain, scene.fabric), scene.start, colliders, scene.options);
   const RunStats st = run_to_rest(sim, scene.rule);
   EXPECT_TRUE(st.converged);
   const Eigen::RowVector3d centre(0, 0.3, 0);
@@ -131,7 +133,7 @@ TEST(ClothSim, TwoPanelTubeSewsClosed) {
   SimOptions o;
   o.gravity.setZero();
   o.damping = 2.0;
-  ClothSimulator sim(make_cloth_model(rest, F, load_fabric("cotton_jersey"), stitches, 50.0), x0, {}, o);
+  ClothSimulator sim(make_cloth_model(rest, F, grain_field(rest, F, kWarp), load_fabric("cotton_jersey"), stitches, 50.0), x0, {}, o);
   EXPECT_GT(sim.max_stitch_gap(), 0.059);
   RestRule rule;
   rule.max_time = 3.0;
@@ -197,7 +199,7 @@ TEST(ProjectiveSim, FreeFallIsExactAndAPinnedSheetComesToRest) {
   const Sheet s = sheet(0.3, 0.03);
   RowMatrixX3d x0 = s.V;
   x0.col(1).array() += 1.0;
-  const ClothModel model = make_cloth_model(s.V, s.F, load_fabric("woven_cotton_poly"));
+  const ClothModel model = make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("woven_cotton_poly"));
   ProjectiveOptions o;
   o.damping = 0;
   ProjectiveClothSimulator fall(model, x0, {}, o);
@@ -216,8 +218,10 @@ TEST(ProjectiveSim, FreeFallIsExactAndAPinnedSheetComesToRest) {
     }
   ASSERT_GE(pinned, 2);
   RestRule rule;
-  rule.max_time = 6.0;
+  rule.max_time = 20.0;  // woven: stiff along both warp (z) and weft (x)
   rule.rest_speed = 0.005;
-  EXPECT_TRUE(run_to_rest(hang, rule).converged);
+  const RunStats st = run_to_rest(hang, rule);
+  EXPECT_TRUE(st.converged) << "net motion " << 1000 * st.window_speed << " mm/s after " << st.simulated_time << " s";
+  std::printf("[ hang ] %.2f s, %.2f mm/s\n", st.simulated_time, 1000 * st.window_speed);
   EXPECT_LT(hang.positions().col(1).minCoeff(), 0.8);  // hangs below the pins
 }

@@ -1,5 +1,7 @@
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/paths.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/sim/continuation.hpp"
 #include "vfit/sim/drape.hpp"
 #include "vfit/sim/garment_upsampling.hpp"
 
@@ -88,4 +90,54 @@ TEST(Placement, PanelsStartOutsideTheTorsoAndSleevesAroundTheArms) {
   const int sleeve_l = g.pattern.panel_index("sleeve_l"), front = g.pattern.panel_index("front");
   EXPECT_GT(X.middleRows(off[sleeve_l], g.meshed.panels[sleeve_l].X.rows()).col(0).minCoeff(), 0.0);
   EXPECT_GT(X.middleRows(off[front], g.meshed.panels[front].X.rows()).col(2).minCoeff(), -0.05);
+}
+
+namespace {
+body::Body shifted(body::Body b, const Eigen::Vector3d& d) {
+  b.skin.V.rowwise() += d.transpose();
+  for (auto& [name, j] : b.joints) j += d;
+  return b;
+}
+}  // namespace
+
+// Placement follows the body: the same body shifted in x, y and z gets the same start, shifted
+// (an earlier placement centred the torso panels on x = 0 whatever the body's mid-plane).
+TEST(Placement, IsTranslationEquivariant) {
+  const body::Body b = body::BodyModel::shipped().build({});
+  const sim::Garment g = sim::make_garment(pattern_dir() / "dress.json", "M", 0.05);
+  const Eigen::Vector3d d(0.013, -0.021, 0.034);
+  const RowMatrixX3d X0 = sim::place_garment(g, b), X1 = sim::place_garment(g, shifted(b, d));
+  EXPECT_LT(((X1.rowwise() - d.transpose()) - X0).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// Shape continuation (sim/continuation.hpp): from one reference drape on the default body to a
+// small and a large body: sewn (merged seams), at rest, nothing inside the body, hanging from the
+// shoulders; and a shifted target body gets the same drape, shifted, to 1e-6 m.
+TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
+  const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "L", 0.05);
+  const sim::DrapeOptions opt;
+  const sim::DrapeReference ref = sim::make_drape_reference(g, body::BodyModel::shipped().build({}), opt);
+  ASSERT_EQ(ref.garment.rows(), g.rest.rows());
+  for (int k : {0, 2}) {
+    const auto& rec = bodies().bodies[k];
+    const body::Body b = body::BodyModel::shipped().build(rec.params);
+    const sim::DrapeResult r = sim::drape_from(g, ref, b, opt);
+    EXPECT_TRUE(r.converged) << rec.id << ": net motion " << 1000 * r.draping.window_speed << " mm/s";
+    EXPECT_EQ(r.max_seam_gap, 0.0);
+    EXPECT_EQ(r.penetrations, 0) << rec.id;
+    const auto [lo, hi] = bounding_box(r.garment.V);
+    EXPECT_GT(hi.y(), b.joint("l-shoulder").y());
+    EXPECT_LT(hi.y(), b.joint("neck").y() + 0.05);
+    // It is this body's drape, not the reference's: the garment moved with the body.
+    EXPECT_GT((r.garment.V - ref.garment).rowwise().norm().mean(), 0.002);
+    if (k == 2) {
+      const Eigen::Vector3d d(0.02, 0.01, -0.03);
+      const sim::DrapeResult rs = sim::drape_from(g, ref, shifted(b, d), opt);
+      EXPECT_LT(((rs.garment.V.rowwise() - d.transpose()) - r.garment.V).cwiseAbs().maxCoeff(), 1e-6);
+    }
+  }
+  // A reference of another garment or body topology is refused.
+  sim::DrapeReference bad = ref;
+  bad.garment = bad.garment.topRows(10);
+  EXPECT_THROW(sim::drape_from(g, bad, body::BodyModel::shipped().build({}), opt), Error);
 }

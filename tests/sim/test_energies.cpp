@@ -104,14 +104,26 @@ TEST(Bending, FlatStencilHasZeroEnergyAndDerivativesMatch) {
 TEST(Contact, PenaltyDerivativesMatchAndVanishOutside) {
   const Eigen::Vector3d n = Eigen::Vector3d(0.2, 1, -0.1).normalized(), c(0.1, 0.5, 0);
   const double t = 0.003, k = 500;
-  const Eigen::Vector3d inside = c + 0.001 * n + Eigen::Vector3d(0.01, 0, 0.02).cross(n);
-  auto E = [&](const Eigen::VectorXd& y) { return contact_energy(y, n, c, t, k); };
-  const Eigen::VectorXd x = inside;
-  EXPECT_LT((contact_gradient(inside, n, c, t, k) - fd_gradient(E, x)).norm(), 1e-8);
-  auto G = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return contact_gradient(y, n, c, t, k); };
-  EXPECT_LT((Eigen::MatrixXd(contact_hessian(inside, n, c, t, k)) - fd_jacobian(G, x)).norm(), 1e-5);
-  EXPECT_EQ(contact_energy(c + 0.01 * n, n, c, t, k), 0.0);
-  EXPECT_EQ(contact_gradient(c + 0.01 * n, n, c, t, k).norm(), 0.0);
+  // Depths 2 mm (beyond the ramp), 0.4 mm (on the cubic ramp), for the plain and the C² penalty.
+  for (double depth : {0.002, 0.0004})
+    for (double w : {0.0, 0.001}) {
+      const Eigen::Vector3d inside = c + (t - depth) * n + Eigen::Vector3d(0.01, 0, 0.02).cross(n);
+      auto E = [&](const Eigen::VectorXd& y) { return contact_energy(y, n, c, t, k, w); };
+      const Eigen::VectorXd x = inside;
+      EXPECT_LT((contact_gradient(inside, n, c, t, k, w) - fd_gradient(E, x)).norm(), 1e-8 + 1e-5 * contact_force(depth, k, w)) << depth << " " << w;
+      auto G = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return contact_gradient(y, n, c, t, k, w); };
+      EXPECT_LT((Eigen::MatrixXd(contact_hessian(inside, n, c, t, k, w)) - fd_jacobian(G, x)).norm(), 1e-5) << depth << " " << w;
+      EXPECT_NEAR(contact_force(depth, k, w), contact_gradient(inside, n, c, t, k, w).norm(), 1e-12);
+      EXPECT_EQ(contact_energy(c + 0.01 * n, n, c, t, k, w), 0.0);
+      EXPECT_EQ(contact_gradient(c + 0.01 * n, n, c, t, k, w).norm(), 0.0);
+    }
+  // C²: the stiffness is continuous where the ramp starts and where it ends.
+  const double w = 0.001;
+  EXPECT_NEAR(contact_hessian(c + (t - 1e-9) * n, n, c, t, k, w).norm(), 0.0, 1e-3 * k);
+  EXPECT_NEAR(contact_hessian(c + (t - w + 1e-9) * n, n, c, t, k, w).norm(),
+              contact_hessian(c + (t - w - 1e-9) * n, n, c, t, k, w).norm(), 1e-3 * k);
+  // Beyond the ramp the force is the plain penalty's, less k·w/2.
+  EXPECT_NEAR(contact_force(0.002, k, w), k * (0.002 - w / 2), 1e-12);
 }
 
 TEST(Bending, SheetBentToACylinderStoresHalfBKappaSquaredPerArea) {
@@ -126,7 +138,7 @@ TEST(Bending, SheetBentToACylinderStoresHalfBKappaSquaredPerArea) {
   rest.col(1) = V.col(2);
   Fabric fab;
   fab.bending = 2e-5;
-  const ClothModel m = make_cloth_model(rest, F, fab);
+  const ClothModel m = make_cloth_model(rest, F, grain_field(rest, F, Eigen::Vector3d::UnitY()), fab);
   for (int axis : {0, 1})
     for (double R : {0.1, 0.25}) {
       vfit::RowMatrixX3d X(rest.rows(), 3);

@@ -4,7 +4,10 @@
 /// dataset folder (`vfit bodies`), in parallel across cores, resumable and shardable.
 ///
 /// Folder layout (`<out>/`):
-///   garment.json            pattern, size, mesh resolution, fabric, vertex / face counts, version
+///   garment.json            pattern, size, mesh resolution, fabric, vertex / face counts, version,
+///                           mode (continuation or from_scratch)
+///   reference/garment.npy   float64 #Vc×3, m: the reference drape on the model's default body, at
+///   reference/garment.json  the continued mesh, computed once (with its parameters)
 ///   faces.npy               int32 #F×3, the garment topology shared by every drape
 ///   drapes/<id>.npy         float64 #V×3, m, the draped garment on body <id> (only if it ran)
 ///   drapes/<id>.json        that drape's record: status, reason, times, seam gap, penetrations
@@ -17,6 +20,7 @@
 /// Every file is written atomically; a rerun skips bodies whose record exists (so an
 /// interrupted run resumes), and `--shard K/N` runs bodies K, K+N, K+2N … only, so N jobs of a
 /// cluster array can share one output folder (or separate ones, joined by `merge_drape_datasets`).
+#include "vfit/sim/continuation.hpp"
 #include "vfit/sim/drape.hpp"
 
 #include <Eigen/Core>
@@ -41,6 +45,9 @@ struct DatasetOptions {
   std::vector<std::string> only;  ///< restrict to these body ids (empty: all)
   double accept_seam_gap = 0.002; ///< m, largest seam gap of a usable drape
   int accept_penetrating = 0;     ///< most garment vertices inside the body in a usable drape
+  /// Sew and drape every body from scratch (the old way; chaotic in the body) instead of by
+  /// shape continuation from the reference drape (sim/continuation.hpp, the default).
+  bool from_scratch = false;
   sim::DrapeOptions drape;
 };
 
@@ -65,6 +72,11 @@ struct DatasetRun {
 /// Drapes every body of the shard that has no record yet. `progress(done, total, record)` is
 /// called once before the first drape with `record == nullptr` and `done` = the bodies already
 /// finished, then (from worker threads, serialised) after each drape.
+/// The reference drape of a dataset folder: read from `<dir>/reference/` when present (and made
+/// for this garment, resolution and schedule), else made on the model's default body and written there.
+sim::DrapeReference dataset_reference(const std::filesystem::path& dir, const sim::Garment& garment,
+                                      const sim::DrapeOptions& options);
+
 DatasetRun run_drape_dataset(const DatasetOptions& options,
                              const std::function<void(int, int, const DrapeRecord*)>& progress = {});
 

@@ -7,8 +7,12 @@
 /// Edge springs: k_e = Y(θ)·A_e / L_e², with A_e the area of the triangles beside
 /// the edge (calibrated so that a uniform stretch ε of an isotropic mesh stores about the
 /// membrane energy ½·Y·ε²·A), L_e the rest length and Y(θ) = Y_warp·cos⁴θ + Y_weft·sin⁴θ + 4·G·sin²θ·cos²θ the
-/// directional stiffness of an orthotropic membrane (θ: angle to the grain, material +y), so
-/// oblique edges carry the shear stiffness G.
+/// directional stiffness of an orthotropic membrane, so oblique edges carry the shear stiffness G.
+/// θ is the angle between the rest edge and the warp (grain line) *in the cloth's own plane*: each
+/// face carries its grain direction in rest space (`grain_field`), so the same cloth lying in
+/// x–y, in x–z or rotated anywhere gets the same springs. (An earlier version read the angle from
+/// the rest edge's x and y only, which zeroed the stiffness of every edge along z in a cloth
+/// lying in x–z.)
 #include "vfit/core/mesh.hpp"
 #include "vfit/sim/fabric.hpp"
 
@@ -40,10 +44,16 @@ struct ClothModel {
   RowMatrixX3i faces;              ///< the cloth triangles (all panels)
 };
 
-/// Builds the model of one or more flat pieces. `rest` holds material coordinates (#V×3, z = 0
-/// for flat panels, m), `faces` their triangles; `stitches` vertex pairs are joined by springs of
-/// stiffness `stitch_k` (N/m).
-ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& faces, const Fabric& fabric,
-                            const std::vector<std::pair<int, int>>& stitches = {}, double stitch_k = 0.0);
+/// Per-face warp direction: `grain` projected onto each rest triangle's plane and normalised
+/// (#F×3). Throws Error when `grain` is (nearly) normal to a face, naming the face.
+RowMatrixX3d grain_field(const RowMatrixX3d& rest, const RowMatrixX3i& faces, const Eigen::Vector3d& grain);
+
+/// Builds the model of one or more pieces. `rest` holds the rest shape (#V×3, m; flat panels in
+/// any plane), `faces` their triangles and `face_grain` each face's warp direction in rest space
+/// (#F×3, tangent to the face; `grain_field` makes one from a single direction);
+/// `stitches` vertex pairs are joined by springs of stiffness `stitch_k` (N/m).
+ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& faces, const RowMatrixX3d& face_grain,
+                            const Fabric& fabric, const std::vector<std::pair<int, int>>& stitches = {},
+                            double stitch_k = 0.0);
 
 }  // namespace vfit::sim

@@ -40,6 +40,12 @@ struct SimOptions {
   /// on the 3 cm dress S on a large body: 32 vertices inside at 2e6, 2 at 1e7, while 3e7 holds
   /// the seams of that tight fit 6 mm open.
   double contact_rate = 1e7;
+  /// m: the contact stiffness ramps from 0 to full over this first depth into the band
+  /// (energies.hpp: a C² penalty, so that a step is a smooth function of the state). Measured
+  /// on the continued 5 cm dress M, body_038, weight slider +0.0005: garment change 2.1 / 17 mm
+  /// (mean / max) with the plain quadratic or a 1 mm ramp, 0.019 / 0.094 mm with the ramp
+  /// over the whole 3 mm band.
+  double contact_ramp = 0.003;
   /// m/s: below this tangential speed friction is viscous (the vertex sticks), above it the
   /// full μ·f_n opposes sliding.
   double friction_slip_speed = 1e-4;
@@ -66,6 +72,9 @@ public:
   /// Scales gravity (0 while sewing) and stitch stiffness.
   void set_gravity_scale(double s) override { m_gravity_scale = s; }
   void set_stitch_scale(double s) override { m_stitch_scale = s; }
+  /// Replaces the obstacles (a body that moves between steps: shape continuation). The
+  /// colliders must outlive the simulator's next steps; distance bounds are recomputed.
+  void set_colliders(std::vector<const Collider*> colliders);
 
   const RowMatrixX3d& positions() const override { return m_x; }
   const RowMatrixX3d& velocities() const override { return m_v; }

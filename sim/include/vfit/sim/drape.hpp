@@ -14,8 +14,22 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <optional>
 
 namespace vfit::sim {
+
+/// The fixed schedule of a shape continuation (continuation.hpp).
+struct ContinuationOptions {
+  /// Morph stages from the reference body to the target. With 20, the largest skin vertex
+  /// moves about 5 mm per stage between the reference and the dataset's extreme bodies, well
+  /// under the contact's push-out reach per step (SimOptions::max_push_speed × dt = 3 cm).
+  int stages = 20;
+  int steps_per_stage = 2;     ///< implicit steps per stage, each DrapeOptions::sim.dt long
+  /// s simulated on the target body, always, before the rest rule is checked (then stepping
+  /// goes on under DrapeOptions::rest only where the rule does not hold yet).
+  double settle_time = 2.0;
+  double fine_settle_time = 2.0;  ///< s, the same for the fine relaxation (coarse to fine)
+};
 
 struct DrapeOptions {
   /// N/m per stitch at the start; it grows as the seams close (×0.25 m / largest gap, up to
@@ -56,6 +70,7 @@ struct DrapeOptions {
   /// cloth point load (tension × edge length) over a contact stiffness ∝ vertex area sinks deeper
   /// as the mesh refines, so the fine mesh gets a stiffer contact than the coarse one.
   double fine_contact_rate = 1e8;
+  ContinuationOptions continuation;  ///< schedule of drape_from (continuation.hpp)
 };
 
 struct DrapeResult {
@@ -69,6 +84,15 @@ struct DrapeResult {
   double max_strain = 0, mean_strain = 0;
   double wall_time = 0;     ///< s
 };
+
+/// The coarser meshing a garment is sewn and draped at when `options.coarse_edge` applies (the
+/// coarse-to-fine drape), or nothing when it drapes at its own mesh.
+std::optional<Garment> coarse_garment(const Garment& garment, const DrapeOptions& options);
+
+/// Fills the final-state statistics of `r` (garment mesh, seam gap, penetrations, strain) from
+/// garment positions X of `sim`'s last state.
+void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim,
+                  const MeshCollider& body);
 
 /// `frame(phase, sim)` is called after each step (progress, frame dumps).
 DrapeResult drape(const Garment& garment, const body::Body& body, const DrapeOptions& options = {},

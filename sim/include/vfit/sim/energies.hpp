@@ -17,8 +17,13 @@
 ///   Laplacian's cotangents lack the ½ of the vertex Laplacian and a generic triangulation
 ///   adds its own constant). tests/sim/test_energies.cpp checks the calibrated cylinder.
 /// - Contact penalty against a plane (n, c) at thickness δ (the tangent plane at the closest
-///   obstacle point; ClothSimulator's body contact): E = ½ k (δ − n·(x − c))² when the vertex
-///   is closer than δ, else 0.
+///   obstacle point; ClothSimulator's body contact), of the depth p = δ − n·(x − c): 0 for
+///   p ≤ 0, k·p³/(6w) on [0, w] and k·(p²/2 − w·p/2 + w²/6) beyond: twice continuously
+///   differentiable, so the stiffness ramps from 0 to k over the first w of depth instead of
+///   jumping to k the moment a vertex touches the band. (A jump makes one Newton step a
+///   discontinuous function of the state: a vertex a hair inside the band is held, one a hair
+///   outside is not, and the drape stops being a smooth function of the body.) w = 0 gives the
+///   plain quadratic ½·k·p².
 #include <Eigen/Core>
 
 namespace vfit::sim {
@@ -55,10 +60,12 @@ Vector12d bending_gradient(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Ve
 Matrix12d bending_hessian(const Eigen::Vector4d& K);
 
 double contact_energy(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double thickness,
-                      double k);
+                      double k, double ramp = 0);
 Eigen::Vector3d contact_gradient(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c,
-                                 double thickness, double k);
+                                 double thickness, double k, double ramp = 0);
 Eigen::Matrix3d contact_hessian(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c,
-                                double thickness, double k);
+                                double thickness, double k, double ramp = 0);
+/// The penalty's normal force magnitude at `depth` (N), for friction.
+double contact_force(double depth, double k, double ramp = 0);
 
 }  // namespace vfit::sim

@@ -19,6 +19,7 @@ struct Garment {
   Fabric fabric;
   RowMatrixX3d rest;   ///< #V×3 material coordinates (x, y, 0), m
   RowMatrixX3i faces;  ///< #F×3
+  RowMatrixX3d grain;  ///< #F×3 warp direction of each face in material space: its panel's grain line
   std::vector<std::pair<int, int>> stitches;  ///< global vertex pairs
   std::vector<int> panel_of;                  ///< panel index of each vertex
 };

@@ -1,0 +1,138 @@
+// The PBS noise floor: how much a drape moves when the body barely changes. For each test body
+// of a body dataset, the garment is draped on the body, on the body shifted in x by 0.01 mm and
+// by 0.5 mm, and on the body with its weight slider nudged by +0.005; the garment change (after
+// subtracting the shift) is reported as mean / max over vertices. A drape that is a smooth
+// function of the body moves by about as much as the body does; one that is not picks another
+// fold pattern (millimetres). Figures are printed (and written as JSON with --json), never
+// asserted.
+//
+//   build/bench/bench_sensitivity --bodies out/bodies --pattern patterns/dress.json --size M \
+//       --edge-cm 5 [--from-scratch] [--only body_038,body_055] [--json out/sensitivity.json]
+#include "vfit/body/body_dataset.hpp"
+#include "vfit/core/sidecar.hpp"
+#include "vfit/core/blas_threads.hpp"
+#include "vfit/core/paths.hpp"
+#include "vfit/sim/continuation.hpp"
+
+#include <CLI/CLI.hpp>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cstdio>
+#include <sstream>
+
+using namespace vfit;
+
+namespace {
+body::Body shifted(body::Body b, const Eigen::Vector3d& d) {
+  b.skin.V.rowwise() += d.transpose();
+  for (auto& [name, j] : b.joints) j += d;
+  return b;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  limit_openmp_threads(argv);
+  CLI::App app("PBS repeatability: garment change under tiny body changes (the noise floor of Table 1).");
+  std::string bodies = "out/bodies", pattern = (pattern_dir() / "dress.json").string(), size = "M", only, json_out;
+  double edge_cm = 5;
+  bool from_scratch = false;
+  int threads = 2, stages = sim::ContinuationOptions{}.stages;
+  double nudge = 0.005;
+  double settle_s = sim::ContinuationOptions{}.settle_time;
+  app.add_option("--bodies", bodies, "body dataset folder (vfit bodies)")->capture_default_str();
+  app.add_option("--pattern", pattern, "pattern file")->capture_default_str();
+  app.add_option("--size", size, "garment size")->capture_default_str();
+  app.add_option("--edge-cm", edge_cm, "garment mesh edge length, cm (0: the pattern's own resolution)")->capture_default_str();
+  app.add_flag("--from-scratch", from_scratch, "sew and drape every body from scratch instead of continuing from the reference drape");
+  app.add_option("--only", only, "comma-separated body ids (default: the test bodies)");
+  app.add_option("--settle-s", settle_s, "fixed settling time of a continued drape, s")->capture_default_str();
+  app.add_option("--nudge", nudge, "weight slider change of the third variant")->capture_default_str();
+  app.add_option("--stages", stages, "morph stages of a continued drape")->capture_default_str();
+  app.add_option("-j,--threads", threads, "drapes at a time")->capture_default_str();
+  app.add_option("--json", json_out, "write the figures here");
+  CLI11_PARSE(app, argc, argv);
+  set_blas_threads(1);
+
+  const body::BodyDataset ds = body::read_body_manifest(bodies);
+  std::vector<body::BodyRecord> recs;
+  for (const auto& r : ds.bodies) {
+    if (only.empty() ? r.split == "test" : ("," + only + ",").find("," + r.id + ",") != std::string::npos) recs.push_back(r);
+  }
+  const sim::Garment g = sim::make_garment(pattern, size, edge_cm / 100);
+  sim::DrapeOptions opt;
+  opt.continuation.settle_time = settle_s;
+  opt.continuation.stages = stages;
+  std::optional<sim::DrapeReference> ref;
+  if (!from_scratch) {
+    std::printf("reference drape on the model's default body ...\n");
+    std::fflush(stdout);
+    ref = sim::make_drape_reference(g, body::BodyModel::shipped().build({}), opt);
+  }
+  auto drape = [&](const body::Body& b) {
+    return from_scratch ? sim::drape(g, b, opt) : sim::drape_from(g, *ref, b, opt);
+  };
+  struct Row {
+    std::string id;
+    double mean[3] = {0, 0, 0}, max[3] = {0, 0, 0};
+    double wall = 0;
+    bool ok = true;
+  };
+  const char* names[3] = {"x + 0.01 mm", "x + 0.5 mm", "weight + 0.005"};
+  std::vector<Row> rows(recs.size());
+  std::printf("%s %s, %zu vertices, %s, %zu bodies\n", g.pattern.garment.c_str(), size.c_str(), static_cast<size_t>(g.rest.rows()),
+              from_scratch ? "from scratch" : "continued from the reference", recs.size());
+  std::fflush(stdout);
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(0, static_cast<int>(recs.size()), 1, [&](int k) {
+      const auto& rec = recs[k];
+      const body::Body b = body::BodyModel::shipped().build(rec.params);
+      body::BodyParams nudged = rec.params;
+      nudged.weight += nudge;
+      const Eigen::Vector3d dx1(1e-5, 0, 0), dx2(5e-4, 0, 0);
+      const sim::DrapeResult d0 = drape(b);
+      const sim::DrapeResult variants[3] = {drape(shifted(b, dx1)), drape(shifted(b, dx2)),
+                                            drape(body::BodyModel::shipped().build(nudged))};
+      const Eigen::Vector3d shifts[3] = {dx1, dx2, Eigen::Vector3d::Zero()};
+      Row& row = rows[k];
+      row.id = rec.id;
+      row.wall = d0.wall_time;
+      row.ok = d0.converged && d0.penetrations == 0;
+      for (int v = 0; v < 3; ++v) {
+        const Eigen::VectorXd dist =
+            ((variants[v].garment.V.rowwise() - shifts[v].transpose()) - d0.garment.V).rowwise().norm();
+        row.mean[v] = 1000 * dist.mean();
+        row.max[v] = 1000 * dist.maxCoeff();
+        row.ok = row.ok && variants[v].converged;
+      }
+      std::printf("  %s: %.1f s; %s; steps (morph+settle, rollbacks) base %d+%d (%d)", rec.id.c_str(), d0.wall_time,
+                  row.ok ? "at rest" : "NOT all at rest / inside", d0.sewing.steps, d0.draping.steps,
+                  d0.sewing.rollbacks + d0.draping.rollbacks);
+      for (const auto& v : variants)
+        std::printf(", %d+%d (%d, %.2f mm/s)", v.sewing.steps, v.draping.steps, v.sewing.rollbacks + v.draping.rollbacks,
+                    1000 * v.draping.window_speed);
+      std::printf("\n");
+      std::fflush(stdout);
+    });
+  });
+  std::printf("\n| body | %s mean / max mm | %s mean / max mm | %s mean / max mm |\n|---|---|---|---|\n", names[0], names[1], names[2]);
+  double mean[3] = {0, 0, 0}, max[3] = {0, 0, 0};
+  nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"vertices", g.rest.rows()},
+                      {"mode", from_scratch ? "from_scratch" : "continuation"}, {"bodies", nlohmann::json::array()}};
+  for (const auto& r : rows) {
+    std::printf("| %s | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f |\n", r.id.c_str(), r.mean[0], r.max[0], r.mean[1], r.max[1],
+                r.mean[2], r.max[2]);
+    nlohmann::json jr = {{"id", r.id}, {"wall_s", r.wall}, {"at_rest", r.ok}};
+    for (int v = 0; v < 3; ++v) {
+      mean[v] += r.mean[v] / rows.size();
+      max[v] = std::max(max[v], r.max[v]);
+      jr[names[v]] = {{"mean_mm", r.mean[v]}, {"max_mm", r.max[v]}};
+    }
+    j["bodies"].push_back(jr);
+  }
+  std::printf("| **all** | **%.3f / %.2f** | **%.3f / %.2f** | **%.3f / %.2f** |\n", mean[0], max[0], mean[1], max[1], mean[2], max[2]);
+  for (int v = 0; v < 3; ++v) j["all"][names[v]] = {{"mean_mm", mean[v]}, {"max_mm", max[v]}};
+  if (!json_out.empty()) write_json_atomic(json_out, j);
+  return 0;
+}

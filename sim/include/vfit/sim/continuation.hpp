@@ -1,0 +1,55 @@
+#pragma once
+/// \file continuation.hpp
+/// Shape continuation: a garment size is sewn and draped once, from scratch, on a fixed
+/// reference body; every other body's drape starts from that reference drape while the body
+/// morphs from the reference shape to the target (vertices interpolated linearly, contact on
+/// the moving body, a fixed number of implicit steps per stage: quasi-static), then settles on
+/// the target under the usual rest rule.
+///
+/// Why: a drape sewn from scratch depends chaotically on its start (a 0.01 mm body shift picks
+/// another fold pattern and moves the dress 2 mm on average), so learned rules fit simulator
+/// noise. A continued drape follows one fold pattern, and every decision along the way (stages,
+/// steps, step length, settle time) is fixed in advance, so the drape is a smooth function of
+/// the body; it depends only on the body, the garment size and the reference, never on which
+/// other bodies are in a dataset. This is the classical continuation (homotopy) method for
+/// equilibrium paths (Allgower & Georg 1990, "Numerical Continuation Methods"), as used for
+/// garment retargeting by Brouet et al. 2012 ("Design preserving garment transfer"): move the
+/// obstacle in small steps and let the cloth follow.
+///
+/// The reference body is the model's default female body (BodyParams{}: medium build, 1.62 m
+/// class, the middle of the dataset's size range), the same for every garment size.
+#include "vfit/sim/drape.hpp"
+
+namespace vfit::sim {
+
+/// (ContinuationOptions, the schedule, is in drape.hpp: DrapeOptions::continuation.)
+
+
+/// The reference drape: a body and a garment draped on it, at the mesh that is continued (the
+/// coarse meshing when the garment drapes coarse to fine, else its own).
+struct DrapeReference {
+  TriMesh body;           ///< the reference body's skin (the dataset's topology)
+  RowMatrixX3d garment;   ///< #V×3, m, garment positions in the continued mesh's vertex order
+  DrapeResult drape;      ///< the from-scratch drape it came from (statistics)
+};
+
+/// The mesh a garment is continued at: coarse_garment(g, options) or g itself.
+Garment continued_garment(const Garment& g, const DrapeOptions& options);
+
+/// Sews and drapes `g` from scratch on `reference_body` (at the continued mesh). Throws Error
+/// when that drape is not usable as a reference (seams open, not at rest, vertices inside).
+DrapeReference make_drape_reference(const Garment& g, const body::Body& reference_body, const DrapeOptions& options = {});
+
+/// A reference from a drape of `g` at any meshing of its pattern: positions at the continued
+/// mesh directly, or (another meshing) the least-squares coarse positions whose barycentric
+/// carry best reproduces them (garment_upsampling.hpp).
+DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& positions, const TriMesh& body,
+                                        const DrapeOptions& options = {});
+
+/// Drapes `g` on `target` by continuation from `reference`. Throws Error when the reference
+/// does not fit the garment (vertex count) or the body (topology).
+DrapeResult drape_from(const Garment& g, const DrapeReference& reference, const body::Body& target,
+                       const DrapeOptions& options = {},
+                       const std::function<void(const char*, const ClothStepper&)>& frame = {});
+
+}  // namespace vfit::sim

@@ -1,0 +1,165 @@
+#include "vfit/sim/continuation.hpp"
+
+#include "vfit/core/error.hpp"
+#include "vfit/sim/garment_upsampling.hpp"
+#include "vfit/sim/sewn_model.hpp"
+
+#include <Eigen/SparseCholesky>
+
+#include <chrono>
+#include <memory>
+
+namespace vfit::sim {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+/// Steps `sim` for `time` seconds (a fixed span, whatever the motion), then, only if the rest
+/// rule does not hold over its last window, on under `rule` until it does or rule.max_time.
+RunStats settle(ClothStepper& sim, double time, const RestRule& rule,
+                const std::function<bool(const ClothStepper&)>& frame) {
+  RestRule fixed = rule;
+  fixed.rest_speed = -1;  // never stops early: the span is part of the fixed schedule
+  fixed.max_time = time - 1e-9;
+  RunStats s = run_to_rest(sim, fixed, frame);
+  s.converged = s.window_speed < rule.rest_speed;
+  if (s.converged) return s;
+  RestRule more = rule;
+  more.max_time = std::max(0.0, rule.max_time - s.simulated_time);
+  const RunStats m = run_to_rest(sim, more, frame);
+  s.converged = m.converged;
+  s.window_speed = m.window_speed;
+  s.steps += m.steps;
+  s.rollbacks += m.rollbacks;
+  s.simulated_time += m.simulated_time;
+  s.wall_time += m.wall_time;
+  s.max_speed = m.max_speed;
+  s.median_speed = m.median_speed;
+  s.p99_speed = m.p99_speed;
+  s.timers.assembly += m.timers.assembly;
+  s.timers.factorization += m.timers.factorization;
+  s.timers.solve += m.timers.solve;
+  s.timers.collision += m.timers.collision;
+  return s;
+}
+
+SimOptions stepper_options(const DrapeOptions& opt, const Fabric& fabric) {
+  SimOptions so = opt.sim;
+  so.damping = opt.damping;
+  so.friction = fabric.friction;
+  return so;
+}
+}  // namespace
+
+Garment continued_garment(const Garment& g, const DrapeOptions& opt) {
+  auto coarse = coarse_garment(g, opt);
+  return coarse ? std::move(*coarse) : g;
+}
+
+DrapeReference make_drape_reference(const Garment& g, const body::Body& reference_body, const DrapeOptions& opt) {
+  const Garment c = continued_garment(g, opt);
+  DrapeOptions copt = opt;
+  copt.coarse_edge = 0;
+  DrapeReference ref;
+  ref.drape = drape(c, reference_body, copt);
+  if (!ref.drape.seams_closed || !ref.drape.converged || ref.drape.penetrations > 0 || !ref.drape.garment.V.allFinite())
+    throw Error("reference drape of " + g.pattern.garment + " on the reference body is not usable (seams " +
+                (ref.drape.seams_closed ? "closed" : "open") + ", " + (ref.drape.converged ? "at rest" : "not at rest") +
+                ", " + std::to_string(ref.drape.penetrations) + " vertices inside)");
+  ref.body = reference_body.skin;
+  ref.garment = ref.drape.garment.V;
+  return ref;
+}
+
+DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& X, const TriMesh& body,
+                                        const DrapeOptions& opt) {
+  const Garment c = continued_garment(g, opt);
+  DrapeReference ref;
+  ref.body = body;
+  if (X.rows() == c.rest.rows()) {
+    ref.garment = X;
+  } else if (X.rows() == g.rest.rows()) {
+    // Least squares: the coarse positions whose barycentric carry is closest to X.
+    const Eigen::SparseMatrix<double> U = upsampling_matrix(c, g);
+    const Eigen::SparseMatrix<double> UtU = U.transpose() * U;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(UtU);
+    if (ldlt.info() != Eigen::Success) throw Error("reference drape: cannot carry it to the coarse mesh");
+    ref.garment = ldlt.solve(RowMatrixX3d(U.transpose() * X));
+  } else {
+    throw Error("reference drape has " + std::to_string(X.rows()) + " vertices; the garment has " +
+                std::to_string(g.rest.rows()) + " (" + std::to_string(c.rest.rows()) + " at the continued mesh)");
+  }
+  check_finite(ref.garment, "reference drape");
+  return ref;
+}
+
+DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::Body& target, const DrapeOptions& opt,
+                       const std::function<void(const char*, const ClothStepper&)>& frame) {
+  const auto t0 = Clock::now();
+  const Garment c = continued_garment(g, opt);
+  if (ref.garment.rows() != c.rest.rows())
+    throw Error("reference drape has " + std::to_string(ref.garment.rows()) + " vertices; the continued garment " +
+                std::to_string(c.rest.rows()));
+  if (ref.body.V.rows() != target.skin.V.rows() || ref.body.F.rows() != target.skin.F.rows())
+    throw Error("reference body and target body have different topologies");
+  const bool coarse_to_fine = c.rest.rows() != g.rest.rows();
+  DrapeResult r;
+  r.seams_closed = true;  // continued on the sewn model: seams are merged vertices
+  r.coarse_vertices = coarse_to_fine ? static_cast<int>(c.rest.rows()) : 0;
+
+  // The reference moved rigidly onto the target's centroid first, so that the morph carries
+  // shape only and a shifted body gets the same drape, shifted.
+  const Eigen::RowVector3d shift = target.skin.V.colwise().mean() - ref.body.V.colwise().mean();
+  const RowMatrixX3d ref_body = ref.body.V.rowwise() + shift, ref_garment = ref.garment.rowwise() + shift;
+  // Morph the body from the reference to the target with the cloth in contact.
+  const ClothModel model = make_cloth_model(c.rest, c.faces, c.grain, c.fabric, c.stitches, opt.stitch_stiffness);
+  const SewnModel sewn = sew_model(model, c.rest, c.fabric);
+  auto collider = std::make_unique<MeshCollider>(TriMesh{ref_body, target.skin.F});
+  ClothSimulator sim(sewn.model, sewn.gather(ref_garment), {collider.get()}, stepper_options(opt, c.fabric));
+  const auto t_morph = Clock::now();
+  const int stages = std::max(1, opt.continuation.stages);
+  for (int k = 1; k <= stages; ++k) {
+    const double t = static_cast<double>(k) / stages;
+    auto next = k == stages ? std::make_unique<MeshCollider>(target.skin)
+                            : std::make_unique<MeshCollider>(TriMesh{(1 - t) * ref_body + t * target.skin.V, target.skin.F});
+    sim.set_colliders({next.get()});
+    collider = std::move(next);
+    for (int s = 0; s < opt.continuation.steps_per_stage; ++s) {
+      sim.step();
+      if (frame) frame("morphing", sim);
+    }
+  }
+  r.sewing.steps = sim.steps();  // the morph takes the place of sewing in the statistics
+  r.sewing.simulated_time = sim.time();
+  r.sewing.wall_time = std::chrono::duration<double>(Clock::now() - t_morph).count();
+  r.sewing.rollbacks = sim.rollbacks();
+  r.draping = settle(sim, opt.continuation.settle_time, opt.rest, [&](const ClothStepper& s) {
+    if (frame) frame("settling", s);
+    return true;
+  });
+  r.converged = r.draping.converged;
+  const RowMatrixX3d X = sewn.scatter(sim.positions());
+  if (!coarse_to_fine) {
+    finish_drape(r, g, X, sim, *collider);
+    r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  }
+  // Coarse to fine: carry to the garment's own mesh and relax there (fixed span, then the rule).
+  const RowMatrixX3d Xf = upsample(upsampling_matrix(c, g), X);
+  const ClothModel fmodel = make_cloth_model(g.rest, g.faces, g.grain, g.fabric, g.stitches, opt.stitch_stiffness);
+  const SewnModel fsewn = sew_model(fmodel, g.rest, g.fabric);
+  DrapeOptions fopt = opt;
+  fopt.sim.dt = opt.fine_dt;
+  fopt.sim.contact_rate = opt.fine_contact_rate;
+  ClothSimulator fine(fsewn.model, fsewn.gather(Xf), {collider.get()}, stepper_options(fopt, g.fabric));
+  r.fine = settle(fine, opt.continuation.fine_settle_time, opt.fine_rest, [&](const ClothStepper& s) {
+    if (frame) frame("fine", s);
+    return true;
+  });
+  r.converged = r.converged && r.fine.converged;
+  finish_drape(r, g, fsewn.scatter(fine.positions()), fine, *collider);
+  r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace vfit::sim
