@@ -201,7 +201,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},
                          {"settle_time_s", c.settle_time}, {"fine_settle_time_s", c.fine_settle_time},
-                         {"contact_ramp_m", opt.drape.sim.contact_ramp}, {"reference_body", "BodyParams{} (the model's default)"}};
+                         {"contact_ramp_m", c.contact_ramp}, {"reference_body", "BodyParams{} (the model's default)"}};
   }
   check_or_write_garment(opt.output, g, garment);
   fs::create_directories(opt.output / "drapes");

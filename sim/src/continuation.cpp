@@ -47,6 +47,7 @@ SimOptions stepper_options(const DrapeOptions& opt, const Fabric& fabric) {
   SimOptions so = opt.sim;
   so.damping = opt.damping;
   so.friction = fabric.friction;
+  so.contact_ramp = opt.continuation.contact_ramp;
   return so;
 }
 }  // namespace

@@ -107,9 +107,11 @@ TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
   o.edge_length = 0.08;
   o.threads = 1;
   o.only = {bodies.bodies[0].id, bodies.bodies[1].id};
-  o.drape.sew_time = 0.5;
-  o.drape.rest.max_time = 0.3;
+  // A short continuation schedule (the reference drape on the default body is made once).
+  o.drape.continuation.stages = 4;
+  o.drape.continuation.settle_time = 0.5;
   const auto first = pipeline::run_drape_dataset(o);
+  ASSERT_TRUE(fs::exists(o.output / "reference" / "garment.npy"));
   EXPECT_EQ(first.ran, 2);
   EXPECT_EQ(first.skipped, 0);
   const std::string id = bodies.bodies[1].id;
@@ -125,6 +127,13 @@ TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
   EXPECT_EQ(second.records[0].status, first.records[0].status);
   EXPECT_EQ(second.records[1].status, first.records[1].status);
   EXPECT_EQ(fs::exists(npy) ? read_text(npy) : std::string(), npy_before);
+  // A body's drape depends on the body, the garment and the reference only: alone in another
+  // folder (its own reference, made anew) it is the same, byte for byte.
+  pipeline::DatasetOptions alone = o;
+  alone.output = root / "alone";
+  alone.only = {id};
+  pipeline::run_drape_dataset(alone);
+  EXPECT_EQ(read_text(alone.output / "drapes" / (id + ".npy")), npy_before);
   // No temporary files are left behind.
   for (const auto& e : fs::directory_iterator(o.output / "drapes")) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   // Assembling needs every body of the manifest: the missing one is named.

@@ -41,11 +41,9 @@ struct SimOptions {
   /// the seams of that tight fit 6 mm open.
   double contact_rate = 1e7;
   /// m: the contact stiffness ramps from 0 to full over this first depth into the band
-  /// (energies.hpp: a C² penalty, so that a step is a smooth function of the state). Measured
-  /// on the continued 5 cm dress M, body_038, weight slider +0.0005: garment change 2.1 / 17 mm
-  /// (mean / max) with the plain quadratic or a 1 mm ramp, 0.019 / 0.094 mm with the ramp
-  /// over the whole 3 mm band.
-  double contact_ramp = 0.003;
+  /// (energies.hpp: a C² penalty, so that a step is a smooth function of the state); 0: the
+  /// plain quadratic penalty. Shape continuation uses ContinuationOptions::contact_ramp.
+  double contact_ramp = 0.0;
   /// m/s: below this tangential speed friction is viscous (the vertex sticks), above it the
   /// full μ·f_n opposes sliding.
   double friction_slip_speed = 1e-4;

@@ -29,6 +29,11 @@ struct ContinuationOptions {
   /// goes on under DrapeOptions::rest only where the rule does not hold yet).
   double settle_time = 2.0;
   double fine_settle_time = 2.0;  ///< s, the same for the fine relaxation (coarse to fine)
+  /// m, SimOptions::contact_ramp while continuing. Measured on the continued 5 cm dress M,
+  /// body_038, weight slider +0.0005: garment change 2.1 / 17 mm (mean / max) with the plain
+  /// quadratic penalty or a 1 mm ramp, 0.019 / 0.094 mm with the ramp over the whole 3 mm band.
+  /// (From-scratch drapes keep the plain penalty: the softer ramp slows their settling.)
+  double contact_ramp = 0.003;
 };
 
 struct DrapeOptions {

@@ -1,0 +1,82 @@
+// The cloth-on-sphere validation scene (the common cloth benchmark, e.g. Bridson et al. 2002;
+// Li et al. 2020): a 1 m × 1 m sheet of N × N vertices on a regular grid, flat at y = 0.4 m
+// over a sphere of radius 0.3 m at the origin, 0.2 kg/m², springs of 1000 N/m per axis link,
+// friction 0.5, 3 s simulated with the Newton integrator (one thread). Prints the lowest point,
+// the centre-of-mass height, the largest edge strain, the vertices inside the sphere (exact
+// distance to the analytic sphere) and the wall time. Figures are printed, never asserted.
+//
+//   build/bench/bench_sphere [--n 64 128]
+#include "vfit/core/blas_threads.hpp"
+#include "vfit/sim/cloth_sim.hpp"
+#include "vfit/sim/sim_loop.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+
+using namespace vfit;
+using namespace vfit::sim;
+
+int main(int argc, char** argv) {
+  limit_openmp_threads(argv);
+  CLI::App app("Cloth on a sphere: 1 m sheet, N×N grid, 3 s (validation figures).");
+  std::vector<int> sizes = {64, 128};
+  double duration = 3.0;
+  app.add_option("--n", sizes, "grid sizes (vertices per side)")->capture_default_str();
+  app.add_option("--duration", duration, "simulated time, s")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  set_blas_threads(1);
+  std::printf("| grid | vertices | lowest point m | centre of mass y m | max strain %% | inside sphere | steps | wall s |\n"
+              "|---|---|---|---|---|---|---|---|\n");
+  for (int n : sizes) {
+    const double L = 1.0 / (n - 1);
+    RowMatrixX3d rest(n * n, 3);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) rest.row(i * n + j) << -0.5 + j * L, 0.0, -0.5 + i * L;
+    RowMatrixX3i F(2 * (n - 1) * (n - 1), 3);
+    int f = 0;
+    for (int i = 0; i + 1 < n; ++i)
+      for (int j = 0; j + 1 < n; ++j) {
+        const int a = i * n + j, b = a + 1, c = a + n, d = c + 1;
+        // Alternating diagonals, so the sheet has no preferred shear direction; normals +y.
+        if ((i + j) % 2) {
+          F.row(f++) << a, c, b;
+          F.row(f++) << b, c, d;
+        } else {
+          F.row(f++) << a, c, d;
+          F.row(f++) << a, d, b;
+        }
+      }
+    // k_e = Y·A_e/L_e² (cloth_model.hpp): an axis link has A_e = L² (its two triangles), so
+    // Y = 1000 N/m gives 1000 N/m per link, whatever the grid.
+    Fabric fab;
+    fab.density = 0.2;
+    fab.stretch_warp = fab.stretch_weft = 1000;
+    fab.shear = 100;
+    fab.bending = 1e-6;
+    fab.stretch_limit = 0.05;
+    fab.stiffening = 0;
+    SimOptions o;
+    o.friction = 0.5;
+    o.damping = 0.5;
+    o.dt = 1.0 / 60;
+    RowMatrixX3d x0 = rest;
+    x0.col(1).array() += 0.4;
+    const SphereCollider sphere(Eigen::Vector3d::Zero(), 0.3);
+    ClothSimulator sim(make_cloth_model(rest, F, grain_field(rest, F, Eigen::Vector3d::UnitZ()), fab), x0, {&sphere}, o);
+    const auto t0 = std::chrono::steady_clock::now();
+    RestRule rule;
+    rule.max_time = duration - 1e-9;
+    rule.rest_speed = -1;
+    const RunStats st = run_to_rest(sim, rule);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const RowMatrixX3d& X = sim.positions();
+    int inside = 0;
+    for (int i = 0; i < X.rows(); ++i) inside += X.row(i).norm() < 0.3;
+    std::printf("| %d² | %d | %.4f | %.4f | %.2f | %d | %d | %.2f |\n", n, n * n, X.col(1).minCoeff(), X.col(1).mean(),
+                100 * sim.strain().first, inside, st.steps, wall);
+    std::fflush(stdout);
+  }
+  return 0;
+}
