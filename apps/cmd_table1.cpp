@@ -229,8 +229,8 @@ void add_table1_command(CLI::App& app) {
     };
     row("garment vertices", [](const Entry& e) { return std::to_string(e.eval.vertices); }, -1);
     row("test bodies", [](const Entry& e) { return std::to_string(e.eval.bodies.size()); }, -1);
-    row("garment prediction, s", [](const Entry& e) { return fmt("%.5f", e.eval.mean(&BE::predict_time)); }, 0);
-    row("penetration removal, s", [](const Entry& e) { return fmt("%.5f", e.eval.mean(&BE::refine_time)); }, 1);
+    row("garment prediction, s (cold: a new body each call)", [](const Entry& e) { return fmt("%.5f", e.eval.mean(&BE::predict_cold_time)); }, 0);
+    row("penetration removal, s (cold: a new body each call)", [](const Entry& e) { return fmt("%.5f", e.eval.mean(&BE::refine_cold_time)); }, 1);
     row("position error, mm", [](const Entry& e) { return fmt("%.2f", 1000 * e.eval.mean(&BE::position_error)); }, 2);
     row("shape error, mm", [](const Entry& e) { return fmt("%.2f", 1000 * e.eval.mean(&BE::shape_error)); }, 3);
     for (const char* c : {"S", "M", "L"}) {
@@ -250,7 +250,9 @@ void add_table1_command(CLI::App& app) {
       }
       return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
     }, -1);
-    row("first refinement of a body (hints from the previous body), s", [](const Entry& e) { return fmt("%.5f", e.eval.mean(&BE::refine_first_time)); }, -1);
+    row("warm (the same body repeated): prediction / penetration removal, s", [](const Entry& e) {
+      return fmt("%.5f", e.eval.mean(&BE::predict_time)) + " / " + fmt("%.5f", e.eval.mean(&BE::refine_time));
+    }, -1);
     row("at the pattern's own resolution (rule carried over): vertices", [](const Entry& e) {
       return e.full ? std::to_string(e.full->vertices) : std::string("-");
     }, -1);
@@ -261,7 +263,7 @@ void add_table1_command(CLI::App& app) {
     }, -1);
     row("PBS drape (vfit sim), s per body", [](const Entry& e) { return fmt("%.1f", e.eval.mean(&BE::pbs_time)); }, -1);
     row("speed-up of prediction + refinement over PBS", [](const Entry& e) {
-      return fmt("%.0f×", e.eval.mean(&BE::pbs_time) / (e.eval.mean(&BE::predict_time) + e.eval.mean(&BE::refine_time)));
+      return fmt("%.0f×", e.eval.mean(&BE::pbs_time) / (e.eval.mean(&BE::predict_cold_time) + e.eval.mean(&BE::refine_cold_time)));
     }, -1);
     // Learning-stage baselines from the rules' fit reports.
     md << "\n## Learning stage: test-body errors of the rule and its baselines (before refinement)\n\n"
@@ -281,13 +283,14 @@ void add_table1_command(CLI::App& app) {
     if (entries.size() > 2) {
       md << "\n## Extended table: every garment size\n\n| garment | vertices | prediction s | removal s | position mm | shape mm | PBS s |\n|---|---|---|---|---|---|---|\n";
       for (const auto& e : entries)
-        md << "| " << e.label << " | " << e.eval.vertices << " | " << fmt("%.5f", e.eval.mean(&BE::predict_time)) << " | "
-           << fmt("%.5f", e.eval.mean(&BE::refine_time)) << " | " << fmt("%.2f", 1000 * e.eval.mean(&BE::position_error)) << " | "
+        md << "| " << e.label << " | " << e.eval.vertices << " | " << fmt("%.5f", e.eval.mean(&BE::predict_cold_time)) << " | "
+           << fmt("%.5f", e.eval.mean(&BE::refine_cold_time)) << " | " << fmt("%.2f", 1000 * e.eval.mean(&BE::position_error)) << " | "
            << fmt("%.2f", 1000 * e.eval.mean(&BE::shape_error)) << " | " << fmt("%.1f", e.eval.mean(&BE::pbs_time)) << " |\n";
     }
     for (const auto& e : entries) {
       nlohmann::json ej = pipeline::to_json(e.eval);
-      ej["summary"] = {{"predict_time_s", e.eval.mean(&BE::predict_time)}, {"refine_time_s", e.eval.mean(&BE::refine_time)},
+      ej["summary"] = {{"predict_time_s", e.eval.mean(&BE::predict_cold_time)}, {"refine_time_s", e.eval.mean(&BE::refine_cold_time)},
+                       {"predict_warm_time_s", e.eval.mean(&BE::predict_time)}, {"refine_warm_time_s", e.eval.mean(&BE::refine_time)},
                        {"position_error_mm", 1000 * e.eval.mean(&BE::position_error)},
                        {"shape_error_mm", 1000 * e.eval.mean(&BE::shape_error)}, {"pbs_time_s", e.eval.mean(&BE::pbs_time)}};
       for (const char* c : {"S", "M", "L"})

@@ -100,6 +100,20 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
     b.inside_after = sim::count_penetrations(rr.garment, collider);
     ev.bodies.push_back(b);
   }
+  // Cold timings: rounds through the test bodies, each call on another body than the last.
+  std::vector<std::vector<double>> tp(test.size()), tr(test.size());
+  for (int r = 0; r < reps; ++r)
+    for (size_t k = 0; k < test.size(); ++k) {
+      const RowMatrixX3d body = data.body(test[k]);
+      const auto t0 = std::chrono::steady_clock::now();
+      const RowMatrixX3d pred = rule.predict(body);
+      tp[k].push_back(seconds_since(t0));
+      tr[k].push_back(refiner.refine(body, pred).time);
+    }
+  for (size_t k = 0; k < test.size(); ++k) {
+    ev.bodies[k].predict_cold_time = median_of(tp[k]);
+    ev.bodies[k].refine_cold_time = median_of(tr[k]);
+  }
   return ev;
 }
 
@@ -111,15 +125,24 @@ TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX
   const RowMatrixX3i& body_faces = body::BodyModel::shipped().faces();
   refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine, coarse_space);
   const int reps = std::max(1, opt.repeats);
-  for (const auto& body : bodies) {
-    const TimedRun run = time_one(rule, refiner, body, reps);
-    const RowMatrixX3d& pred = run.prediction;
-    const refine::RefineResult& rr = run.refined;
-    t.predict_time += run.predict_time / bodies.size();
-    t.refine_time += run.refine_time / bodies.size();
-    const sim::MeshCollider collider(TriMesh{body, body_faces});
-    t.inside_before += sim::count_penetrations(pred, collider);
-    t.inside_after += sim::count_penetrations(rr.garment, collider);
+  // Cold: rounds through the bodies, each call on another body than the last (medians per body).
+  std::vector<std::vector<double>> tp(bodies.size()), tr(bodies.size());
+  std::vector<RowMatrixX3d> pred(bodies.size()), refined(bodies.size());
+  for (int r = 0; r < reps; ++r)
+    for (size_t k = 0; k < bodies.size(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      pred[k] = rule.predict(bodies[k]);
+      tp[k].push_back(seconds_since(t0));
+      const refine::RefineResult rr = refiner.refine(bodies[k], pred[k]);
+      tr[k].push_back(rr.time);
+      refined[k] = rr.garment;
+    }
+  for (size_t k = 0; k < bodies.size(); ++k) {
+    t.predict_time += median_of(tp[k]) / bodies.size();
+    t.refine_time += median_of(tr[k]) / bodies.size();
+    const sim::MeshCollider collider(TriMesh{bodies[k], body_faces});
+    t.inside_before += sim::count_penetrations(pred[k], collider);
+    t.inside_after += sim::count_penetrations(refined[k], collider);
   }
   return t;
 }
@@ -132,6 +155,8 @@ nlohmann::json to_json(const Evaluation& e) {
                            {"predict_time_s", b.predict_time},
                            {"refine_time_s", b.refine_time},
                            {"refine_first_time_s", b.refine_first_time},
+                           {"predict_cold_time_s", b.predict_cold_time},
+                           {"refine_cold_time_s", b.refine_cold_time},
                            {"shape_error_m", b.shape_error},
                            {"position_error_m", b.position_error},
                            {"shape_error_raw_m", b.shape_error_raw},
@@ -155,6 +180,8 @@ Evaluation evaluation_from_json(const nlohmann::json& j) {
     x.predict_time = b.at("predict_time_s").get<double>();
     x.refine_time = b.at("refine_time_s").get<double>();
     x.refine_first_time = b.at("refine_first_time_s").get<double>();
+    x.predict_cold_time = b.value("predict_cold_time_s", 0.0);
+    x.refine_cold_time = b.value("refine_cold_time_s", 0.0);
     x.shape_error = b.at("shape_error_m").get<double>();
     x.position_error = b.at("position_error_m").get<double>();
     x.shape_error_raw = b.at("shape_error_raw_m").get<double>();

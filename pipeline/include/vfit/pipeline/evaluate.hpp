@@ -23,8 +23,11 @@ struct EvaluateOptions {
 
 struct BodyEvaluation {
   std::string id, size_class;
-  double predict_time = 0, refine_time = 0;  ///< s, medians
+  double predict_time = 0, refine_time = 0;  ///< s, medians of `repeats` calls on this body in a row (warm)
   double refine_first_time = 0;              ///< s, the first refinement of this body (hints from the previous body)
+  /// s, medians over `repeats` rounds through the test bodies, one call per body per round, so
+  /// that every call is on another body than the one before (cold: what a user waits for)
+  double predict_cold_time = 0, refine_cold_time = 0;
   double shape_error = 0, position_error = 0;          ///< m, after refinement
   double shape_error_raw = 0, position_error_raw = 0;  ///< m, the prediction before refinement
   int inside_pbs = 0, inside_before = 0, inside_after = 0;  ///< vertices inside the body (winding number)
@@ -50,7 +53,7 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
 /// inside the bodies (winding number) before and after refinement, summed.
 struct TimingEvaluation {
   int vertices = 0, bodies = 0;
-  double predict_time = 0, refine_time = 0;  ///< s
+  double predict_time = 0, refine_time = 0;  ///< s, cold (each call on another body than the last), medians per body, mean
   int inside_before = 0, inside_after = 0;
 };
 /// With `coarse_space`, the two-level refinement (refiner.hpp) is timed.

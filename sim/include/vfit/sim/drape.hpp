@@ -34,6 +34,9 @@ struct ContinuationOptions {
   /// quadratic penalty or a 1 mm ramp, 0.019 / 0.094 mm with the ramp over the whole 3 mm band.
   /// (From-scratch drapes keep the plain penalty: the softer ramp slows their settling.)
   double contact_ramp = 0.003;
+  /// 1/s², SimOptions::contact_rate while continuing (the ramp softens the first 3 mm, so a
+  /// stiffer rate keeps tight fits out of the body).
+  double contact_rate = 3e7;
 };
 
 struct DrapeOptions {
