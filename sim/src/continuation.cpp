@@ -112,8 +112,11 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
 
   // The reference moved rigidly onto the target's centroid first, so that the morph carries
   // shape only and a shifted body gets the same drape, shifted.
-  const Eigen::RowVector3d shift = target.skin.V.colwise().mean() - ref.body.V.colwise().mean();
-  const RowMatrixX3d ref_body = ref.body.V.rowwise() + shift, ref_garment = ref.garment.rowwise() + shift;
+  // The simulation runs in the target's centroid frame (the reference centred on its own body's
+  // centroid), and the result is moved back at the end.
+  const Eigen::RowVector3d centre = target.skin.V.colwise().mean(), ref_centre = ref.body.V.colwise().mean();
+  const RowMatrixX3d ref_body = ref.body.V.rowwise() - ref_centre, ref_garment = ref.garment.rowwise() - ref_centre;
+  const TriMesh target_skin{target.skin.V.rowwise() - centre, target.skin.F};
   // Morph the body from the reference to the target with the cloth in contact.
   const ClothModel model = make_cloth_model(c.rest, c.faces, c.grain, c.fabric, c.stitches, opt.stitch_stiffness);
   const SewnModel sewn = sew_model(model, c.rest, c.fabric);
@@ -123,8 +126,8 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
   const int stages = std::max(1, opt.continuation.stages);
   for (int k = 1; k <= stages; ++k) {
     const double t = static_cast<double>(k) / stages;
-    auto next = k == stages ? std::make_unique<MeshCollider>(target.skin)
-                            : std::make_unique<MeshCollider>(TriMesh{(1 - t) * ref_body + t * target.skin.V, target.skin.F});
+    auto next = k == stages ? std::make_unique<MeshCollider>(target_skin)
+                            : std::make_unique<MeshCollider>(TriMesh{(1 - t) * ref_body + t * target_skin.V, target.skin.F});
     sim.set_colliders({next.get()});
     collider = std::move(next);
     for (int s = 0; s < opt.continuation.steps_per_stage; ++s) {
@@ -142,8 +145,9 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
   });
   r.converged = r.draping.converged;
   const RowMatrixX3d X = sewn.scatter(sim.positions());
+  const MeshCollider target_collider(target.skin);
   if (!coarse_to_fine) {
-    finish_drape(r, g, X, sim, *collider);
+    finish_drape(r, g, X.rowwise() + centre, sim, target_collider);
     r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
     return r;
   }
@@ -160,7 +164,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
     return true;
   });
   r.converged = r.converged && r.fine.converged;
-  finish_drape(r, g, fsewn.scatter(fine.positions()), fine, *collider);
+  finish_drape(r, g, fsewn.scatter(fine.positions()).rowwise() + centre, fine, target_collider);
   r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }
