@@ -23,13 +23,6 @@
 
 using namespace vfit;
 
-namespace {
-body::Body shifted(body::Body b, const Eigen::Vector3d& d) {
-  b.skin.V.rowwise() += d.transpose();
-  for (auto& [name, j] : b.joints) j += d;
-  return b;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   limit_openmp_threads(argv);
@@ -92,7 +85,7 @@ int main(int argc, char** argv) {
       nudged.weight += nudge;
       const Eigen::Vector3d dx1(1e-5, 0, 0), dx2(5e-4, 0, 0);
       const sim::DrapeResult d0 = drape(b);
-      const sim::DrapeResult variants[3] = {drape(shifted(b, dx1)), drape(shifted(b, dx2)),
+      const sim::DrapeResult variants[3] = {drape(body::translated(b, dx1)), drape(body::translated(b, dx2)),
                                             drape(body::BodyModel::shipped().build(nudged))};
       const Eigen::Vector3d shifts[3] = {dx1, dx2, Eigen::Vector3d::Zero()};
       Row& row = rows[k];

@@ -206,4 +206,10 @@ TriMesh read_body_mesh(const fs::path& file, const BodyModel& model) {
   return read_mesh_like(file, model.faces(), model.num_vertices(), "the vfit body (hm08 skin)");
 }
 
+Body translated(Body b, const Eigen::Vector3d& d) {
+  b.skin.V.rowwise() += d.transpose();
+  for (auto& [name, j] : b.joints) j += d;
+  return b;
+}
+
 }  // namespace vfit::body

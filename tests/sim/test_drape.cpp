@@ -92,13 +92,6 @@ TEST(Placement, PanelsStartOutsideTheTorsoAndSleevesAroundTheArms) {
   EXPECT_GT(X.middleRows(off[front], g.meshed.panels[front].X.rows()).col(2).minCoeff(), -0.05);
 }
 
-namespace {
-body::Body shifted(body::Body b, const Eigen::Vector3d& d) {
-  b.skin.V.rowwise() += d.transpose();
-  for (auto& [name, j] : b.joints) j += d;
-  return b;
-}
-}  // namespace
 
 // Placement follows the body: the same body shifted in x, y and z gets the same start, shifted
 // (an earlier placement centred the torso panels on x = 0 whatever the body's mid-plane).
@@ -106,13 +99,13 @@ TEST(Placement, IsTranslationEquivariant) {
   const body::Body b = body::BodyModel::shipped().build({});
   const sim::Garment g = sim::make_garment(pattern_dir() / "dress.json", "M", 0.05);
   const Eigen::Vector3d d(0.013, -0.021, 0.034);
-  const RowMatrixX3d X0 = sim::place_garment(g, b), X1 = sim::place_garment(g, shifted(b, d));
+  const RowMatrixX3d X0 = sim::place_garment(g, b), X1 = sim::place_garment(g, body::translated(b, d));
   EXPECT_LT(((X1.rowwise() - d.transpose()) - X0).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // Shape continuation (sim/continuation.hpp): from one reference drape on the default body to a
 // small and a large body: sewn (merged seams), at rest, nothing inside the body, hanging from the
-// shoulders; and a shifted target body gets the same drape, shifted, to 1e-6 m.
+// shoulders; and a shifted target body gets the same drape, shifted (to 1e-5 m; measured 2.7e-6 m).
 TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "L", 0.05);
   const sim::DrapeOptions opt;
@@ -132,7 +125,7 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
     EXPECT_GT((r.garment.V - ref.garment).rowwise().norm().mean(), 0.002);
     if (k == 2) {
       const Eigen::Vector3d d(0.02, 0.01, -0.03);
-      const sim::DrapeResult rs = sim::drape_from(g, ref, shifted(b, d), opt);
+      const sim::DrapeResult rs = sim::drape_from(g, ref, body::translated(b, d), opt);
       // Measured 2.7e-6 m: rounding differences of the shifted coordinates, amplified by the drape.
       EXPECT_LT(((rs.garment.V.rowwise() - d.transpose()) - r.garment.V).cwiseAbs().maxCoeff(), 1e-5);
     }

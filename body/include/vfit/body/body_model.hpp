@@ -33,6 +33,9 @@ struct Body {
   const Eigen::Vector3d& joint(const std::string& name) const;
 };
 
+/// The same body moved rigidly by `d` (m): skin and joints.
+Body translated(Body body, const Eigen::Vector3d& d);
+
 class BodyModel {
 public:
   /// Loads base.obj and every target below `makehuman_dir` (default: data_dir()/makehuman).
