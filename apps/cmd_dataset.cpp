@@ -46,8 +46,8 @@ void add_dataset_command(CLI::App& app) {
       "into one folder each, then 'vfit dataset merge DIR… -o DIR'. Drapes that fail, do not come to rest, leave a seam\n"
       "open or cut into the body are listed in summary.md and excluded from positions.npy.\n"
       "Drapes are continued from one reference drape (the garment sewn and draped once on the model's default body,\n"
-      "cached in DIR/reference/; the body morphs from that shape to each target): a drape is a smooth function of\n"
-      "its body and independent of the other bodies. --from-scratch sews and drapes every body anew instead.");
+      "cached in DIR/reference/; the body morphs from that shape to each target): a drape follows its body (it no\n"
+      "longer jumps with tiny shifts; see the README's noise floor) and is independent of the other bodies. --from-scratch sews and drapes every body anew instead.");
   cmd->add_option("--pattern", a->pattern, "pattern file")->check(CLI::ExistingFile);
   cmd->add_option("--size", a->opt.size, "garment size (default: the file's default)");
   cmd->add_option("--bodies", a->bodies, "body dataset folder (from vfit bodies)")->capture_default_str();

@@ -9,9 +9,10 @@
 /// Why: a drape sewn from scratch depends chaotically on its start (a 0.01 mm body shift picks
 /// another fold pattern and moves the dress 2 mm on average), so learned rules fit simulator
 /// noise. A continued drape follows one fold pattern, and every decision along the way (stages,
-/// steps, step length, settle time) is fixed in advance, so the drape is a smooth function of
-/// the body; it depends only on the body, the garment size and the reference, never on which
-/// other bodies are in a dataset. This is the classical continuation (homotopy) method for
+/// steps, step length, settle time) is fixed in advance, so the drape follows the body; it
+/// depends only on the body, the garment size and the reference, never on which other bodies
+/// are in a dataset. (Measured, README "Noise floor": shifts no longer move it at all, but a
+/// weight-slider nudge of 0.005 still moves it 0.9–1.4 mm on average: some folds switch.) This is the classical continuation (homotopy) method for
 /// equilibrium paths (Allgower & Georg 1990, "Numerical Continuation Methods"), as used for
 /// garment retargeting by Brouet et al. 2012 ("Design preserving garment transfer"): move the
 /// obstacle in small steps and let the cloth follow.
