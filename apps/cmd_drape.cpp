@@ -2,8 +2,6 @@
 #include "commands.hpp"
 
 #include "body_output.hpp"
-
-#include "vfit/sim/continuation.hpp"
 #include "frame_writer.hpp"
 
 #include "vfit/body/body_model.hpp"
@@ -12,6 +10,7 @@
 #include "vfit/core/progress.hpp"
 #include "vfit/core/sidecar.hpp"
 #include "vfit/render/renderer.hpp"
+#include "vfit/sim/continuation.hpp"
 #include "vfit/sim/drape.hpp"
 
 #include <cstdio>

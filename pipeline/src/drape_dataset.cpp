@@ -154,14 +154,15 @@ std::string md_table(const std::vector<DrapeRecord>& rows) {
 sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& garment, const sim::DrapeOptions& opt) {
   const fs::path npy = dir / "reference" / "garment.npy", side = dir / "reference" / "garment.json";
   const body::Body ref_body = body::BodyModel::shipped().build({});
-  const sim::Garment c = sim::continued_garment(garment, opt);
   if (fs::exists(npy) && fs::exists(side)) {
+    sim::Garment c = sim::continued_garment(garment, opt);
     const auto a = read_npy_f64(npy);
     if (a.shape != std::vector<std::size_t>{static_cast<std::size_t>(c.rest.rows()), 3})
       throw InputError(npy, "expected " + std::to_string(c.rest.rows()) + "×3 positions (the continued mesh); delete the folder to remake it");
     sim::DrapeReference ref;
     ref.body = ref_body.skin;
     ref.garment = Eigen::Map<const RowMatrixX3d>(a.data.data(), c.rest.rows(), 3);
+    ref.continued = std::move(c);
     check_finite(ref.garment, npy.string());
     return ref;
   }
@@ -201,7 +202,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},
                          {"settle_time_s", c.settle_time}, {"fine_settle_time_s", c.fine_settle_time},
-                         {"contact_ramp_m", c.contact_ramp}, {"reference_body", "BodyParams{} (the model's default)"}};
+                         {"contact_ramp_m", c.contact_ramp}, {"contact_rate_per_s2", c.contact_rate}, {"reference_body", "BodyParams{} (the model's default)"}};
   }
   check_or_write_garment(opt.output, g, garment);
   fs::create_directories(opt.output / "drapes");

@@ -43,6 +43,35 @@ TimedRun time_one(const learn::Rule& rule, refine::Refiner& refiner, const RowMa
   t.refine_time = median_of(tr);
   return t;
 }
+
+/// Cold timings: `reps` rounds through `bodies`, one prediction and refinement per body per
+/// round, so that every call is on another body than the one before; medians per body and the
+/// last results.
+struct ColdRuns {
+  std::vector<double> predict_time, refine_time;  // s, per body
+  std::vector<RowMatrixX3d> prediction, refined;
+};
+ColdRuns time_cold(const learn::Rule& rule, refine::Refiner& refiner, const std::vector<RowMatrixX3d>& bodies, int reps) {
+  const size_t n = bodies.size();
+  std::vector<std::vector<double>> tp(n), tr(n);
+  ColdRuns c;
+  c.prediction.resize(n);
+  c.refined.resize(n);
+  for (int r = 0; r < reps; ++r)
+    for (size_t k = 0; k < n; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      c.prediction[k] = rule.predict(bodies[k]);
+      tp[k].push_back(seconds_since(t0));
+      refine::RefineResult rr = refiner.refine(bodies[k], c.prediction[k]);
+      tr[k].push_back(rr.time);
+      c.refined[k] = std::move(rr.garment);
+    }
+  for (size_t k = 0; k < n; ++k) {
+    c.predict_time.push_back(median_of(tp[k]));
+    c.refine_time.push_back(median_of(tr[k]));
+  }
+  return c;
+}
 }  // namespace
 
 double Evaluation::mean(double BodyEvaluation::*field, const std::string& c) const {
@@ -100,19 +129,12 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
     b.inside_after = sim::count_penetrations(rr.garment, collider);
     ev.bodies.push_back(b);
   }
-  // Cold timings: rounds through the test bodies, each call on another body than the last.
-  std::vector<std::vector<double>> tp(test.size()), tr(test.size());
-  for (int r = 0; r < reps; ++r)
-    for (size_t k = 0; k < test.size(); ++k) {
-      const RowMatrixX3d body = data.body(test[k]);
-      const auto t0 = std::chrono::steady_clock::now();
-      const RowMatrixX3d pred = rule.predict(body);
-      tp[k].push_back(seconds_since(t0));
-      tr[k].push_back(refiner.refine(body, pred).time);
-    }
+  std::vector<RowMatrixX3d> bodies;
+  for (int i : test) bodies.push_back(data.body(i));
+  const ColdRuns cold = time_cold(rule, refiner, bodies, reps);
   for (size_t k = 0; k < test.size(); ++k) {
-    ev.bodies[k].predict_cold_time = median_of(tp[k]);
-    ev.bodies[k].refine_cold_time = median_of(tr[k]);
+    ev.bodies[k].predict_cold_time = cold.predict_time[k];
+    ev.bodies[k].refine_cold_time = cold.refine_time[k];
   }
   return ev;
 }
@@ -125,24 +147,13 @@ TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX
   const RowMatrixX3i& body_faces = body::BodyModel::shipped().faces();
   refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine, coarse_space);
   const int reps = std::max(1, opt.repeats);
-  // Cold: rounds through the bodies, each call on another body than the last (medians per body).
-  std::vector<std::vector<double>> tp(bodies.size()), tr(bodies.size());
-  std::vector<RowMatrixX3d> pred(bodies.size()), refined(bodies.size());
-  for (int r = 0; r < reps; ++r)
-    for (size_t k = 0; k < bodies.size(); ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      pred[k] = rule.predict(bodies[k]);
-      tp[k].push_back(seconds_since(t0));
-      const refine::RefineResult rr = refiner.refine(bodies[k], pred[k]);
-      tr[k].push_back(rr.time);
-      refined[k] = rr.garment;
-    }
+  const ColdRuns cold = time_cold(rule, refiner, bodies, reps);
   for (size_t k = 0; k < bodies.size(); ++k) {
-    t.predict_time += median_of(tp[k]) / bodies.size();
-    t.refine_time += median_of(tr[k]) / bodies.size();
+    t.predict_time += cold.predict_time[k] / bodies.size();
+    t.refine_time += cold.refine_time[k] / bodies.size();
     const sim::MeshCollider collider(TriMesh{bodies[k], body_faces});
-    t.inside_before += sim::count_penetrations(pred[k], collider);
-    t.inside_after += sim::count_penetrations(refined[k], collider);
+    t.inside_before += sim::count_penetrations(cold.prediction[k], collider);
+    t.inside_after += sim::count_penetrations(cold.refined[k], collider);
   }
   return t;
 }

@@ -60,11 +60,11 @@ Garment continued_garment(const Garment& g, const DrapeOptions& opt) {
 }
 
 DrapeReference make_drape_reference(const Garment& g, const body::Body& reference_body, const DrapeOptions& opt) {
-  const Garment c = continued_garment(g, opt);
   DrapeOptions copt = opt;
   copt.coarse_edge = 0;
   DrapeReference ref;
-  ref.drape = drape(c, reference_body, copt);
+  ref.continued = continued_garment(g, opt);
+  ref.drape = drape(ref.continued, reference_body, copt);
   if (!ref.drape.seams_closed || !ref.drape.converged || ref.drape.penetrations > 0 || !ref.drape.garment.V.allFinite())
     throw Error("reference drape of " + g.pattern.garment + " on the reference body is not usable (seams " +
                 (ref.drape.seams_closed ? "closed" : "open") + ", " + (ref.drape.converged ? "at rest" : "not at rest") +
@@ -76,9 +76,10 @@ DrapeReference make_drape_reference(const Garment& g, const body::Body& referenc
 
 DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& X, const TriMesh& body,
                                         const DrapeOptions& opt) {
-  const Garment c = continued_garment(g, opt);
   DrapeReference ref;
   ref.body = body;
+  ref.continued = continued_garment(g, opt);
+  const Garment& c = ref.continued;
   if (X.rows() == c.rest.rows()) {
     ref.garment = X;
   } else if (X.rows() == g.rest.rows()) {
@@ -99,21 +100,21 @@ DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& X,
 DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::Body& target, const DrapeOptions& opt,
                        const std::function<void(const char*, const ClothStepper&)>& frame) {
   const auto t0 = Clock::now();
-  const Garment c = continued_garment(g, opt);
+  const Garment& c = ref.continued;
   if (ref.garment.rows() != c.rest.rows())
     throw Error("reference drape has " + std::to_string(ref.garment.rows()) + " vertices; the continued garment " +
                 std::to_string(c.rest.rows()));
   if (ref.body.V.rows() != target.skin.V.rows() || ref.body.F.rows() != target.skin.F.rows())
     throw Error("reference body and target body have different topologies");
   const bool coarse_to_fine = c.rest.rows() != g.rest.rows();
+  if (c.pattern.garment != g.pattern.garment || (!coarse_to_fine && c.faces != g.faces))
+    throw Error("reference drape is of another garment or meshing than " + g.pattern.garment);
   DrapeResult r;
   r.seams_closed = true;  // continued on the sewn model: seams are merged vertices
   r.coarse_vertices = coarse_to_fine ? static_cast<int>(c.rest.rows()) : 0;
 
-  // The reference moved rigidly onto the target's centroid first, so that the morph carries
-  // shape only and a shifted body gets the same drape, shifted.
-  // The simulation runs in the target's centroid frame (the reference centred on its own body's
-  // centroid), and the result is moved back at the end.
+  // The simulation runs in the target's centroid frame, the reference centred on its own body's
+  // centroid: the morph carries shape only, and a shifted body gets the same drape, shifted.
   const Eigen::RowVector3d centre = target.skin.V.colwise().mean(), ref_centre = ref.body.V.colwise().mean();
   const RowMatrixX3d ref_body = ref.body.V.rowwise() - ref_centre, ref_garment = ref.garment.rowwise() - ref_centre;
   const TriMesh target_skin{target.skin.V.rowwise() - centre, target.skin.F};
@@ -144,10 +145,14 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
     return true;
   });
   r.converged = r.draping.converged;
+  // Statistics in the centroid frame (the last collider is the centred target), then back.
+  auto finish = [&](const RowMatrixX3d& X, const ClothStepper& s) {
+    finish_drape(r, g, X, s, *collider);
+    r.garment.V.rowwise() += centre;
+  };
   const RowMatrixX3d X = sewn.scatter(sim.positions());
-  const MeshCollider target_collider(target.skin);
   if (!coarse_to_fine) {
-    finish_drape(r, g, X.rowwise() + centre, sim, target_collider);
+    finish(X, sim);
     r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
     return r;
   }
@@ -164,7 +169,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
     return true;
   });
   r.converged = r.converged && r.fine.converged;
-  finish_drape(r, g, fsewn.scatter(fine.positions()).rowwise() + centre, fine, target_collider);
+  finish(fsewn.scatter(fine.positions()), fine);
   r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

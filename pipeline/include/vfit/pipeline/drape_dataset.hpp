@@ -69,14 +69,15 @@ struct DatasetRun {
   std::vector<DrapeRecord> records;  ///< every body of this shard, manifest order
 };
 
-/// Drapes every body of the shard that has no record yet. `progress(done, total, record)` is
-/// called once before the first drape with `record == nullptr` and `done` = the bodies already
-/// finished, then (from worker threads, serialised) after each drape.
-/// The reference drape of a dataset folder: read from `<dir>/reference/` when present (and made
-/// for this garment, resolution and schedule), else made on the model's default body and written there.
+/// The reference drape of a dataset folder: read from `<dir>/reference/` when present (the
+/// folder's garment.json already pins the garment, resolution and schedule), else made on the
+/// model's default body and written there.
 sim::DrapeReference dataset_reference(const std::filesystem::path& dir, const sim::Garment& garment,
                                       const sim::DrapeOptions& options);
 
+/// Drapes every body of the shard that has no record yet. `progress(done, total, record)` is
+/// called once before the first drape with `record == nullptr` and `done` = the bodies already
+/// finished, then (from worker threads, serialised) after each drape.
 DatasetRun run_drape_dataset(const DatasetOptions& options,
                              const std::function<void(int, int, const DrapeRecord*)>& progress = {});
 

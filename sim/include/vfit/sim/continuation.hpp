@@ -12,8 +12,8 @@
 /// steps, step length, settle time) is fixed in advance, so the drape follows the body; it
 /// depends only on the body, the garment size and the reference, never on which other bodies
 /// are in a dataset. (Measured, README "Noise floor": shifts no longer move it at all, but a
-/// weight-slider nudge of 0.005 still moves it 0.9–1.4 mm on average: some folds switch.) This is the classical continuation (homotopy) method for
-/// equilibrium paths (Allgower & Georg 1990, "Numerical Continuation Methods"), as used for
+/// weight-slider nudge of 0.005 still moves it 0.9–1.4 mm on average: some folds switch.)
+/// This is the classical continuation (homotopy) method for equilibrium paths (Allgower & Georg 1990, "Numerical Continuation Methods"), as used for
 /// garment retargeting by Brouet et al. 2012 ("Design preserving garment transfer"): move the
 /// obstacle in small steps and let the cloth follow.
 ///
@@ -25,11 +25,11 @@ namespace vfit::sim {
 
 /// (ContinuationOptions, the schedule, is in drape.hpp: DrapeOptions::continuation.)
 
-
 /// The reference drape: a body and a garment draped on it, at the mesh that is continued (the
 /// coarse meshing when the garment drapes coarse to fine, else its own).
 struct DrapeReference {
   TriMesh body;           ///< the reference body's skin (the dataset's topology)
+  Garment continued;      ///< the continued mesh (continued_garment), made once for every drape
   RowMatrixX3d garment;   ///< #V×3, m, garment positions in the continued mesh's vertex order
   DrapeResult drape;      ///< the from-scratch drape it came from (statistics)
 };
@@ -47,8 +47,8 @@ DrapeReference make_drape_reference(const Garment& g, const body::Body& referenc
 DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& positions, const TriMesh& body,
                                         const DrapeOptions& options = {});
 
-/// Drapes `g` on `target` by continuation from `reference`. Throws Error when the reference
-/// does not fit the garment (vertex count) or the body (topology).
+/// Drapes `g` on `target` by continuation from `reference` (made for `g` with the same options).
+/// Throws Error when the reference does not fit the garment (vertex count) or the body (topology).
 DrapeResult drape_from(const Garment& g, const DrapeReference& reference, const body::Body& target,
                        const DrapeOptions& options = {},
                        const std::function<void(const char*, const ClothStepper&)>& frame = {});
