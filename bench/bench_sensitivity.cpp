@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   std::string bodies = "out/bodies", pattern = (pattern_dir() / "dress.json").string(), size = "M", only, json_out;
   double edge_cm = 5;
   bool from_scratch = false;
-  int threads = 2, stages = sim::ContinuationOptions{}.stages;
+  int threads = 2, stages = sim::ContinuationOptions{}.stages, steps = sim::ContinuationOptions{}.steps_per_stage;
   double nudge = 0.005;
   double settle_s = sim::ContinuationOptions{}.settle_time;
   app.add_option("--bodies", bodies, "body dataset folder (vfit bodies)")->capture_default_str();
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--settle-s", settle_s, "fixed settling time of a continued drape, s")->capture_default_str();
   app.add_option("--nudge", nudge, "weight slider change of the third variant")->capture_default_str();
   app.add_option("--stages", stages, "morph stages of a continued drape")->capture_default_str();
+  app.add_option("--steps-per-stage", steps, "implicit steps per morph stage")->capture_default_str();
   app.add_option("-j,--threads", threads, "drapes at a time")->capture_default_str();
   app.add_option("--json", json_out, "write the figures here");
   CLI11_PARSE(app, argc, argv);
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
   sim::DrapeOptions opt;
   opt.continuation.settle_time = settle_s;
   opt.continuation.stages = stages;
+  opt.continuation.steps_per_stage = steps;
   std::optional<sim::DrapeReference> ref;
   if (!from_scratch) {
     std::printf("reference drape on the model's default body ...\n");
@@ -105,6 +107,9 @@ int main(int argc, char** argv) {
       for (const auto& v : variants)
         std::printf(", %d+%d (%d, %.2f mm/s)", v.sewing.steps, v.draping.steps, v.sewing.rollbacks + v.draping.rollbacks,
                     1000 * v.draping.window_speed);
+      std::printf("; equilibrium: %d Newton iterations, residual %.2g of the weight, moved %.2f / %.2f mm, %.2f s; %d inside",
+                  d0.equilibrium.iterations, d0.equilibrium.residual, 1000 * d0.equilibrium.mean_move,
+                  1000 * d0.equilibrium.max_move, d0.equilibrium.wall_time, d0.penetrations);
       std::printf("\n");
       std::fflush(stdout);
     });

@@ -39,14 +39,8 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
   if (x0.rows() != m_model.num_vertices) throw Error("cloth simulator: positions do not match the model");
   check_finite(x0, "cloth simulator initial positions");
   const int n = m_model.num_vertices;
-  std::vector<std::pair<int, int>> pairs;
-  for (const auto& s : m_model.springs) pairs.emplace_back(s.i, s.j);
-  for (const auto& s : m_model.stitches) pairs.emplace_back(s.i, s.j);
-  for (const auto& b : m_model.bends)
-    for (int a = 0; a < 4; ++a)
-      for (int c = a + 1; c < 4; ++c) pairs.emplace_back(b.v[a], b.v[c]);
   auto& A = *m_asm;
-  A.sparsity = std::make_unique<BlockSparsity>(n, pairs);
+  A.sparsity = std::make_unique<BlockSparsity>(n, interaction_pairs(m_model));
   for (const auto& s : m_model.springs) A.spring_blk.push_back(A.sparsity->block(s.i, s.j));
   for (const auto& s : m_model.stitches) A.stitch_blk.push_back(s.i == s.j ? -1 : A.sparsity->block(s.i, s.j));
   for (const auto& b : m_model.bends) {

@@ -25,6 +25,12 @@ bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen:
   return found;
 }
 
+void Collider::query_all(const Eigen::Vector3d& p, double max_distance, std::vector<Contact>& out) const {
+  out.clear();
+  Contact c;
+  if (query(p, max_distance, c) && c.distance <= max_distance) out.push_back(c);
+}
+
 bool SphereCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
   const Eigen::Vector3d d = p - m_c;
   const double l = d.norm();
@@ -126,6 +132,31 @@ bool MeshCollider::query(const Eigen::Vector3d& p, double max_distance, Contact&
   if (dist > 1e-6 && side > 0) out.normal = (p - c) / dist;
   if (dist > 1e-6 && side < 0) out.normal = (c - p) / dist;
   return true;
+}
+
+void MeshCollider::query_all(const Eigen::Vector3d& p, double max_distance, std::vector<Contact>& out) const {
+  out.clear();
+  Contact nearest;
+  if (!query(p, max_distance, nearest)) return;
+  if (nearest.distance <= 1e-6) {  // inside (or on) the surface: the signed nearest contact
+    out.push_back(nearest);
+    return;
+  }
+  const Impl::K::Point_3 q(p.x(), p.y(), p.z());
+  const CGAL::Bbox_3 box(p.x() - max_distance, p.y() - max_distance, p.z() - max_distance, p.x() + max_distance,
+                         p.y() + max_distance, p.z() + max_distance);
+  std::vector<Impl::Tree::Primitive_id> hits;
+  m_impl->tree.all_intersected_primitives(box, std::back_inserter(hits));
+  const auto project = Impl::K().construct_projected_point_3_object();
+  for (const auto& prim : hits) {
+    const auto cp = project(*prim, q);
+    Contact c;
+    c.point = Eigen::Vector3d(cp.x(), cp.y(), cp.z());
+    c.distance = (p - c.point).norm();
+    if (c.distance > max_distance || c.distance <= 0) continue;
+    c.normal = (p - c.point) / c.distance;
+    out.push_back(c);
+  }
 }
 
 double MeshCollider::winding_number(const Eigen::Vector3d& p) const {

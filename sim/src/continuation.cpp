@@ -150,6 +150,9 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
     finish_drape(r, g, X, s, *collider);
     r.garment.V.rowwise() += centre;
   };
+  if (!coarse_to_fine && opt.equilibrium) {
+    r.equilibrium = settle_to_equilibrium(sim, stepper_options(opt, c.fabric), c.fabric.friction, opt, *collider);
+  }
   const RowMatrixX3d X = sewn.scatter(sim.positions());
   if (!coarse_to_fine) {
     finish(X, sim);
@@ -169,6 +172,9 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
     return true;
   });
   r.converged = r.converged && r.fine.converged;
+  if (opt.equilibrium) {
+    r.equilibrium = settle_to_equilibrium(fine, stepper_options(fopt, g.fabric), g.fabric.friction, opt, *collider);
+  }
   finish(fsewn.scatter(fine.positions()), fine);
   r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;

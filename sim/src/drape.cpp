@@ -44,6 +44,26 @@ double stitch_scale(double gap, double t = 0.0) {
 
 }  // namespace
 
+StaticOptions static_options(const SimOptions& so, double friction, const DrapeOptions& opt) {
+  StaticOptions o;
+  o.gravity = so.gravity;
+  o.thickness = so.thickness;
+  o.contact_rate = so.contact_rate;
+  o.contact_ramp = so.contact_ramp;
+  o.friction = friction;
+  o.tolerance = opt.equilibrium_tolerance;
+  o.max_iterations = opt.equilibrium_iterations;
+  return o;
+}
+
+StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& so, double friction, const DrapeOptions& opt,
+                                   const Collider& body) {
+  RowMatrixX3d x = sim.positions();
+  const StaticResult r = static_equilibrium(sim.model(), x, {&body}, static_options(so, friction, opt));
+  sim.set_state(x, RowMatrixX3d::Zero(x.rows(), 3), sim.time());
+  return r;
+}
+
 void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim, const MeshCollider& body) {
   r.garment = TriMesh{X, g.faces};
   r.max_seam_gap = 0;
@@ -142,6 +162,7 @@ nlohmann::json to_json(const DrapeResult& r) {
                       {"wall_time_s", r.wall_time},
                       {"sewing", to_json(r.sewing)},
                       {"draping", to_json(r.draping)}};
+  if (r.equilibrium.iterations > 0 || r.equilibrium.converged) j["equilibrium"] = to_json(r.equilibrium);
   if (r.coarse_vertices > 0) {
     j["coarse_vertices"] = r.coarse_vertices;
     j["fine"] = to_json(r.fine);

@@ -102,7 +102,9 @@ Ramp ramp(double p, double k, double w) {
 }
 }  // namespace
 
+double contact_penalty(double depth, double k, double w) { return ramp(depth, k, w).e; }
 double contact_force(double depth, double k, double w) { return ramp(depth, k, w).de; }
+double contact_stiffness(double depth, double k, double w) { return ramp(depth, k, w).dde; }
 
 double contact_energy(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c, double t, double k,
                       double w) {

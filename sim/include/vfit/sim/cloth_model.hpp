@@ -56,4 +56,8 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& faces,
                             const Fabric& fabric, const std::vector<std::pair<int, int>>& stitches = {},
                             double stitch_k = 0.0);
 
+/// The vertex pairs that interact through a spring, a stitch or a bending stencil (the
+/// off-diagonal blocks of the model's Hessian, for BlockSparsity).
+std::vector<std::pair<int, int>> interaction_pairs(const ClothModel& model);
+
 }  // namespace vfit::sim

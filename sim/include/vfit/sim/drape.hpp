@@ -10,6 +10,7 @@
 #include "vfit/sim/placement.hpp"
 #include "vfit/sim/projective_sim.hpp"
 #include "vfit/sim/sim_loop.hpp"
+#include "vfit/sim/static_equilibrium.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -79,12 +80,25 @@ struct DrapeOptions {
   /// as the mesh refines, so the fine mesh gets a stiffer contact than the coarse one.
   double fine_contact_rate = 1e8;
   ContinuationOptions continuation;  ///< schedule of drape_from (continuation.hpp)
+  /// The finish of a continued drape (drape_from): once the dynamics has settled, Newton with a
+  /// line search to the static equilibrium (static_equilibrium.hpp), on the sewn model with the
+  /// contact and friction of the last stepper; its residual goes to DrapeResult::equilibrium
+  /// (the sidecar's "equilibrium"). `converged` stays the dynamics' rest rule: measured on the
+  /// 5 cm test-body drapes, 16 of 18 (dress M, T-shirt XL) reach the tolerance, two dresses stall
+  /// at 10–17 weights on a vertex. Off: the drape is the dynamics' last state.
+  bool equilibrium = true;
+  /// Static residual (the force left on a vertex, friction's share removed) at which the finish
+  /// stops, as a share of each vertex's weight. Measured on the continued 5 cm dress M (body_010,
+  /// body_038, body_075): 1 % is reached in 35–49 iterations on two, the third stalls at 2–3 %.
+  double equilibrium_tolerance = 0.05;
+  int equilibrium_iterations = 60;
 };
 
 struct DrapeResult {
   TriMesh garment;          ///< the draped garment (all panels, fixed vertex order)
   RunStats sewing, draping;  ///< of the coarse garment when draped coarse to fine
   RunStats fine;             ///< the relaxation on the garment's own mesh (coarse to fine only)
+  StaticResult equilibrium;  ///< the Newton finish (DrapeOptions::equilibrium), of the final mesh
   int coarse_vertices = 0;   ///< vertices of the coarse meshing (0: draped at its own mesh)
   bool seams_closed = false, converged = false;
   double max_seam_gap = 0;  ///< m
@@ -96,6 +110,15 @@ struct DrapeResult {
 /// The coarser meshing a garment is sewn and draped at when `options.coarse_edge` applies (the
 /// coarse-to-fine drape), or nothing when it drapes at its own mesh.
 std::optional<Garment> coarse_garment(const Garment& garment, const DrapeOptions& options);
+
+/// The static-equilibrium settings that match a stepper's (its contact, friction, gravity) and
+/// `options`' tolerance.
+StaticOptions static_options(const SimOptions& stepper, double friction, const DrapeOptions& options);
+
+/// Moves `sim`'s state to the static equilibrium of its model on `body` (velocities zeroed), with
+/// static_options(stepper, friction, options); returns the solve's statistics.
+StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& stepper, double friction,
+                                   const DrapeOptions& options, const Collider& body);
 
 /// Fills the final-state statistics of `r` (garment mesh, seam gap, penetrations, strain) from
 /// garment positions X of `sim`'s last state.

@@ -65,7 +65,10 @@ Eigen::Vector3d contact_gradient(const Eigen::Vector3d& x, const Eigen::Vector3d
                                  double thickness, double k, double ramp = 0);
 Eigen::Matrix3d contact_hessian(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c,
                                 double thickness, double k, double ramp = 0);
-/// The penalty's normal force magnitude at `depth` (N), for friction.
+/// The penalty as a function of the depth p into the band alone: energy (J), normal force
+/// magnitude dE/dp (N, also for friction) and stiffness d²E/dp² (N/m).
+double contact_penalty(double depth, double k, double ramp = 0);
 double contact_force(double depth, double k, double ramp = 0);
+double contact_stiffness(double depth, double k, double ramp = 0);
 
 }  // namespace vfit::sim

@@ -1,0 +1,73 @@
+#pragma once
+/// \file static_equilibrium.hpp
+/// The static equilibrium of a cloth on obstacles, found by Newton's method with a line search
+/// on the total energy, instead of by stepping a damped dynamics until it looks still.
+///
+/// The energy minimised is the incremental potential of a quasi-static step (Li et al. 2020,
+/// "Incremental Potential Contact", with the time step taken to infinity):
+///
+///     Π(x) = E_springs + E_stitches + E_bending − Σ m_i g·x_i + Σ_i ψ(δ − d(x_i)) + D(x),
+///
+/// with d the signed distance of vertex i to the nearest obstacle, ψ the C² contact penalty of
+/// energies.hpp (stiffness m_i·contact_rate, ramp w), and D the lagged Coulomb friction potential
+/// of IPC: D = Σ_i μ·λ_i·f0(|T_i (x_i − x̄_i)|), where x̄ is the state the solve starts from (the
+/// drape as the dynamics left it), λ_i its contact force, T_i the tangent projector there and f0
+/// IPC's C¹ smoothing of |u| over the slip distance ε (so a vertex sticks until its tangential
+/// load reaches μ·λ_i, then slides). Each iteration solves (H + μ_LM·M) Δx = −∇Π with H the
+/// positive semi-definite projection (springs by Choi & Ko 2002, contact by its normal part),
+/// μ_LM a Levenberg–Marquardt mass term that falls after each full step, and backtracks Δx
+/// until Π drops by the Armijo rule (Nocedal & Wright 2006, algorithm 3.1).
+///
+/// Converged when the static residual — the force left on each vertex once friction has taken
+/// up to μ·f_n of its tangential part (Coulomb's cone at the final contact force f_n) — is below
+/// `tolerance` × the vertex's weight m_i·|g| for every vertex.
+#include "vfit/sim/cloth_model.hpp"
+#include "vfit/sim/collider.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <vector>
+
+namespace vfit::sim {
+
+struct StaticOptions {
+  Eigen::Vector3d gravity{0, -9.81, 0};  ///< m/s²
+  double thickness = 0.003;     ///< m, contact band δ (SimOptions::thickness)
+  double contact_rate = 3e7;    ///< 1/s², contact stiffness per unit vertex mass
+  double contact_ramp = 0.003;  ///< m, C² ramp of the penalty (energies.hpp)
+  double friction = 0.5;        ///< Coulomb coefficient μ
+  double slip = 0.001;          ///< m, ε of the friction smoothing: sliding starts within it
+  /// Converged when every vertex's static residual is below this share of its weight.
+  double tolerance = 0.01;
+  int max_iterations = 40;
+  /// 1/s², the first Levenberg–Marquardt mass term (that of an implicit step of 0.1 s); it
+  /// falls tenfold after a full Newton step and rises tenfold when the line search fails.
+  double regularization = 100;
+  std::vector<int> pinned;      ///< vertices held where they start
+};
+
+struct StaticResult {
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0;       ///< largest static residual over vertices, share of the vertex's weight
+  double mean_residual = 0;  ///< mean of the same
+  double energy_drop = 0;    ///< J, Π(start) − Π(end) (≥ 0)
+  double max_move = 0;       ///< m, largest vertex displacement from the start
+  double mean_move = 0;      ///< m
+  double wall_time = 0;      ///< s
+};
+
+/// Moves `x` (#V×3, m) to the static equilibrium of `model` on `colliders`. Never increases Π;
+/// returns the statistics (not converged: the best point reached, with its residual).
+StaticResult static_equilibrium(const ClothModel& model, RowMatrixX3d& x, const std::vector<const Collider*>& colliders,
+                                const StaticOptions& options = {});
+
+/// The static residual of state x alone (no solve): largest and mean over vertices, as shares of
+/// each vertex's weight (StaticResult::residual / mean_residual), with contact and friction as in
+/// static_equilibrium (friction capacity μ·f_n at x).
+std::pair<double, double> static_residual(const ClothModel& model, const RowMatrixX3d& x,
+                                          const std::vector<const Collider*>& colliders, const StaticOptions& options = {});
+
+nlohmann::json to_json(const StaticResult& r);
+
+}  // namespace vfit::sim

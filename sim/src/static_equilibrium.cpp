@@ -1,0 +1,351 @@
+#include "vfit/sim/static_equilibrium.hpp"
+
+#include "vfit/core/error.hpp"
+#include "vfit/sim/block_sparsity.hpp"
+#include "vfit/sim/energies.hpp"
+#include "vfit/sim/spd_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace vfit::sim {
+
+namespace {
+
+constexpr double kFar = std::numeric_limits<double>::infinity();
+
+/// IPC's friction smoothing f0 of |u| over ε (Li et al. 2020, eq. 15) and its derivatives,
+/// as f1(y) = f0'(y), f1(y)/y and f1'(y).
+struct Slip {
+  double f0, f1_over_y, df1;
+};
+Slip slip(double y, double eps) {
+  if (y >= eps) return {y, 1.0 / y, 0.0};
+  return {-y * y * y / (3 * eps * eps) + y * y / eps + eps / 3, 2.0 / eps - y / (eps * eps), 2.0 / eps - 2.0 * y / (eps * eps)};
+}
+
+/// The energy Π of static_equilibrium.hpp on one model, with its contacts and friction anchors.
+/// Contact is summed over every obstacle feature in the band (Collider::query_all: one term per
+/// body triangle), so that a vertex in a crease, where the nearest point jumps from one side to
+/// the other, still sees a smooth energy.
+class Potential {
+public:
+  /// Per vertex, its contacts in the band: depths δ − d (> 0) and outward normals, from
+  /// first[i] to first[i + 1]; and a lower bound of its distance to every obstacle (for skipping
+  /// queries near this state).
+  struct Contacts {
+    std::vector<int> first;
+    std::vector<double> depth, bound;
+    std::vector<Eigen::Vector3d> normal;
+  };
+  Potential(const ClothModel& m, const std::vector<const Collider*>& colliders, const StaticOptions& o,
+            const RowMatrixX3d& anchor)
+      : m_(m), col_(colliders), o_(o), anchor_(anchor), n_(m.num_vertices), pinned_(m.num_vertices, false) {
+    for (int v : o.pinned) {
+      if (v < 0 || v >= n_) throw Error("static equilibrium: pinned vertex " + std::to_string(v) + " out of range");
+      pinned_[v] = true;
+    }
+    anchor_normal_.assign(n_, Eigen::Vector3d::Zero());
+    lambda_.assign(n_, 0.0);
+    update_friction(contacts(anchor));
+  }
+
+  /// Lags the friction in the contact forces of contacts `c`: λ_i = |f_c,i| and the tangent
+  /// plane normal to it (IPC's lagged friction, updated every Newton iteration so that the
+  /// friction capacity μ·λ converges with the normal forces). A vertex that touched at the
+  /// start keeps its tangent plane once out of contact (λ = 0 there).
+  void update_friction(const Contacts& c) {
+    for (int i = 0; i < n_; ++i) {
+      const Eigen::Vector3d f = contact_force_of(c, i);
+      lambda_[i] = f.norm();
+      if (lambda_[i] > 0) anchor_normal_[i] = f / lambda_[i];
+    }
+  }
+
+  /// `near` (optional): contacts of a state `base`; vertices that moved less than their bound
+  /// allows are known to be out of the band without a query.
+  Contacts contacts(const RowMatrixX3d& x, const Contacts* near = nullptr, const RowMatrixX3d* base = nullptr) const {
+    Contacts c;
+    c.first.assign(1, 0);
+    c.bound.assign(n_, kFar);
+    const double reach = o_.thickness + 0.02;
+    std::vector<Contact> found;
+    for (int i = 0; i < n_; ++i) {
+      const double moved = near ? (x.row(i) - base->row(i)).norm() : 0.0;
+      if (near && near->bound[i] - moved > o_.thickness) {
+        c.bound[i] = near->bound[i] - moved;
+      } else {
+        c.bound[i] = reach;
+        for (const Collider* col : col_) {
+          Contact nearest;
+          if (!col->query(x.row(i).transpose(), reach, nearest)) continue;
+          c.bound[i] = std::min(c.bound[i], nearest.distance);
+          if (nearest.distance >= o_.thickness) continue;
+          col->query_all(x.row(i).transpose(), o_.thickness, found);
+          for (const Contact& ct : found) {
+            c.depth.push_back(o_.thickness - ct.distance);
+            c.normal.push_back(ct.normal);
+          }
+        }
+      }
+      c.first.push_back(static_cast<int>(c.depth.size()));
+    }
+    return c;
+  }
+
+  double stiffness(int i) const { return m_.mass(i) * o_.contact_rate; }
+
+  /// The total contact force on vertex i (N).
+  Eigen::Vector3d contact_force_of(const Contacts& c, int i) const {
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (int k = c.first[i]; k < c.first[i + 1]; ++k) f += contact_force(c.depth[k], stiffness(i), o_.contact_ramp) * c.normal[k];
+    return f;
+  }
+  /// The positive semi-definite contact Hessian of vertex i (the normal parts).
+  Eigen::Matrix3d contact_hessian_of(const Contacts& c, int i) const {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (int k = c.first[i]; k < c.first[i + 1]; ++k)
+      H += contact_stiffness(c.depth[k], stiffness(i), o_.contact_ramp) * c.normal[k] * c.normal[k].transpose();
+    return H;
+  }
+
+  double energy(const RowMatrixX3d& x, const Contacts& c) const {
+    double e = 0;
+    for (const auto& s : m_.springs) e += spring_energy(x.row(s.i), x.row(s.j), s.rest, s.k, s.k2, s.limit, s.compression);
+    for (const auto& s : m_.stitches) e += spring_energy(x.row(s.i), x.row(s.j), 0.0, s.k);
+    for (const auto& b : m_.bends) e += 0.5 * (b.K(0) * x.row(b.v[0]) + b.K(1) * x.row(b.v[1]) + b.K(2) * x.row(b.v[2]) + b.K(3) * x.row(b.v[3])).squaredNorm();
+    for (int i = 0; i < n_; ++i) {
+      e -= m_.mass(i) * o_.gravity.dot(x.row(i).transpose());
+      for (int k = c.first[i]; k < c.first[i + 1]; ++k) e += contact_penalty(c.depth[k], stiffness(i), o_.contact_ramp);
+      if (lambda_[i] > 0) e += o_.friction * lambda_[i] * slip(tangential(x, i).norm(), o_.slip).f0;
+    }
+    return e;
+  }
+
+  /// −∇ of Π without friction (#V×3): the force each vertex feels from cloth, gravity and contact.
+  RowMatrixX3d force(const RowMatrixX3d& x, const Contacts& c) const {
+    RowMatrixX3d f(n_, 3);
+    for (int i = 0; i < n_; ++i) f.row(i) = m_.mass(i) * o_.gravity.transpose() + contact_force_of(c, i).transpose();
+    auto spring = [&](const Spring& s, double rest) {
+      const Vector6d g = spring_gradient(x.row(s.i), x.row(s.j), rest, s.k, s.k2, s.limit, s.compression);
+      f.row(s.i) -= g.head<3>().transpose();
+      f.row(s.j) -= g.tail<3>().transpose();
+    };
+    for (const auto& s : m_.springs) spring(s, s.rest);
+    for (const auto& s : m_.stitches) spring(s, 0.0);
+    for (const auto& b : m_.bends) {
+      const Eigen::RowVector3d s = b.K(0) * x.row(b.v[0]) + b.K(1) * x.row(b.v[1]) + b.K(2) * x.row(b.v[2]) + b.K(3) * x.row(b.v[3]);
+      for (int a = 0; a < 4; ++a) f.row(b.v[a]) -= b.K(a) * s;
+    }
+    return f;
+  }
+
+  /// The friction force −∇D (#V×3).
+  RowMatrixX3d friction_force(const RowMatrixX3d& x) const {
+    RowMatrixX3d f = RowMatrixX3d::Zero(n_, 3);
+    for (int i = 0; i < n_; ++i) {
+      if (lambda_[i] <= 0) continue;
+      const Eigen::Vector3d u = tangential(x, i);
+      f.row(i) = -o_.friction * lambda_[i] * slip(u.norm(), o_.slip).f1_over_y * u.transpose();
+    }
+    return f;
+  }
+
+  /// Static residual per vertex, in shares of its weight: the force left once friction takes up
+  /// to μ·f_n of the part tangential to the contact force f_n.
+  std::vector<double> residual(const RowMatrixX3d& x, const Contacts& c) const {
+    const RowMatrixX3d f = force(x, c);
+    std::vector<double> r(n_);
+    for (int i = 0; i < n_; ++i) {
+      Eigen::Vector3d e = f.row(i).transpose();
+      const Eigen::Vector3d fc = contact_force_of(c, i);
+      if (fc.norm() > 0) {
+        const Eigen::Vector3d nrm = fc.normalized();
+        const Eigen::Vector3d et = e - e.dot(nrm) * nrm;
+        const double cap = o_.friction * fc.norm();
+        e -= et * std::min(1.0, cap / std::max(et.norm(), 1e-300));
+      }
+      r[i] = pinned_[i] ? 0.0 : e.norm() / (m_.mass(i) * o_.gravity.norm());
+    }
+    return r;
+  }
+
+  Eigen::Vector3d tangential(const RowMatrixX3d& x, int i) const {
+    const Eigen::Vector3d d = (x.row(i) - anchor_.row(i)).transpose();
+    return d - d.dot(anchor_normal_[i]) * anchor_normal_[i];
+  }
+
+  /// Friction Hessian block of vertex i (exact, and positive semi-definite as it is).
+  Eigen::Matrix3d friction_hessian(const RowMatrixX3d& x, int i) const {
+    const Eigen::Vector3d& nrm = anchor_normal_[i];
+    const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
+    const Eigen::Vector3d u = tangential(x, i);
+    const double y = u.norm();
+    const Slip s = slip(y, o_.slip);
+    Eigen::Matrix3d H = s.f1_over_y * T;
+    if (y > 0) {
+      const Eigen::Vector3d uh = u / y;
+      H += (s.df1 - s.f1_over_y) * uh * uh.transpose();
+    }
+    return o_.friction * lambda_[i] * H;
+  }
+
+  bool anchored(int i) const { return lambda_[i] > 0; }
+  bool pinned(int i) const { return pinned_[i]; }
+
+private:
+  const ClothModel& m_;
+  const std::vector<const Collider*>& col_;
+  const StaticOptions& o_;
+  RowMatrixX3d anchor_;
+  int n_;
+  std::vector<bool> pinned_;
+  std::vector<Eigen::Vector3d> anchor_normal_;
+  std::vector<double> lambda_;
+};
+
+std::pair<double, double> max_mean(const std::vector<double>& r) {
+  double mx = 0, sum = 0;
+  for (double v : r) {
+    mx = std::max(mx, v);
+    sum += v;
+  }
+  return {mx, r.empty() ? 0.0 : sum / static_cast<double>(r.size())};
+}
+
+}  // namespace
+
+std::pair<double, double> static_residual(const ClothModel& model, const RowMatrixX3d& x,
+                                          const std::vector<const Collider*>& colliders, const StaticOptions& o) {
+  const Potential P(model, colliders, o, x);
+  return max_mean(P.residual(x, P.contacts(x)));
+}
+
+StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std::vector<const Collider*>& colliders,
+                                const StaticOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (x.rows() != m.num_vertices) throw Error("static equilibrium: positions do not match the model");
+  check_finite(x, "static equilibrium start");
+  const int n = m.num_vertices;
+  const RowMatrixX3d start = x;
+  Potential P(m, colliders, o, x);
+  const BlockSparsity sparsity(n, interaction_pairs(m));
+  std::vector<int> spring_blk, stitch_blk, diag_blk(n);
+  for (const auto& s : m.springs) spring_blk.push_back(sparsity.block(s.i, s.j));
+  for (const auto& s : m.stitches) stitch_blk.push_back(s.i == s.j ? -1 : sparsity.block(s.i, s.j));
+  for (int i = 0; i < n; ++i) diag_blk[i] = sparsity.block(i, i);
+  // Bending's Hessian is constant: assembled once.
+  std::vector<double> bending(sparsity.pattern().nonZeros(), 0.0);
+  for (const auto& b : m.bends)
+    for (int a = 0; a < 4; ++a)
+      for (int c = a; c < 4; ++c)
+        sparsity.add(bending, sparsity.block(b.v[a], b.v[c]), b.K(a) * b.K(c) * Eigen::Matrix3d::Identity());
+  Eigen::SparseMatrix<double> A = sparsity.pattern();
+  SpdSolver solver(SolverKind::Cholmod);
+  solver.analyze(A);
+
+  StaticResult res;
+  const double E0 = [&] { return P.energy(x, P.contacts(x)); }();
+  double mu = o.regularization;
+  auto contacts = P.contacts(x);
+  double E = E0;
+  for (res.iterations = 0; res.iterations < o.max_iterations; ++res.iterations) {
+    const auto [rmax, rmean] = max_mean(P.residual(x, contacts));
+    res.residual = rmax;
+    res.mean_residual = rmean;
+    if (rmax < o.tolerance) {
+      res.converged = true;
+      break;
+    }
+    P.update_friction(contacts);
+    E = P.energy(x, contacts);
+    // Gradient of Π (with friction) and its projected Hessian + μ·M.
+    const RowMatrixX3d f = P.force(x, contacts) + P.friction_force(x);
+    std::vector<double> values = bending;
+    auto spring = [&](const Spring& s, double rest, int blk) {
+      const Eigen::Matrix3d H = spring_hessian_block(x.row(s.i), x.row(s.j), rest, s.k, true, s.k2, s.limit, s.compression);
+      sparsity.add(values, diag_blk[s.i], H);
+      sparsity.add(values, diag_blk[s.j], H);
+      if (blk >= 0) sparsity.add(values, blk, -H);
+    };
+    for (size_t e = 0; e < m.springs.size(); ++e) spring(m.springs[e], m.springs[e].rest, spring_blk[e]);
+    for (size_t e = 0; e < m.stitches.size(); ++e) spring(m.stitches[e], 0.0, stitch_blk[e]);
+    for (int i = 0; i < n; ++i) {
+      Eigen::Matrix3d H = mu * m.mass(i) * Eigen::Matrix3d::Identity();
+      H += P.contact_hessian_of(contacts, i);
+      if (P.anchored(i)) H += P.friction_hessian(x, i);
+      sparsity.add(values, diag_blk[i], H);
+    }
+    // Pinned vertices: their rows and columns replaced by the identity, their step zero.
+    for (int v : o.pinned)
+      for (int blk : sparsity.blocks_of(v)) {
+        const auto [r, c] = sparsity.vertices(blk);
+        sparsity.set(values, blk, r == c ? Eigen::Matrix3d(Eigen::Matrix3d::Identity()) : Eigen::Matrix3d(Eigen::Matrix3d::Zero()));
+      }
+    std::copy(values.begin(), values.end(), A.valuePtr());
+    if (!solver.factorize(A)) {
+      mu *= 10;
+      continue;
+    }
+    Eigen::VectorXd rhs(3 * n);
+    for (int i = 0; i < n; ++i) rhs.segment<3>(3 * i) = P.pinned(i) ? Eigen::Vector3d::Zero() : Eigen::Vector3d(f.row(i).transpose());
+    const Eigen::VectorXd dx = solver.solve(rhs);
+    const double slope = -rhs.dot(dx);  // ∇Π·Δx < 0
+    if (!dx.allFinite() || !(slope < 0)) {
+      mu *= 10;
+      continue;
+    }
+    const Eigen::Map<const RowMatrixX3d> D(dx.data(), n, 3);
+    double alpha = 1;
+    bool accepted = false;
+    for (int ls = 0; ls < 12; ++ls, alpha *= 0.5) {
+      const RowMatrixX3d xt = x + alpha * D;
+      auto ct = P.contacts(xt, &contacts, &x);
+      const double Et = P.energy(xt, ct);
+      if (Et <= E + 1e-4 * alpha * slope) {
+        x = xt;
+        contacts = std::move(ct);
+        E = Et;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      mu *= 10;
+    } else if (alpha == 1) {
+      mu = std::max(mu / 10, 1e-6);
+    }
+    if (mu > 1e12) break;
+  }
+  if (!res.converged) {
+    const auto [rmax, rmean] = max_mean(P.residual(x, contacts));
+    res.residual = rmax;
+    res.mean_residual = rmean;
+    res.converged = rmax < o.tolerance;
+  }
+  res.energy_drop = E0 - E;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double d = (x.row(i) - start.row(i)).norm();
+    res.max_move = std::max(res.max_move, d);
+    sum += d;
+  }
+  res.mean_move = n ? sum / n : 0.0;
+  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+nlohmann::json to_json(const StaticResult& r) {
+  return {{"converged", r.converged},
+          {"iterations", r.iterations},
+          {"max_residual_per_weight", r.residual},
+          {"mean_residual_per_weight", r.mean_residual},
+          {"energy_drop_J", r.energy_drop},
+          {"max_move_mm", 1000 * r.max_move},
+          {"mean_move_mm", 1000 * r.mean_move},
+          {"wall_time_s", r.wall_time}};
+}
+
+}  // namespace vfit::sim

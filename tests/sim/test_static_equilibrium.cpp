@@ -1,0 +1,103 @@
+#include "vfit/sim/collider.hpp"
+#include "vfit/sim/energies.hpp"
+#include "vfit/sim/static_equilibrium.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace vfit;
+using namespace vfit::sim;
+
+namespace {
+/// A chain of `n` point masses m (kg) joined by springs of stiffness k (N/m) and rest length L
+/// (m), laid out along `dir` from the origin.
+ClothModel chain(int n, double m, double k, double L) {
+  ClothModel c;
+  c.num_vertices = n;
+  c.mass = Eigen::VectorXd::Constant(n, m);
+  for (int i = 0; i + 1 < n; ++i) c.springs.push_back({i, i + 1, L, k, 0.0, 0.0, 1.0});
+  return c;
+}
+ClothModel point(double m) {
+  ClothModel c;
+  c.num_vertices = 1;
+  c.mass = Eigen::VectorXd::Constant(1, m);
+  return c;
+}
+}  // namespace
+
+TEST(StaticEquilibrium, HangingChainMatchesTheClosedForm) {
+  // Pinned at the top, each spring carries the weight below it: it stretches by (n−1−j)·m·g/k.
+  const int n = 10;
+  const double m = 0.01, k = 50, L = 0.1, g = 9.81;
+  for (const Eigen::Vector3d dir : {Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0.6, -0.8, 0)}) {
+    const ClothModel c = chain(n, m, k, L);
+    RowMatrixX3d x(n, 3);
+    for (int i = 0; i < n; ++i) x.row(i) = (i * L * dir).transpose();
+    StaticOptions o;
+    o.gravity = g * dir;  // the chain hangs along dir: the same answer in any frame
+    o.pinned = {0};
+    o.tolerance = 1e-9;
+    const StaticResult r = static_equilibrium(c, x, {}, o);
+    EXPECT_TRUE(r.converged) << r.residual;
+    double s = 0;
+    for (int j = 0; j + 1 < n; ++j) {
+      s += L + (n - 1 - j) * m * g / k;
+      EXPECT_NEAR((x.row(j + 1).transpose() - s * dir).norm(), 0.0, 1e-9) << "vertex " << j + 1;
+    }
+    EXPECT_GT(r.energy_drop, 0.0);
+  }
+}
+
+TEST(StaticEquilibrium, RestingPointSinksToTheClosedFormDepth) {
+  // On a floor at y = 0 with the C² penalty (ramp w): k·p²/(2w) = m·g with k = m·rate, so
+  // p = √(2·w·g / rate), whatever the mass; the point rests at y = δ − p.
+  StaticOptions o;
+  for (const double mass : {1e-4, 0.1}) {
+    const BoxCollider floor(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 0, 1));
+    RowMatrixX3d x(1, 3);
+    x << 0.1, 0.01, 0.2;
+    const StaticResult r = static_equilibrium(point(mass), x, {&floor}, o);
+    const double p = std::sqrt(2 * o.contact_ramp * 9.81 / o.contact_rate);
+    ASSERT_LT(p, o.contact_ramp);
+    EXPECT_TRUE(r.converged);
+    EXPECT_NEAR(x(0, 1), o.thickness - p, 1e-3 * p);
+    EXPECT_NEAR(x(0, 0), 0.1, 1e-12);
+    EXPECT_NEAR(x(0, 2), 0.2, 1e-12);
+  }
+}
+
+TEST(StaticEquilibrium, FrictionHoldsBelowTheFrictionAngleOnly) {
+  // Gravity tilted by θ on a floor with μ = 0.5: held within the slip distance ε for tan θ < μ,
+  // no equilibrium (it slides off the floor) for tan θ > μ.
+  const BoxCollider floor(Eigen::Vector3d(-0.5, -1, -0.5), Eigen::Vector3d(0.5, 0, 0.5));
+  for (const double deg : {20.0, 35.0}) {
+    StaticOptions o;
+    o.friction = 0.5;
+    const double t = deg * M_PI / 180;
+    o.gravity = 9.81 * Eigen::Vector3d(std::sin(t), -std::cos(t), 0);
+    RowMatrixX3d x(1, 3);
+    x << 0, 0.0029, 0;  // in the band: the start carries a contact force, as a settled drape does
+    // Start at the frictionless equilibrium depth of the normal load, so that λ is the load.
+    const double p = std::sqrt(2 * o.contact_ramp * 9.81 * std::cos(t) / o.contact_rate);
+    x(0, 1) = o.thickness - p;
+    const StaticResult r = static_equilibrium(point(0.01), x, {&floor}, o);
+    if (std::tan(t) < o.friction) {
+      EXPECT_TRUE(r.converged) << deg << "°: residual " << r.residual;
+      EXPECT_LT(std::abs(x(0, 0)), o.slip) << deg << "°";
+    } else {
+      EXPECT_FALSE(r.converged) << deg << "°";
+      EXPECT_GT(x(0, 0), o.slip) << deg << "°";
+    }
+  }
+}
+
+TEST(StaticEquilibrium, ResidualOfAStateAwayFromEquilibriumIsItsWeight) {
+  // A free point in the air: nothing but gravity acts, so the residual is exactly its weight.
+  RowMatrixX3d x(1, 3);
+  x << 0, 1, 0;
+  const auto [mx, mean] = static_residual(point(0.3), x, {});
+  EXPECT_NEAR(mx, 1.0, 1e-12);
+  EXPECT_NEAR(mean, 1.0, 1e-12);
+}
