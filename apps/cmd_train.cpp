@@ -30,6 +30,10 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--decay", a->opt.decay, "weight decays to cross-validate")->capture_default_str();
   cmd->add_option("--folds", a->opt.folds, "cross-validation folds")->capture_default_str()->check(CLI::Range(2, 100));
   cmd->add_option("--seed", a->opt.mlp.seed, "initialisation seed")->capture_default_str();
+  cmd->add_option("--max-training", a->opt.max_training,
+                  "use at most this many training drapes, balanced over size classes (0: all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([a] {
     const auto data = pipeline::read_drape_dataset(a->drapes);
     const auto t = pipeline::train_rule(data, a->opt);

@@ -34,6 +34,8 @@ nlohmann::json to_json(const DrapeRecord& r) {
           {"max_seam_gap_mm", 1000 * r.max_seam_gap},
           {"window_speed_mm_s", 1000 * r.window_speed},
           {"penetrations", r.penetrations},
+          {"edges_through_body", r.edges_through},
+          {"static_residual_of_weight", r.static_residual},
           {"steps", r.steps}};
 }
 
@@ -48,6 +50,8 @@ DrapeRecord drape_record_from_json(const nlohmann::json& j) {
   r.max_seam_gap = j.value("max_seam_gap_mm", 0.0) / 1000;
   r.window_speed = j.value("window_speed_mm_s", 0.0) / 1000;
   r.penetrations = j.value("penetrations", 0);
+  r.edges_through = j.value("edges_through_body", 0);
+  r.static_residual = j.value("static_residual_of_weight", -1.0);
   r.steps = j.value("steps", 0);
   return r;
 }
@@ -94,6 +98,8 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
     r.wall_time = d.wall_time;
     r.max_seam_gap = d.max_seam_gap;
     r.penetrations = d.penetrations;
+    r.edges_through = d.edges_through;
+    if (d.equilibrium.iterations > 0 || d.equilibrium.converged) r.static_residual = d.equilibrium.residual;
     r.steps = d.sewing.steps + d.draping.steps + d.fine.steps;
     // The last phase decides: the fine relaxation when draped coarse to fine.
     const sim::RunStats& last = d.coarse_vertices > 0 ? d.fine : d.draping;
@@ -137,13 +143,15 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
 
 std::string md_table(const std::vector<DrapeRecord>& rows) {
   std::ostringstream md;
-  md << "| body | split | class | status | wall s | seam gap mm | net motion mm/s | penetrating | steps | reason |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| body | split | class | status | wall s | seam gap mm | net motion mm/s | penetrating | edges through body | static residual (weights) | steps | reason |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %.1f | %.2f | %.1f | %d | %d | %s |\n", r.id.c_str(), r.split.c_str(),
-                  r.size_class.c_str(), r.status.c_str(), r.wall_time, 1000 * r.max_seam_gap, 1000 * r.window_speed,
-                  r.penetrations, r.steps, r.reason.c_str());
+    char residual[32] = "—";
+    if (r.static_residual >= 0) std::snprintf(residual, sizeof residual, "%.3g", r.static_residual);
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %.1f | %.2f | %.1f | %d | %d | %s | %d | %s |\n", r.id.c_str(),
+                  r.split.c_str(), r.size_class.c_str(), r.status.c_str(), r.wall_time, 1000 * r.max_seam_gap,
+                  1000 * r.window_speed, r.penetrations, r.edges_through, residual, r.steps, r.reason.c_str());
     md << line;
   }
   return md.str();
@@ -202,7 +210,11 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},
                          {"settle_time_s", c.settle_time}, {"fine_settle_time_s", c.fine_settle_time},
-                         {"contact_ramp_m", c.contact_ramp}, {"contact_rate_per_s2", c.contact_rate}, {"reference_body", "BodyParams{} (the model's default)"}};
+                         {"contact_ramp_m", c.contact_ramp}, {"contact_rate_per_s2", c.contact_rate}, {"reference_body", "BodyParams{} (the model's default)"},
+                         {"equilibrium", opt.drape.equilibrium
+                                             ? nlohmann::json{{"tolerance_of_weight", opt.drape.equilibrium_tolerance},
+                                                              {"max_iterations", opt.drape.equilibrium_iterations}}
+                                             : nlohmann::json(false)}};
   }
   check_or_write_garment(opt.output, g, garment);
   fs::create_directories(opt.output / "drapes");

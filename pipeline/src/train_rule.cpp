@@ -5,12 +5,14 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <iomanip>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <sstream>
 
 namespace vfit::pipeline {
@@ -64,11 +66,25 @@ struct Ridge {
   }
 };
 
+/// At most n of `rows` (0: all), taking the classes in turn, each in dataset order.
+std::vector<int> balanced_subset(const DrapeDataset& d, const std::vector<int>& rows, int n) {
+  if (n <= 0 || n >= static_cast<int>(rows.size())) return rows;
+  std::map<std::string, std::vector<int>> by_class;
+  for (int r : rows) by_class[d.rows[r].size_class].push_back(r);
+  std::vector<int> out;
+  for (size_t k = 0; static_cast<int>(out.size()) < n; ++k)
+    for (const auto& [cls, list] : by_class)
+      if (k < list.size() && static_cast<int>(out.size()) < n) out.push_back(list[k]);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<int> tr = d.rows_of("train"), te = d.rows_of("test");
+  const std::vector<int> te = d.rows_of("test");
+  const std::vector<int> tr = balanced_subset(d, d.rows_of("train"), o.max_training);
   const int ntr = static_cast<int>(tr.size());
   if (ntr < 3) throw InputError("train: only " + std::to_string(ntr) + " usable training drapes; at least 3 are needed");
   TrainedRule out;

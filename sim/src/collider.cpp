@@ -102,6 +102,11 @@ bool MeshCollider::inside_by_parity(const Eigen::Vector3d& p) const {
   return odd >= 2;
 }
 
+bool MeshCollider::crossed_by(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const Impl::K::Segment_3 seg(Impl::K::Point_3(a.x(), a.y(), a.z()), Impl::K::Point_3(b.x(), b.y(), b.z()));
+  return m_impl->tree.do_intersect(seg);
+}
+
 bool MeshCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
   const Impl::K::Point_3 q(p.x(), p.y(), p.z());
   const auto [cp, prim] = m_impl->tree.closest_point_and_primitive(q);

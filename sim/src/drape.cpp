@@ -17,6 +17,14 @@ int count_penetrations(const RowMatrixX3d& X, const MeshCollider& body) {
   return n;
 }
 
+int count_edges_through(const TriMesh& garment, const MeshCollider& body) {
+  int n = 0;
+  const RowMatrixX2i E = unique_edges(garment.F);
+  for (Eigen::Index e = 0; e < E.rows(); ++e)
+    if (body.crossed_by(garment.V.row(E(e, 0)).transpose(), garment.V.row(E(e, 1)).transpose())) ++n;
+  return n;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -57,10 +65,11 @@ StaticOptions static_options(const SimOptions& so, double friction, const DrapeO
 }
 
 StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& so, double friction, const DrapeOptions& opt,
-                                   const Collider& body) {
+                                   const MeshCollider& body) {
   RowMatrixX3d x = sim.positions();
-  const StaticResult r = static_equilibrium(sim.model(), x, {&body}, static_options(so, friction, opt));
-  sim.set_state(x, RowMatrixX3d::Zero(x.rows(), 3), sim.time());
+  StaticResult r = static_equilibrium(sim.model(), x, {&body}, static_options(so, friction, opt));
+  r.kept = count_penetrations(x, body) <= count_penetrations(sim.positions(), body);
+  if (r.kept) sim.set_state(x, RowMatrixX3d::Zero(x.rows(), 3), sim.time());
   return r;
 }
 
@@ -69,6 +78,7 @@ void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const
   r.max_seam_gap = 0;
   for (const auto& [i, j] : g.stitches) r.max_seam_gap = std::max(r.max_seam_gap, (X.row(i) - X.row(j)).norm());
   r.penetrations = count_penetrations(X, body);
+  r.edges_through = count_edges_through(r.garment, body);
   std::tie(r.max_strain, r.mean_strain) = sim.strain();
 }
 
@@ -157,6 +167,7 @@ nlohmann::json to_json(const DrapeResult& r) {
                       {"seams_closed", r.seams_closed},
                       {"max_seam_gap_mm", 1000 * r.max_seam_gap},
                       {"penetrations", r.penetrations},
+                      {"edges_through_body", r.edges_through},
                       {"max_strain", r.max_strain},
                       {"mean_strain", r.mean_strain},
                       {"wall_time_s", r.wall_time},

@@ -339,6 +339,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
 
 nlohmann::json to_json(const StaticResult& r) {
   return {{"converged", r.converged},
+          {"kept", r.kept},
           {"iterations", r.iterations},
           {"max_residual_per_weight", r.residual},
           {"mean_residual_per_weight", r.mean_residual},

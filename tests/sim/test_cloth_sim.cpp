@@ -1,5 +1,6 @@
 #include "vfit/core/error.hpp"
 #include "vfit/sim/cloth_sim.hpp"
+#include "vfit/sim/drape.hpp"
 #include "vfit/sim/projective_sim.hpp"
 #include "vfit/sim/scene.hpp"
 #include "vfit/sim/sim_loop.hpp"
@@ -142,14 +143,16 @@ TEST(ClothSim, TwoPanelTubeSewsClosed) {
   EXPECT_LT(sim.max_stitch_gap(), 0.001);
 }
 
-TEST(Collider, SphereAndMeshSignedDistancesAgree) {
+namespace {
+/// A unit sphere mesh: an octahedron refined `levels` times and projected on the sphere.
+TriMesh unit_icosphere(int levels) {
   // An icosphere-like closed mesh: a refined octahedron projected on the unit sphere.
   TriMesh m;
   m.V.resize(6, 3);
   m.V << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
   m.F.resize(8, 3);
   m.F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
-  for (int level = 0; level < 4; ++level) {
+  for (int level = 0; level < levels; ++level) {
     std::map<std::pair<int, int>, int> mid;
     std::vector<Eigen::RowVector3d> V;
     for (int i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i));
@@ -172,6 +175,12 @@ TEST(Collider, SphereAndMeshSignedDistancesAgree) {
     for (size_t i = 0; i < V.size(); ++i) m.V.row(i) = V[i];
     m.F = F;
   }
+  return m;
+}
+}  // namespace
+
+TEST(Collider, SphereAndMeshSignedDistancesAgree) {
+  const TriMesh m = unit_icosphere(4);
   const MeshCollider mesh(m);
   const SphereCollider sphere(Eigen::Vector3d::Zero(), 1.0);
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, 0.2, -0.1), Eigen::Vector3d(1.5, 0.1, 0.2), Eigen::Vector3d(0, -0.9, 0.1)}) {
@@ -224,4 +233,22 @@ TEST(ProjectiveSim, FreeFallIsExactAndAPinnedSheetComesToRest) {
   EXPECT_TRUE(st.converged) << "net motion " << 1000 * st.window_speed << " mm/s after " << st.simulated_time << " s";
   std::printf("[ hang ] %.2f s, %.2f mm/s\n", st.simulated_time, 1000 * st.window_speed);
   EXPECT_LT(hang.positions().col(1).minCoeff(), 0.8);  // hangs below the pins
+}
+
+TEST(Collider, CountsGarmentEdgesThroughTheBodyThatNoVertexTestSees) {
+  // A triangle whose corners are all outside a unit sphere but whose edges cut through it: the
+  // vertex test sees nothing, the edge count sees the edges that cross the surface.
+  const MeshCollider body(unit_icosphere(4));
+  TriMesh cloth;
+  cloth.V.resize(3, 3);
+  cloth.V << -1.5, 0.5, 0, 1.5, 0.5, 0, 0, 0.5, 3;  // edge 0–1 cuts the cap y > 0.5; 1–2, 2–0 miss
+  cloth.F.resize(1, 3);
+  cloth.F << 0, 1, 2;
+  EXPECT_EQ(count_penetrations(cloth.V, body), 0);
+  EXPECT_EQ(count_edges_through(cloth, body), 1);
+  cloth.V.col(1).array() += 1.0;  // lifted clear of the sphere
+  EXPECT_EQ(count_edges_through(cloth, body), 0);
+  cloth.V << 0, 0, 0, 2, 0, 0, 0, 2, 0;  // one corner inside: its two edges leave the body
+  EXPECT_EQ(count_penetrations(cloth.V, body), 1);
+  EXPECT_EQ(count_edges_through(cloth, body), 2);
 }

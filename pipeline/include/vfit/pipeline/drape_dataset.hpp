@@ -59,6 +59,8 @@ struct DrapeRecord {
   double wall_time = 0, max_seam_gap = 0;  ///< s, m
   double window_speed = 0;                 ///< m/s, net motion over the last rest window (99.5 % quantile; of the fine relaxation when draped coarse to fine)
   int penetrations = 0, steps = 0;
+  int edges_through = 0;         ///< garment edges through the body (sim::count_edges_through)
+  double static_residual = -1;   ///< largest static residual, vertex weights (-1: no Newton finish)
   bool usable() const { return status == "ok"; }
 };
 

@@ -29,6 +29,10 @@ struct TrainRuleOptions {
   std::vector<double> decay = {1e-3, 1e-2, 1e-1, 1};
   std::vector<double> ridge = {1e-3, 1e-2, 1e-1, 1, 10};
   int folds = 5;
+  /// 0: every usable training drape; else at most this many, the first of each size class in
+  /// turn (S, M, L, S, … in dataset order), so that a smaller training set stays balanced (the
+  /// training-size curve of bench/table1.sh).
+  int max_training = 0;
   learn::TrainOptions mlp;  ///< epochs, learning rate, early stopping; decay is overridden
 };
 

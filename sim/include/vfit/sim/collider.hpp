@@ -72,6 +72,8 @@ public:
   /// skew directions, by majority (odd = inside). Cheap (an AABB ray traversal each), used to
   /// find the candidates the winding number then confirms.
   bool inside_by_parity(const Eigen::Vector3d& p) const;
+  /// Whether segment [a, b] meets the surface (an AABB segment query against every triangle).
+  bool crossed_by(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   const TriMesh& mesh() const;
 
 private:

@@ -103,6 +103,7 @@ struct DrapeResult {
   bool seams_closed = false, converged = false;
   double max_seam_gap = 0;  ///< m
   int penetrations = 0;     ///< garment vertices inside the body (winding number test)
+  int edges_through = 0;    ///< garment edges that meet the body surface (count_edges_through)
   double max_strain = 0, mean_strain = 0;
   double wall_time = 0;     ///< s
 };
@@ -116,9 +117,11 @@ std::optional<Garment> coarse_garment(const Garment& garment, const DrapeOptions
 StaticOptions static_options(const SimOptions& stepper, double friction, const DrapeOptions& options);
 
 /// Moves `sim`'s state to the static equilibrium of its model on `body` (velocities zeroed), with
-/// static_options(stepper, friction, options); returns the solve's statistics.
+/// static_options(stepper, friction, options); returns the solve's statistics. The solve has no
+/// push-out safety net, so its result is kept only if it leaves no more vertices inside the body
+/// than the dynamics did (else the state stays as it was and StaticResult::kept is false).
 StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& stepper, double friction,
-                                   const DrapeOptions& options, const Collider& body);
+                                   const DrapeOptions& options, const MeshCollider& body);
 
 /// Fills the final-state statistics of `r` (garment mesh, seam gap, penetrations, strain) from
 /// garment positions X of `sim`'s last state.
@@ -133,6 +136,11 @@ DrapeResult drape(const Garment& garment, const body::Body& body, const DrapeOpt
 /// confirmed by the generalised winding number; both are independent of the collider's normals
 /// and of any distance bound.
 int count_penetrations(const RowMatrixX3d& X, const MeshCollider& body);
+
+/// Garment edges (each mesh edge once) that meet the body surface: an edge through a body
+/// feature shows skin through the cloth even when no vertex is inside (the independent count
+/// of issue 13: segment against triangle, CGAL's exact-enough AABB segment query).
+int count_edges_through(const TriMesh& garment, const MeshCollider& body);
 
 nlohmann::json to_json(const DrapeResult& r);
 

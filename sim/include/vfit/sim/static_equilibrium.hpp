@@ -48,6 +48,7 @@ struct StaticOptions {
 
 struct StaticResult {
   bool converged = false;
+  bool kept = true;          ///< whether the caller kept the solve's result (settle_to_equilibrium)
   int iterations = 0;
   double residual = 0;       ///< largest static residual over vertices, share of the vertex's weight
   double mean_residual = 0;  ///< mean of the same
