@@ -138,7 +138,7 @@ void write_figures(const std::vector<Entry>& main, const fs::path& dir, std::vec
 
 void add_table1_command(CLI::App& app) {
   struct Args {
-    std::vector<std::string> rules, drapes;
+    std::vector<std::string> rules, drapes, noise;
     std::string output = "out/table1";
     int repeats = 21;
     bool no_figures = false, no_full_res = false;
@@ -155,6 +155,9 @@ void add_table1_command(CLI::App& app) {
   cmd->add_option("--drapes", a->drapes, "drape dataset folder of each rule")->required();
   cmd->add_option("-o,--output", a->output, "output folder")->capture_default_str();
   cmd->add_option("--repeats", a->repeats, "timing repeats per body (median)")->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--noise-floor", a->noise,
+                  "PBS repeatability figures (bench_sensitivity --json) of the main rules, for the noise-floor row")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--no-figures", a->no_figures, "skip the renders");
   cmd->add_flag("--no-full-res", a->no_full_res, "skip the timings of the main rules carried to the patterns' own resolution");
   cmd->callback([a] {
@@ -262,6 +265,25 @@ void add_table1_command(CLI::App& app) {
       return e.full ? std::to_string(e.full->inside_before) + " / " + std::to_string(e.full->inside_after) : std::string("-");
     }, -1);
     row("PBS drape (vfit sim), s per body", [](const Entry& e) { return fmt("%.1f", e.eval.mean(&BE::pbs_time)); }, -1);
+    // The noise floor: how much the PBS drape itself moves under tiny body changes.
+    std::vector<nlohmann::json> noise;
+    for (const auto& f : a->noise) noise.push_back(read_json(f));
+    auto noise_of = [&](const Entry& e) -> const nlohmann::json* {
+      for (const auto& n : noise)
+        if (n.value("garment", std::string()) == e.rule.garment && n.value("size", std::string()) == e.rule.size &&
+            n.contains("all"))
+          return &n["all"];
+      return nullptr;
+    };
+    if (!noise.empty()) {
+      for (const char* v : {"x + 0.5 mm", "weight + 0.005"})
+        row(std::string("PBS repeatability (noise floor), body ") + v + ": mean / max garment change, mm", [&](const Entry& e) {
+          const nlohmann::json* n = noise_of(e);
+          if (!n || !n->contains(v)) return std::string("-");
+          return fmt("%.2f", (*n)[v].value("mean_mm", 0.0)) + " / " + fmt("%.1f", (*n)[v].value("max_mm", 0.0));
+        }, -1);
+      js["noise_floor"] = noise;
+    }
     row("speed-up of prediction + refinement over PBS", [](const Entry& e) {
       return fmt("%.0f×", e.eval.mean(&BE::pbs_time) / (e.eval.mean(&BE::predict_cold_time) + e.eval.mean(&BE::refine_cold_time)));
     }, -1);

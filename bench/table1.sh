@@ -2,6 +2,9 @@
 # Table 1 and Figure 3 of the original study, end to end over the vfit CLI:
 #   bodies → PBS drapes of each garment size on every body → one rule per size (PCA + MLP)
 #   → prediction and refinement on the test bodies → table1.md / table1.json / figure3.png.
+# With build/bench/bench_sensitivity built, the two main sizes' PBS noise floor (their drapes
+# again on the test bodies shifted by 0.5 mm and with the weight slider +0.005) is measured too
+# and becomes Table 1's "PBS repeatability" rows (noise_floor_*.json).
 # Every stage is resumable: rerun the same command after an interruption and finished drapes
 # and rules are kept.
 #
@@ -32,7 +35,7 @@ while [ $# -gt 0 ]; do
     --main-sizes) MAIN_ONLY=1 ;;
     -j) JOBS=(-j "$2"); shift ;;
     -o) OUT=$2; shift ;;
-    -h|--help) sed -n 2,17p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
     *) echo "table1.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -66,7 +69,22 @@ for gs in "${GARMENTS[@]}"; do
   fi
   RULE_ARGS+=(--rule "$OUT/rules/$g-$s.rule" --drapes "$OUT/drapes/$g-$s")
 done
+# The PBS noise floor of the two main rules (their drapes again on the test bodies nudged).
+NOISE_ARGS=()
+SENS=${SENS:-build/bench/bench_sensitivity}
+if [ -x "$SENS" ]; then
+  for gs in "tshirt XL" "dress M"; do
+    set -- $gs
+    f="$OUT/noise_floor_$1-$2.json"
+    if [ ! -f "$f" ] || [ "$OUT/drapes/$1-$2/positions.npy" -nt "$f" ]; then
+      echo "== noise floor: $1 $2 =="
+      "$SENS" --bodies "$OUT/bodies" --pattern "patterns/$1.json" --size "$2" --edge-cm "${EDGE:-0}" \
+        ${JOBS[1]:+-j "${JOBS[1]}"} --json "$f" | tail -1
+    fi
+    NOISE_ARGS+=(--noise-floor "$f")
+  done
+fi
 echo "== Table 1 =="
-"$VFIT" table1 "${RULE_ARGS[@]}" -o "$OUT"
+"$VFIT" table1 "${RULE_ARGS[@]}" "${NOISE_ARGS[@]}" -o "$OUT"
 end=$(date +%s)
 echo "table1.sh: finished in $((end - start)) s; table in $OUT/table1.md, pictures $OUT/figure3.png and $OUT/error_map_*.png"
