@@ -26,20 +26,36 @@ TEST_PER_CLASS=3
 SIZES=main
 JOBS=()
 MAIN_ONLY=
+FULL=
+EDGE_GIVEN=
+OUT_GIVEN=
+PER_CLASS_GIVEN=
+# An option's value: present and not another option, else a clear error.
+value() {
+  if [ $# -lt 2 ] || [ -z "$2" ] || [ "${2#--}" != "$2" ]; then
+    echo "table1.sh: $1 needs a value" >&2
+    exit 2
+  fi
+}
 while [ $# -gt 0 ]; do
   case "$1" in
-    --full) PER_CLASS=27; EDGE=; SIZES=all; OUT=out/table1-full ;;
-    --edge-cm) EDGE=$2; shift ;;
-    --per-class) PER_CLASS=$2; shift ;;
+    --full) FULL=1 ;;
+    --edge-cm) value "$@"; EDGE_GIVEN=$2; shift ;;
+    --per-class) value "$@"; PER_CLASS_GIVEN=$2; shift ;;
     --all-sizes) SIZES=all ;;
     --main-sizes) MAIN_ONLY=1 ;;
-    -j) JOBS=(-j "$2"); shift ;;
-    -o) OUT=$2; shift ;;
+    -j) value "$@"; JOBS=(-j "$2"); shift ;;
+    -o) value "$@"; OUT_GIVEN=$2; shift ;;
     -h|--help) sed -n 2,20p "$0"; exit 0 ;;
     *) echo "table1.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
 done
+# --full sets the defaults of the full reproduction; explicit options win whatever their order.
+if [ -n "$FULL" ]; then PER_CLASS=27; EDGE=; SIZES=all; OUT=out/table1-full; fi
+[ -n "$EDGE_GIVEN" ] && EDGE=$EDGE_GIVEN
+[ -n "$PER_CLASS_GIVEN" ] && PER_CLASS=$PER_CLASS_GIVEN
+[ -n "$OUT_GIVEN" ] && OUT=$OUT_GIVEN
 [ -n "$MAIN_ONLY" ] && SIZES=main
 [ -x "$VFIT" ] || { echo "table1.sh: $VFIT not built; run scripts/build.sh" >&2; exit 1; }
 start=$(date +%s)

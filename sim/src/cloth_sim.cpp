@@ -288,7 +288,7 @@ double ClothSimulator::kinetic_energy() const {
 double ClothSimulator::potential_energy() const {
   double e = 0;
   for (const auto& s : m_model.springs) e += spring_energy(m_x.row(s.i), m_x.row(s.j), s.rest, s.k, s.k2, s.limit, s.compression);
-  for (const auto& s : m_model.stitches) e += spring_energy(m_x.row(s.i), m_x.row(s.j), 0.0, s.k);
+  for (const auto& s : m_model.stitches) e += spring_energy(m_x.row(s.i), m_x.row(s.j), 0.0, m_stitch_scale * s.k);
   for (const auto& b : m_model.bends) {
     Eigen::Matrix<double, 4, 3> X;
     for (int a = 0; a < 4; ++a) X.row(a) = m_x.row(b.v[a]);

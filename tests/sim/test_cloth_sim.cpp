@@ -252,3 +252,17 @@ TEST(Collider, CountsGarmentEdgesThroughTheBodyThatNoVertexTestSees) {
   EXPECT_EQ(count_penetrations(cloth.V, body), 1);
   EXPECT_EQ(count_edges_through(cloth, body), 2);
 }
+
+TEST(ClothSim, PotentialEnergyCountsStitchesAtTheirCurrentScale) {
+  // Two vertices of a sheet stitched together 10 cm apart: the stitch stores ½·s·k·d² at
+  // stitch scale s, as the forces use it while sewing.
+  const Sheet s = sheet(0.3, 0.05);
+  const double k = 2.0;
+  const int a = 0, b = static_cast<int>(s.V.rows()) - 1;
+  const double d = (s.V.row(a) - s.V.row(b)).norm();
+  ClothSimulator sim(make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey"), {{a, b}}, k),
+                     s.V, {});
+  const double e1 = sim.potential_energy();
+  sim.set_stitch_scale(10.0);
+  EXPECT_NEAR(sim.potential_energy() - e1, 9 * 0.5 * k * d * d, 1e-9 * (1 + e1));
+}
