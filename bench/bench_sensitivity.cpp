@@ -107,9 +107,10 @@ int main(int argc, char** argv) {
       for (const auto& v : variants)
         std::printf(", %d+%d (%d, %.2f mm/s)", v.sewing.steps, v.draping.steps, v.sewing.rollbacks + v.draping.rollbacks,
                     1000 * v.draping.window_speed);
-      std::printf("; equilibrium: %d Newton iterations, residual %.2g of the weight, moved %.2f / %.2f mm, %.2f s; %d inside, %d edges through",
-                  d0.equilibrium.iterations, d0.equilibrium.residual, 1000 * d0.equilibrium.mean_move,
-                  1000 * d0.equilibrium.max_move, d0.equilibrium.wall_time, d0.penetrations, d0.edges_through);
+      if (const auto& eq = d0.equilibrium)
+        std::printf("; equilibrium: %d Newton iterations, residual %.2g of the weight, moved %.2f / %.2f mm, %.2f s",
+                    eq->iterations, eq->residual, 1000 * eq->mean_move, 1000 * eq->max_move, eq->wall_time);
+      std::printf("; %d inside, %d edges through", d0.penetrations, d0.edges_through);
       std::printf("\n");
       std::fflush(stdout);
     });

@@ -99,7 +99,7 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
     r.max_seam_gap = d.max_seam_gap;
     r.penetrations = d.penetrations;
     r.edges_through = d.edges_through;
-    if (d.equilibrium.iterations > 0 || d.equilibrium.converged) r.static_residual = d.equilibrium.residual;
+    if (d.equilibrium) r.static_residual = d.equilibrium->residual;
     r.steps = d.sewing.steps + d.draping.steps + d.fine.steps;
     // The last phase decides: the fine relaxation when draped coarse to fine.
     const sim::RunStats& last = d.coarse_vertices > 0 ? d.fine : d.draping;

@@ -25,10 +25,10 @@ bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen:
   return found;
 }
 
-void Collider::query_all(const Eigen::Vector3d& p, double max_distance, std::vector<Contact>& out) const {
+void Collider::query_all(const Eigen::Vector3d&, double max_distance, const Contact& nearest,
+                         std::vector<Contact>& out) const {
   out.clear();
-  Contact c;
-  if (query(p, max_distance, c) && c.distance <= max_distance) out.push_back(c);
+  if (nearest.distance <= max_distance) out.push_back(nearest);
 }
 
 bool SphereCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
@@ -139,10 +139,10 @@ bool MeshCollider::query(const Eigen::Vector3d& p, double max_distance, Contact&
   return true;
 }
 
-void MeshCollider::query_all(const Eigen::Vector3d& p, double max_distance, std::vector<Contact>& out) const {
+void MeshCollider::query_all(const Eigen::Vector3d& p, double max_distance, const Contact& nearest,
+                             std::vector<Contact>& out) const {
   out.clear();
-  Contact nearest;
-  if (!query(p, max_distance, nearest)) return;
+  if (nearest.distance > max_distance) return;
   if (nearest.distance <= 1e-6) {  // inside (or on) the surface: the signed nearest contact
     out.push_back(nearest);
     return;

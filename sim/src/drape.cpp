@@ -52,6 +52,9 @@ double stitch_scale(double gap, double t = 0.0) {
 
 }  // namespace
 
+namespace {
+/// The static-equilibrium settings that match a stepper's (its contact, friction, gravity) and
+/// `opt`'s tolerance.
 StaticOptions static_options(const SimOptions& so, double friction, const DrapeOptions& opt) {
   StaticOptions o;
   o.gravity = so.gravity;
@@ -63,12 +66,14 @@ StaticOptions static_options(const SimOptions& so, double friction, const DrapeO
   o.max_iterations = opt.equilibrium_iterations;
   return o;
 }
+}  // namespace
 
 StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& so, double friction, const DrapeOptions& opt,
                                    const MeshCollider& body) {
   RowMatrixX3d x = sim.positions();
   StaticResult r = static_equilibrium(sim.model(), x, {&body}, static_options(so, friction, opt));
-  r.kept = count_penetrations(x, body) <= count_penetrations(sim.positions(), body);
+  const int inside = count_penetrations(x, body);
+  r.kept = inside == 0 || inside <= count_penetrations(sim.positions(), body);
   if (r.kept) sim.set_state(x, RowMatrixX3d::Zero(x.rows(), 3), sim.time());
   return r;
 }
@@ -173,7 +178,7 @@ nlohmann::json to_json(const DrapeResult& r) {
                       {"wall_time_s", r.wall_time},
                       {"sewing", to_json(r.sewing)},
                       {"draping", to_json(r.draping)}};
-  if (r.equilibrium.iterations > 0 || r.equilibrium.converged) j["equilibrium"] = to_json(r.equilibrium);
+  if (r.equilibrium) j["equilibrium"] = to_json(*r.equilibrium);
   if (r.coarse_vertices > 0) {
     j["coarse_vertices"] = r.coarse_vertices;
     j["fine"] = to_json(r.fine);

@@ -26,6 +26,13 @@ Slip slip(double y, double eps) {
   return {-y * y * y / (3 * eps * eps) + y * y / eps + eps / 3, 2.0 / eps - y / (eps * eps), 2.0 / eps - 2.0 * y / (eps * eps)};
 }
 
+/// The four positions of a bending stencil.
+Eigen::Matrix<double, 4, 3> stencil(const RowMatrixX3d& x, const Bend& b) {
+  Eigen::Matrix<double, 4, 3> X;
+  for (int a = 0; a < 4; ++a) X.row(a) = x.row(b.v[a]);
+  return X;
+}
+
 /// The energy Π of static_equilibrium.hpp on one model, with its contacts and friction anchors.
 /// Contact is summed over every obstacle feature in the band (Collider::query_all: one term per
 /// body triangle), so that a vertex in a crease, where the nearest point jumps from one side to
@@ -83,7 +90,7 @@ public:
           if (!col->query(x.row(i).transpose(), reach, nearest)) continue;
           c.bound[i] = std::min(c.bound[i], nearest.distance);
           if (nearest.distance >= o_.thickness) continue;
-          col->query_all(x.row(i).transpose(), o_.thickness, found);
+          col->query_all(x.row(i).transpose(), o_.thickness, nearest, found);
           for (const Contact& ct : found) {
             c.depth.push_back(o_.thickness - ct.distance);
             c.normal.push_back(ct.normal);
@@ -115,7 +122,7 @@ public:
     double e = 0;
     for (const auto& s : m_.springs) e += spring_energy(x.row(s.i), x.row(s.j), s.rest, s.k, s.k2, s.limit, s.compression);
     for (const auto& s : m_.stitches) e += spring_energy(x.row(s.i), x.row(s.j), 0.0, s.k);
-    for (const auto& b : m_.bends) e += 0.5 * (b.K(0) * x.row(b.v[0]) + b.K(1) * x.row(b.v[1]) + b.K(2) * x.row(b.v[2]) + b.K(3) * x.row(b.v[3])).squaredNorm();
+    for (const auto& b : m_.bends) e += bending_energy(stencil(x, b), b.K);
     for (int i = 0; i < n_; ++i) {
       e -= m_.mass(i) * o_.gravity.dot(x.row(i).transpose());
       for (int k = c.first[i]; k < c.first[i + 1]; ++k) e += contact_penalty(c.depth[k], stiffness(i), o_.contact_ramp);
@@ -136,8 +143,8 @@ public:
     for (const auto& s : m_.springs) spring(s, s.rest);
     for (const auto& s : m_.stitches) spring(s, 0.0);
     for (const auto& b : m_.bends) {
-      const Eigen::RowVector3d s = b.K(0) * x.row(b.v[0]) + b.K(1) * x.row(b.v[1]) + b.K(2) * x.row(b.v[2]) + b.K(3) * x.row(b.v[3]);
-      for (int a = 0; a < 4; ++a) f.row(b.v[a]) -= b.K(a) * s;
+      const Vector12d g = bending_gradient(stencil(x, b), b.K);
+      for (int a = 0; a < 4; ++a) f.row(b.v[a]) -= g.segment<3>(3 * a).transpose();
     }
     return f;
   }
@@ -247,9 +254,9 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
   solver.analyze(A);
 
   StaticResult res;
-  const double E0 = [&] { return P.energy(x, P.contacts(x)); }();
-  double mu = o.regularization;
   auto contacts = P.contacts(x);
+  const double E0 = P.energy(x, contacts);
+  double mu = o.regularization;
   double E = E0;
   for (res.iterations = 0; res.iterations < o.max_iterations; ++res.iterations) {
     const auto [rmax, rmean] = max_mean(P.residual(x, contacts));

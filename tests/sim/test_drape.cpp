@@ -119,9 +119,9 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
     EXPECT_EQ(r.max_seam_gap, 0.0);
     EXPECT_EQ(r.penetrations, 0) << rec.id;
     // The Newton finish ran, lowered the energy and left little force on any vertex.
-    EXPECT_GT(r.equilibrium.iterations, 0) << rec.id;
-    EXPECT_GE(r.equilibrium.energy_drop, 0.0) << rec.id;
-    EXPECT_LT(r.equilibrium.residual, 1.0) << rec.id << ": largest residual in vertex weights";
+    EXPECT_GT(r.equilibrium.value().iterations, 0) << rec.id;
+    EXPECT_GE(r.equilibrium.value().energy_drop, 0.0) << rec.id;
+    EXPECT_LT(r.equilibrium.value().residual, 1.0) << rec.id << ": largest residual in vertex weights";
     const auto [lo, hi] = bounding_box(r.garment.V);
     EXPECT_GT(hi.y(), b.joint("l-shoulder").y());
     EXPECT_LT(hi.y(), b.joint("neck").y() + 0.05);

@@ -10,8 +10,7 @@ using namespace vfit;
 using namespace vfit::sim;
 
 namespace {
-/// A chain of `n` point masses m (kg) joined by springs of stiffness k (N/m) and rest length L
-/// (m), laid out along `dir` from the origin.
+/// A chain of `n` point masses m (kg) joined by springs of stiffness k (N/m) and rest length L (m).
 ClothModel chain(int n, double m, double k, double L) {
   ClothModel c;
   c.num_vertices = n;

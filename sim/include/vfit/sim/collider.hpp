@@ -28,8 +28,10 @@ public:
   virtual bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const = 0;
   /// Every obstacle feature within `max_distance` of p, each with its own closest point, distance
   /// and normal (a point in a crease gets one per side, so a penalty summed over them is smooth
-  /// where the nearest point jumps). The default: the nearest contact alone (smooth convex shapes).
-  virtual void query_all(const Eigen::Vector3d& p, double max_distance, std::vector<Contact>& out) const;
+  /// where the nearest point jumps), given p's `nearest` contact from query(). The default: the
+  /// nearest contact alone (smooth convex shapes).
+  virtual void query_all(const Eigen::Vector3d& p, double max_distance, const Contact& nearest,
+                         std::vector<Contact>& out) const;
 };
 
 class SphereCollider : public Collider {
@@ -64,7 +66,8 @@ public:
   bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const override;
   /// One contact per triangle within `max_distance` (unsigned distance, normal from the closest
   /// point to p); a point inside the body gets its nearest signed contact only.
-  void query_all(const Eigen::Vector3d& p, double max_distance, std::vector<Contact>& out) const override;
+  void query_all(const Eigen::Vector3d& p, double max_distance, const Contact& nearest,
+                 std::vector<Contact>& out) const override;
   /// Generalised winding number of the surface around p (≈1 inside, ≈0 outside): an independent
   /// inside test (Jacobson et al. 2013), used by tests and the penetration count.
   double winding_number(const Eigen::Vector3d& p) const;

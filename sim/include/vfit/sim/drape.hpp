@@ -98,7 +98,7 @@ struct DrapeResult {
   TriMesh garment;          ///< the draped garment (all panels, fixed vertex order)
   RunStats sewing, draping;  ///< of the coarse garment when draped coarse to fine
   RunStats fine;             ///< the relaxation on the garment's own mesh (coarse to fine only)
-  StaticResult equilibrium;  ///< the Newton finish (DrapeOptions::equilibrium), of the final mesh
+  std::optional<StaticResult> equilibrium;  ///< the Newton finish of the final mesh, when it ran (DrapeOptions::equilibrium)
   int coarse_vertices = 0;   ///< vertices of the coarse meshing (0: draped at its own mesh)
   bool seams_closed = false, converged = false;
   double max_seam_gap = 0;  ///< m
@@ -112,12 +112,9 @@ struct DrapeResult {
 /// coarse-to-fine drape), or nothing when it drapes at its own mesh.
 std::optional<Garment> coarse_garment(const Garment& garment, const DrapeOptions& options);
 
-/// The static-equilibrium settings that match a stepper's (its contact, friction, gravity) and
-/// `options`' tolerance.
-StaticOptions static_options(const SimOptions& stepper, double friction, const DrapeOptions& options);
-
 /// Moves `sim`'s state to the static equilibrium of its model on `body` (velocities zeroed), with
-/// static_options(stepper, friction, options); returns the solve's statistics. The solve has no
+/// the stepper's contact, friction and gravity and `options`' tolerance; returns the solve's
+/// statistics. The solve has no
 /// push-out safety net, so its result is kept only if it leaves no more vertices inside the body
 /// than the dynamics did (else the state stays as it was and StaticResult::kept is false).
 StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& stepper, double friction,

@@ -6,12 +6,15 @@
 /// The energy minimised is the incremental potential of a quasi-static step (Li et al. 2020,
 /// "Incremental Potential Contact", with the time step taken to infinity):
 ///
-///     Π(x) = E_springs + E_stitches + E_bending − Σ m_i g·x_i + Σ_i ψ(δ − d(x_i)) + D(x),
+///     Π(x) = E_springs + E_stitches + E_bending − Σ m_i g·x_i + Σ_i Σ_t ψ(δ − d_t(x_i)) + D(x),
 ///
-/// with d the signed distance of vertex i to the nearest obstacle, ψ the C² contact penalty of
-/// energies.hpp (stiffness m_i·contact_rate, ramp w), and D the lagged Coulomb friction potential
-/// of IPC: D = Σ_i μ·λ_i·f0(|T_i (x_i − x̄_i)|), where x̄ is the state the solve starts from (the
-/// drape as the dynamics left it), λ_i its contact force, T_i the tangent projector there and f0
+/// with d_t the distance of vertex i to each obstacle feature t within the band δ
+/// (Collider::query_all: every body triangle, so a vertex in a crease sees both sides; the
+/// nearest signed contact alone for a vertex inside), ψ the C² contact penalty of energies.hpp
+/// (stiffness m_i·contact_rate, ramp w), and D the lagged Coulomb friction potential of IPC:
+/// D = Σ_i μ·λ_i·f0(|T_i (x_i − x̄_i)|), where x̄ is the state the solve starts from (the drape as
+/// the dynamics left it), λ_i the vertex's contact force and T_i the tangent projector normal to
+/// it, both re-lagged from the current state at every iteration, and f0
 /// IPC's C¹ smoothing of |u| over the slip distance ε (so a vertex sticks until its tangential
 /// load reaches μ·λ_i, then slides). Each iteration solves (H + μ_LM·M) Δx = −∇Π with H the
 /// positive semi-definite projection (springs by Choi & Ko 2002, contact by its normal part),
