@@ -96,7 +96,7 @@ void add_drape_command(CLI::App& app) {
     if (a->from.empty()) {
       r = sim::drape(g, b, opt, frame);
     } else {
-      const TriMesh ref_mesh = read_mesh_like(a->from, g.faces, static_cast<int>(g.rest.rows()),
+      const TriMesh ref_mesh = read_mesh_like(a->from, g.welded_faces, g.welded_vertices(),
                                               "the garment " + g.pattern.garment + " " + size + " at this resolution");
       const auto ref_sidecar = sidecar_path(a->from);
       if (!std::filesystem::exists(ref_sidecar)) throw InputError(a->from, "no sidecar naming its body (write it with vfit drape)");

@@ -182,20 +182,20 @@ void add_table1_command(CLI::App& app) {
       if (edge == 0 || edge < kCoarseSpaceEdge) {
         const sim::Garment g5 = sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge),
                            own = sim::make_garment(pattern, e.rule.size, edge);
-        if (own.rest.rows() == e.rule.garment_vertices() && g5.rest.rows() < own.rest.rows() / 4)
-          space = pipeline::upsampling_matrix(g5, own);
+        if (own.welded_vertices() == e.rule.garment_vertices() && g5.welded_vertices() < own.welded_vertices() / 4)
+          space = pipeline::welded_upsampling_matrix(g5, own);
       }
       e.eval = pipeline::evaluate_rule(e.rule, e.data, eo, space ? &*space : nullptr);
       // The main rules also carried to the pattern's own (full) resolution, for the timings.
       if (entries.size() < 2 && edge > 0 && !a->no_full_res) {
         const sim::Garment coarse = sim::make_garment(pattern, e.rule.size, edge), fine = sim::make_garment(pattern, e.rule.size, 0);
-        const auto U = pipeline::upsampling_matrix(coarse, fine);
-        const learn::Rule fine_rule = pipeline::upsample_rule(e.rule, U, fine.faces);
+        const auto U = pipeline::welded_upsampling_matrix(coarse, fine);
+        const learn::Rule fine_rule = pipeline::upsample_rule(e.rule, U, fine.welded_faces);
         std::vector<RowMatrixX3d> bodies;
         for (int k : e.data.rows_of("test")) bodies.push_back(e.data.body(k));
         // Two-level refinement; its coarse space is the pattern's 5 cm meshing (or the rule's own
         // mesh if that is coarser), whatever resolution the rule was learned at.
-        const auto P = edge >= kCoarseSpaceEdge ? U : pipeline::upsampling_matrix(sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge), fine);
+        const auto P = edge >= kCoarseSpaceEdge ? U : pipeline::welded_upsampling_matrix(sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge), fine);
         e.full = pipeline::time_rule(fine_rule, bodies, eo, &P);
       }
       entries.push_back(std::move(e));

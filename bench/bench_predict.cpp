@@ -93,8 +93,8 @@ int main(int argc, char** argv) {
       std::filesystem::path pattern = data.garment.at("pattern").get<std::string>();
       if (!std::filesystem::exists(pattern)) pattern = pattern_dir() / pattern.filename();
       const auto coarse = sim::make_garment(pattern, rule.size, edge), fine = sim::make_garment(pattern, rule.size, 0);
-      const auto U = pipeline::upsampling_matrix(coarse, fine);
-      const learn::Rule fr = pipeline::upsample_rule(rule, U, fine.faces);
+      const auto U = pipeline::welded_upsampling_matrix(coarse, fine);
+      const learn::Rule fr = pipeline::upsample_rule(rule, U, fine.welded_faces);
       run((rule.garment + "-" + rule.size + " (full res, direct)").c_str(), fr, bodies, reps);
       run((rule.garment + "-" + rule.size + " (full res, two-level)").c_str(), fr, bodies, reps, &U);
     }

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   };
   const char* names[3] = {"x + 0.01 mm", "x + 0.5 mm", "weight + 0.005"};
   std::vector<Row> rows(recs.size());
-  std::printf("%s %s, %zu vertices, %s, %zu bodies\n", g.pattern.garment.c_str(), size.c_str(), static_cast<size_t>(g.rest.rows()),
+  std::printf("%s %s, %zu vertices, %s, %zu bodies\n", g.pattern.garment.c_str(), size.c_str(), static_cast<size_t>(g.welded_vertices()),
               from_scratch ? "from scratch" : "continued from the reference", recs.size());
   std::fflush(stdout);
   tbb::task_arena arena(threads);
@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
   });
   std::printf("\n| body | %s mean / max mm | %s mean / max mm | %s mean / max mm |\n|---|---|---|---|\n", names[0], names[1], names[2]);
   double mean[3] = {0, 0, 0}, max[3] = {0, 0, 0};
-  nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"vertices", g.rest.rows()},
+  nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"vertices", g.welded_vertices()},
                       {"mode", from_scratch ? "from_scratch" : "continuation"}, {"bodies", nlohmann::json::array()}};
   for (const auto& r : rows) {
     std::printf("| %s | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f |\n", r.id.c_str(), r.mean[0], r.max[0], r.mean[1], r.max[1],

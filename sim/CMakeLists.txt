@@ -18,7 +18,8 @@ add_library(vfit_sim
   src/sewn_model.cpp
   src/sim_loop.cpp
   src/spd_solver.cpp
-  src/static_equilibrium.cpp)
+  src/static_equilibrium.cpp
+  src/welding.cpp)
 add_library(vfit::sim ALIAS vfit_sim)
 target_include_directories(vfit_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vfit_sim PUBLIC vfit::core vfit::patterns vfit::body PRIVATE CHOLMOD::CHOLMOD CGAL::CGAL TBB::tbb vfit_warnings)

@@ -67,7 +67,7 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
           {"vertices", g.at("vertices")}, {"faces", g.at("faces")}, {"fabric", g.at("fabric")},
           {"accept_seam_gap_mm", g.value("accept_seam_gap_mm", 2.0)}, {"accept_penetrating", g.value("accept_penetrating", 0)},
           {"rest", g.value("rest", nlohmann::json())}, {"mode", g.value("mode", std::string("from_scratch"))},
-          {"continuation", g.value("continuation", nlohmann::json())}};
+          {"continuation", g.value("continuation", nlohmann::json())}, {"welded", g.value("welded", false)}};
 }
 
 void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
@@ -80,7 +80,7 @@ void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const 
     return;
   }
   fs::create_directories(dir / "drapes");
-  const RowMatrixX3i& F = garment.faces;
+  const RowMatrixX3i& F = garment.welded_faces;
   write_npy(dir / "faces.npy", F.data(), {static_cast<std::size_t>(F.rows()), 3});
   write_json_atomic(file, g);
 }
@@ -165,11 +165,12 @@ sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& g
   if (fs::exists(npy) && fs::exists(side)) {
     sim::Garment c = sim::continued_garment(garment, opt);
     const auto a = read_npy_f64(npy);
-    if (a.shape != std::vector<std::size_t>{static_cast<std::size_t>(c.rest.rows()), 3})
-      throw InputError(npy, "expected " + std::to_string(c.rest.rows()) + "×3 positions (the continued mesh); delete the folder to remake it");
+    if (a.shape != std::vector<std::size_t>{static_cast<std::size_t>(c.welded_vertices()), 3})
+      throw InputError(npy, "expected " + std::to_string(c.welded_vertices()) +
+                                "×3 positions (the continued mesh, welded); delete the folder to remake it");
     sim::DrapeReference ref;
     ref.body = ref_body.skin;
-    ref.garment = Eigen::Map<const RowMatrixX3d>(a.data.data(), c.rest.rows(), 3);
+    ref.garment = Eigen::Map<const RowMatrixX3d>(a.data.data(), c.welded_vertices(), 3);
     ref.continued = std::move(c);
     check_finite(ref.garment, npy.string());
     return ref;
@@ -194,8 +195,9 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"pattern", opt.pattern.string()},
                       {"size", size},
                       {"edge_length_m", opt.edge_length},
-                      {"vertices", garment.rest.rows()},
-                      {"faces", garment.faces.rows()},
+                      {"vertices", garment.welded_vertices()},
+                      {"faces", garment.welded_faces.rows()},
+                      {"welded", true},
                       {"fabric", garment.fabric.name},
                       {"bodies", opt.bodies.string()},
                       {"accept_seam_gap_mm", 1000 * opt.accept_seam_gap},

@@ -80,18 +80,18 @@ DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& X,
   ref.body = body;
   ref.continued = continued_garment(g, opt);
   const Garment& c = ref.continued;
-  if (X.rows() == c.rest.rows()) {
+  if (X.rows() == c.welded_vertices()) {
     ref.garment = X;
-  } else if (X.rows() == g.rest.rows()) {
+  } else if (X.rows() == g.welded_vertices()) {
     // Least squares: the coarse positions whose barycentric carry is closest to X.
-    const Eigen::SparseMatrix<double> U = upsampling_matrix(c, g);
+    const Eigen::SparseMatrix<double> U = welded_upsampling_matrix(c, g);
     const Eigen::SparseMatrix<double> UtU = U.transpose() * U;
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(UtU);
     if (ldlt.info() != Eigen::Success) throw Error("reference drape: cannot carry it to the coarse mesh");
     ref.garment = ldlt.solve(RowMatrixX3d(U.transpose() * X));
   } else {
-    throw Error("reference drape has " + std::to_string(X.rows()) + " vertices; the garment has " +
-                std::to_string(g.rest.rows()) + " (" + std::to_string(c.rest.rows()) + " at the continued mesh)");
+    throw Error("reference drape has " + std::to_string(X.rows()) + " vertices; the welded garment has " +
+                std::to_string(g.welded_vertices()) + " (" + std::to_string(c.welded_vertices()) + " at the continued mesh)");
   }
   check_finite(ref.garment, "reference drape");
   return ref;
@@ -101,9 +101,9 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
                        const std::function<void(const char*, const ClothStepper&)>& frame) {
   const auto t0 = Clock::now();
   const Garment& c = ref.continued;
-  if (ref.garment.rows() != c.rest.rows())
-    throw Error("reference drape has " + std::to_string(ref.garment.rows()) + " vertices; the continued garment " +
-                std::to_string(c.rest.rows()));
+  if (ref.garment.rows() != c.welded_vertices())
+    throw Error("reference drape has " + std::to_string(ref.garment.rows()) + " vertices; the continued (welded) garment " +
+                std::to_string(c.welded_vertices()));
   if (ref.body.V.rows() != target.skin.V.rows() || ref.body.F.rows() != target.skin.F.rows())
     throw Error("reference body and target body have different topologies");
   const bool coarse_to_fine = c.rest.rows() != g.rest.rows();
@@ -122,7 +122,9 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
   const ClothModel model = make_cloth_model(c.rest, c.faces, c.grain, c.fabric, c.stitches, opt.stitch_stiffness);
   const SewnModel sewn = sew_model(model, c.rest, c.fabric);
   auto collider = std::make_unique<MeshCollider>(TriMesh{ref_body, target.skin.F});
-  ClothSimulator sim(sewn.model, sewn.gather(ref_garment), {collider.get()}, stepper_options(opt, c.fabric));
+  if (sewn.welding.count != c.welded_vertices() || sewn.welding.of != c.welding.of)
+    throw Error("internal: the sewn model's welding differs from the garment's");
+  ClothSimulator sim(sewn.model, ref_garment, {collider.get()}, stepper_options(opt, c.fabric));
   const auto t_morph = Clock::now();
   const int stages = std::max(1, opt.continuation.stages);
   for (int k = 1; k <= stages; ++k) {

@@ -79,7 +79,7 @@ StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& so, doub
 }
 
 void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim, const MeshCollider& body) {
-  r.garment = TriMesh{X, g.faces};
+  r.garment = g.welded(X);
   r.max_seam_gap = 0;
   for (const auto& [i, j] : g.stitches) r.max_seam_gap = std::max(r.max_seam_gap, (X.row(i) - X.row(j)).norm());
   r.penetrations = count_penetrations(X, body);
@@ -123,7 +123,7 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
       r.draping = rc.draping;
       r.seams_closed = rc.seams_closed;
       r.coarse_vertices = static_cast<int>(coarse.rest.rows());
-      const RowMatrixX3d X = upsample(upsampling_matrix(coarse, g), rc.garment.V);
+      const RowMatrixX3d X = upsample(upsampling_matrix(coarse, g), coarse.welding.unweld(rc.garment.V));
       const double t = rc.sewing.simulated_time + rc.draping.simulated_time;
       DrapeOptions fopt = opt;
       fopt.sim.dt = opt.fine_dt;

@@ -40,6 +40,14 @@ Garment make_garment(const patterns::Pattern& pattern, double edge_length) {
     f0 += static_cast<int>(pm.F.rows());
   }
   for (const auto& s : g.meshed.stitches) g.stitches.emplace_back(offsets[s.pa] + s.va, offsets[s.pb] + s.vb);
+  g.welding = make_welding(nv, g.stitches);
+  g.welded_faces = g.welding.weld_faces(g.faces);
+  for (Eigen::Index f = 0; f < g.welded_faces.rows(); ++f) {
+    const auto w = g.welded_faces.row(f);
+    if (w(0) == w(1) || w(1) == w(2) || w(0) == w(2))
+      throw InputError("pattern " + g.pattern.garment + ": a triangle of panel " + g.pattern.panels[g.panel_of[g.faces(f, 0)]].name +
+                       " has two vertices sewn to each other (face " + std::to_string(f) + "); refine the mesh near its seam");
+  }
   return g;
 }
 

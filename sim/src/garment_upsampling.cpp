@@ -48,6 +48,12 @@ Eigen::SparseMatrix<double> upsampling_matrix(const Garment& c, const Garment& f
   return U;
 }
 
+Eigen::SparseMatrix<double> welded_upsampling_matrix(const Garment& c, const Garment& f) {
+  Eigen::SparseMatrix<double> W = f.welding.weld_matrix() * upsampling_matrix(c, f) * c.welding.unweld_matrix();
+  W.prune(0.0);
+  return W;
+}
+
 RowMatrixX3d upsample(const Eigen::SparseMatrix<double>& U, const RowMatrixX3d& coarse) { return U * coarse; }
 
 }  // namespace vfit::sim

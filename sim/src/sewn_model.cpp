@@ -5,16 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numeric>
 
 namespace vfit::sim {
 
 namespace {
-int find(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
 /// The vertex of triangle (a, b, c) at distances da from a and db from b, in the plane z = 0 with
 /// a = (0, 0) and b = (L, 0), on the side `sign` of the x axis.
 Eigen::Vector3d apex(double L, double da, double db, double sign) {
@@ -23,48 +17,25 @@ Eigen::Vector3d apex(double L, double da, double db, double sign) {
 }
 }  // namespace
 
-RowMatrixX3d SewnModel::gather(const RowMatrixX3d& X) const {
-  RowMatrixX3d Y = RowMatrixX3d::Zero(model.num_vertices, 3);
-  Eigen::VectorXd count = Eigen::VectorXd::Zero(model.num_vertices);
-  for (size_t i = 0; i < merged_of.size(); ++i) {
-    Y.row(merged_of[i]) += X.row(static_cast<Eigen::Index>(i));
-    count(merged_of[i]) += 1;
-  }
-  for (int m = 0; m < model.num_vertices; ++m) Y.row(m) /= count(m);
-  return Y;
-}
-
-RowMatrixX3d SewnModel::scatter(const RowMatrixX3d& Y) const {
-  RowMatrixX3d X(merged_of.size(), 3);
-  for (size_t i = 0; i < merged_of.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = Y.row(merged_of[i]);
-  return X;
-}
-
 SewnModel sew_model(const ClothModel& in, const RowMatrixX3d& rest, const Fabric& fabric) {
   const int n = in.num_vertices;
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  for (const auto& s : in.stitches) parent[find(parent, s.i)] = find(parent, s.j);
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& s : in.stitches) pairs.emplace_back(s.i, s.j);
   SewnModel out;
-  out.merged_of.assign(n, -1);
-  std::vector<int> index_of_root(n, -1);
-  int count = 0;
-  for (int i = 0; i < n; ++i) {
-    const int r = find(parent, i);
-    if (index_of_root[r] < 0) index_of_root[r] = count++;
-    out.merged_of[i] = index_of_root[r];
-  }
+  out.welding = make_welding(n, pairs);
+  const std::vector<int>& merged_of = out.welding.of;
+  const int count = out.welding.count;
   ClothModel& m = out.model;
   m.num_vertices = count;
   m.mass = Eigen::VectorXd::Zero(count);
-  for (int i = 0; i < n; ++i) m.mass(out.merged_of[i]) += in.mass(i);
+  for (int i = 0; i < n; ++i) m.mass(merged_of[i]) += in.mass(i);
   for (Spring s : in.springs) {
-    s.i = out.merged_of[s.i];
-    s.j = out.merged_of[s.j];
+    s.i = merged_of[s.i];
+    s.j = merged_of[s.j];
     if (s.i != s.j) m.springs.push_back(s);
   }
   for (Bend b : in.bends) {
-    for (int& v : b.v) v = out.merged_of[v];
+    for (int& v : b.v) v = merged_of[v];
     bool distinct = true;
     for (int a = 0; a < 4; ++a)
       for (int c = a + 1; c < 4; ++c) distinct = distinct && b.v[a] != b.v[c];
@@ -72,7 +43,7 @@ SewnModel sew_model(const ClothModel& in, const RowMatrixX3d& rest, const Fabric
   }
   m.faces = in.faces;
   for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
-    for (int k = 0; k < 3; ++k) m.faces(f, k) = out.merged_of[in.faces(f, k)];
+    for (int k = 0; k < 3; ++k) m.faces(f, k) = merged_of[in.faces(f, k)];
   // Bending across the seams: a merged edge with one triangle from each side of a seam (its two
   // garment edges differ) gets a stencil whose rest state is the two triangles unfolded flat.
   struct Side {
@@ -82,7 +53,7 @@ SewnModel sew_model(const ClothModel& in, const RowMatrixX3d& rest, const Fabric
   for (Eigen::Index f = 0; f < in.faces.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = in.faces(f, k), b = in.faces(f, (k + 1) % 3), c = in.faces(f, (k + 2) % 3);
-      const int ma = out.merged_of[a], mb = out.merged_of[b];
+      const int ma = merged_of[a], mb = merged_of[b];
       edge_faces[{std::min(ma, mb), std::max(ma, mb)}].push_back({static_cast<int>(f), ma < mb ? a : b, ma < mb ? b : a, c});
     }
   for (const auto& [edge, sides] : edge_faces) {
@@ -95,7 +66,7 @@ SewnModel sew_model(const ClothModel& in, const RowMatrixX3d& rest, const Fabric
     const Eigen::Vector3d x0 = Eigen::Vector3d::Zero(), x1(L, 0, 0);
     const Eigen::Vector3d x2 = apex(L, dist(s0.a, s0.c), dist(s0.b, s0.c), 1.0);
     const Eigen::Vector3d x3 = apex(L, dist(s1.a, s1.c), dist(s1.b, s1.c), -1.0);
-    Bend b{{edge.first, edge.second, out.merged_of[s0.c], out.merged_of[s1.c]}, Eigen::Vector4d::Zero()};
+    Bend b{{edge.first, edge.second, merged_of[s0.c], merged_of[s1.c]}, Eigen::Vector4d::Zero()};
     if (b.v[2] == b.v[3]) continue;
     b.K = bending_weights(x0, x1, x2, x3, fabric.bending);
     m.bends.push_back(b);

@@ -59,7 +59,7 @@ TEST(CoarseToFineDrape, RelaxesTheCarriedCoarseDrapeAtRest) {
   const sim::DrapeResult r = sim::drape(g, b, opt);
   ASSERT_GT(r.coarse_vertices, 0);
   EXPECT_LT(r.coarse_vertices, g.rest.rows() / 2);
-  EXPECT_EQ(r.garment.num_vertices(), g.rest.rows());
+  EXPECT_EQ(r.garment.num_vertices(), g.welded_vertices());
   EXPECT_GT(r.fine.steps, 0);
   EXPECT_TRUE(r.seams_closed);
   EXPECT_EQ(r.max_seam_gap, 0.0);
@@ -70,7 +70,7 @@ TEST(CoarseToFineDrape, RelaxesTheCarriedCoarseDrapeAtRest) {
   copt.coarse_edge = 0;
   const sim::Garment coarse = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.04);
   const sim::DrapeResult rc = sim::drape(coarse, b, copt);
-  const RowMatrixX3d carried = sim::upsample(sim::upsampling_matrix(coarse, g), rc.garment.V);
+  const RowMatrixX3d carried = sim::upsample(sim::welded_upsampling_matrix(coarse, g), rc.garment.V);
   const double mean = (r.garment.V - carried).rowwise().norm().mean();
   EXPECT_GT(mean, 0.0);
   EXPECT_LT(mean, 0.01);
@@ -110,7 +110,7 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "L", 0.05);
   const sim::DrapeOptions opt;
   const sim::DrapeReference ref = sim::make_drape_reference(g, body::BodyModel::shipped().build({}), opt);
-  ASSERT_EQ(ref.garment.rows(), g.rest.rows());
+  ASSERT_EQ(ref.garment.rows(), g.welded_vertices());
   for (int k : {0, 2}) {
     const auto& rec = bodies().bodies[k];
     const body::Body b = body::BodyModel::shipped().build(rec.params);

@@ -14,6 +14,7 @@ namespace vfit::pipeline {
 
 using sim::upsample;
 using sim::upsampling_matrix;
+using sim::welded_upsampling_matrix;
 
 /// The rule with its garment PCA mapped through U and the fine faces.
 learn::Rule upsample_rule(const learn::Rule& coarse, const Eigen::SparseMatrix<double>& U, const RowMatrixX3i& fine_faces);

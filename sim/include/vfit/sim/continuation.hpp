@@ -30,7 +30,7 @@ namespace vfit::sim {
 struct DrapeReference {
   TriMesh body;           ///< the reference body's skin (the dataset's topology)
   Garment continued;      ///< the continued mesh (continued_garment), made once for every drape
-  RowMatrixX3d garment;   ///< #V×3, m, garment positions in the continued mesh's vertex order
+  RowMatrixX3d garment;   ///< #welded×3, m, positions of the continued mesh's welded vertices
   DrapeResult drape;      ///< the from-scratch drape it came from (statistics)
 };
 
@@ -41,7 +41,7 @@ Garment continued_garment(const Garment& g, const DrapeOptions& options);
 /// when that drape is not usable as a reference (seams open, not at rest, vertices inside).
 DrapeReference make_drape_reference(const Garment& g, const body::Body& reference_body, const DrapeOptions& options = {});
 
-/// A reference from a drape of `g` at any meshing of its pattern: positions at the continued
+/// A reference from a welded drape of `g` at any meshing of its pattern: positions at the continued
 /// mesh directly, or (another meshing) the least-squares coarse positions whose barycentric
 /// carry best reproduces them (garment_upsampling.hpp).
 DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& positions, const TriMesh& body,

@@ -95,7 +95,9 @@ struct DrapeOptions {
 };
 
 struct DrapeResult {
-  TriMesh garment;          ///< the draped garment (all panels, fixed vertex order)
+  /// The draped garment, welded (welding.hpp: each seam vertex once; Garment::welded_faces,
+  /// a fixed vertex order for every body).
+  TriMesh garment;
   RunStats sewing, draping;  ///< of the coarse garment when draped coarse to fine
   RunStats fine;             ///< the relaxation on the garment's own mesh (coarse to fine only)
   std::optional<StaticResult> equilibrium;  ///< the Newton finish of the final mesh, when it ran (DrapeOptions::equilibrium)

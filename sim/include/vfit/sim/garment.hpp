@@ -6,6 +6,7 @@
 #include "vfit/core/mesh.hpp"
 #include "vfit/patterns/panel_mesh.hpp"
 #include "vfit/sim/fabric.hpp"
+#include "vfit/sim/welding.hpp"
 
 #include <string>
 #include <utility>
@@ -22,6 +23,13 @@ struct Garment {
   RowMatrixX3d grain;  ///< #F×3 warp direction of each face in material space: its panel's grain line
   std::vector<std::pair<int, int>> stitches;  ///< global vertex pairs
   std::vector<int> panel_of;                  ///< panel index of each vertex
+  /// The seams welded (welding.hpp): the vertex set of drapes, datasets and predictions.
+  Welding welding;
+  RowMatrixX3i welded_faces;  ///< `faces` on the welded vertices
+
+  int welded_vertices() const { return welding.count; }
+  /// The welded mesh of garment positions X (#V×3): each seam vertex once, at its copies' mean.
+  TriMesh welded(const RowMatrixX3d& X) const { return TriMesh{welding.weld(X), welded_faces}; }
 };
 
 /// Loads, meshes (`edge_length` m, 0 = the pattern's default) and assembles a garment.

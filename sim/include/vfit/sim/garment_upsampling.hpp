@@ -16,6 +16,10 @@ namespace vfit::sim {
 /// are not two meshings of the same pattern (different panel sets).
 Eigen::SparseMatrix<double> upsampling_matrix(const Garment& coarse, const Garment& fine);
 
+/// The same between the welded garments (garment.hpp): welded fine × welded coarse, G_f·U·S_c
+/// (S_c copies each welded coarse vertex to its seam copies, G_f averages the fine copies).
+Eigen::SparseMatrix<double> welded_upsampling_matrix(const Garment& coarse, const Garment& fine);
+
 /// Applies U to #Vc×3 positions.
 RowMatrixX3d upsample(const Eigen::SparseMatrix<double>& U, const RowMatrixX3d& coarse);
 

@@ -8,6 +8,7 @@
 /// it (Bergou et al. 2006) with its rest state unfolded flat from the two panels' triangles,
 /// so a seam bends like the cloth beside it instead of acting as a hinge.
 #include "vfit/sim/cloth_model.hpp"
+#include "vfit/sim/welding.hpp"
 
 #include <vector>
 
@@ -15,11 +16,11 @@ namespace vfit::sim {
 
 struct SewnModel {
   ClothModel model;            ///< on the merged vertices, no stitches
-  std::vector<int> merged_of;  ///< per garment vertex: its merged vertex
+  Welding welding;             ///< garment vertex → merged vertex (the garment's own welding)
   /// Per merged vertex, the mean of the rows of its garment vertices (#merged × 3).
-  RowMatrixX3d gather(const RowMatrixX3d& X) const;
+  RowMatrixX3d gather(const RowMatrixX3d& X) const { return welding.weld(X); }
   /// Per garment vertex, the row of its merged vertex (#garment × 3).
-  RowMatrixX3d scatter(const RowMatrixX3d& Y) const;
+  RowMatrixX3d scatter(const RowMatrixX3d& Y) const { return welding.unweld(Y); }
 };
 
 /// Merges the stitched vertices of `model` (built by make_cloth_model from `rest` and `fabric`).
