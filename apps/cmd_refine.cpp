@@ -22,6 +22,10 @@ void add_refine_options(CLI::App& cmd, refine::RefineOptions& o) {
   cmd.add_option("--w-smoothness", o.w_smoothness, "weight of the smoothness term")->capture_default_str();
   cmd.add_option("--w-damping", o.w_damping, "weight of the damping term")->capture_default_str();
   cmd.add_option("--refine-iterations", o.iterations, "least-squares solves at most")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd.add_flag("!--vertex-contact-only", o.edge_points,
+               "penetration term on the garment vertices only (default: also on every edge midpoint, so that no "
+               "body feature passes between two vertices)");
+  cmd.add_flag("--face-points", o.face_points, "penetration term also on every face centroid");
 }
 
 void add_refine_command(CLI::App& app) {

@@ -142,6 +142,7 @@ void add_table1_command(CLI::App& app) {
     std::string output = "out/table1";
     int repeats = 21;
     bool no_figures = false, no_full_res = false;
+    refine::RefineOptions refine;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("table1", "Evaluate rules on their test bodies: Table 1 (times, errors) and Figure 3.");
@@ -160,6 +161,7 @@ void add_table1_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-figures", a->no_figures, "skip the renders");
   cmd->add_flag("--no-full-res", a->no_full_res, "skip the timings of the main rules carried to the patterns' own resolution");
+  add_refine_options(*cmd, a->refine);
   cmd->callback([a] {
     if (a->rules.size() != a->drapes.size()) throw CLI::ValidationError("--rule/--drapes", "give one --drapes per --rule");
     std::vector<Entry> entries;
@@ -172,6 +174,7 @@ void add_table1_command(CLI::App& app) {
       if (fs::exists(sidecar_path(a->rules[i]))) e.train = read_json(sidecar_path(a->rules[i]));
       pipeline::EvaluateOptions eo;
       eo.repeats = a->repeats;
+      eo.refine = a->refine;
       // The pattern as the dataset recorded it, else the shipped one of that name.
       std::filesystem::path pattern = e.data.garment.at("pattern").get<std::string>();
       if (!std::filesystem::exists(pattern)) pattern = pattern_dir() / pattern.filename();
@@ -253,6 +256,15 @@ void add_table1_command(CLI::App& app) {
       }
       return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
     }, -1);
+    row("garment edges through the body: PBS / learned / refined (sum)", [](const Entry& e) {
+      int p = 0, b = 0, r = 0;
+      for (const auto& x : e.eval.bodies) {
+        p += x.edges_pbs;
+        b += x.edges_before;
+        r += x.edges_after;
+      }
+      return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
+    }, -1);
     row("warm (the same body repeated): prediction / penetration removal, s", [](const Entry& e) {
       return fmt("%.5f", e.eval.mean(&BE::predict_time)) + " / " + fmt("%.5f", e.eval.mean(&BE::refine_time));
     }, -1);
@@ -263,6 +275,9 @@ void add_table1_command(CLI::App& app) {
     row("  penetration removal (two-level), s", [](const Entry& e) { return e.full ? fmt("%.5f", e.full->refine_time) : std::string("-"); }, 1);
     row("  vertices inside the body: learned / refined (sum)", [](const Entry& e) {
       return e.full ? std::to_string(e.full->inside_before) + " / " + std::to_string(e.full->inside_after) : std::string("-");
+    }, -1);
+    row("  garment edges through the body: learned / refined (sum)", [](const Entry& e) {
+      return e.full ? std::to_string(e.full->edges_before) + " / " + std::to_string(e.full->edges_after) : std::string("-");
     }, -1);
     row("PBS drape (vfit sim), s per body", [](const Entry& e) { return fmt("%.1f", e.eval.mean(&BE::pbs_time)); }, -1);
     // The noise floor: how much the PBS drape itself moves under tiny body changes.
@@ -322,10 +337,15 @@ void add_table1_command(CLI::App& app) {
       if (e.full)
         ej["full_resolution"] = {{"vertices", e.full->vertices}, {"predict_time_s", e.full->predict_time},
                                  {"refine_time_s", e.full->refine_time}, {"inside_before", e.full->inside_before},
-                                 {"inside_after", e.full->inside_after}};
+                                 {"inside_after", e.full->inside_after}, {"edges_through_before", e.full->edges_before},
+                                 {"edges_through_after", e.full->edges_after}};
       ej["drape_dataset"] = e.data.garment;
       js["rules"].push_back(ej);
     }
+    js["refine"] = {{"clearance_m", a->refine.clearance}, {"w_penetration", a->refine.w_penetration},
+                    {"w_smoothness", a->refine.w_smoothness}, {"w_damping", a->refine.w_damping},
+                    {"iterations", a->refine.iterations}, {"edge_points", a->refine.edge_points},
+                    {"face_points", a->refine.face_points}};
     js["original"] = {{"tshirt_XL", {{"predict_time_s", 0.015}, {"refine_time_s", 0.327}, {"position_error_mm", 5.6}, {"shape_error_mm", 13.7}}},
                       {"dress_M", {{"predict_time_s", 0.004}, {"refine_time_s", 0.311}, {"position_error_mm", 0.99}, {"shape_error_mm", 2.20}}}};
     fs::create_directories(a->output);

@@ -127,6 +127,9 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
     b.inside_pbs = sim::count_penetrations(T, collider);
     b.inside_before = sim::count_penetrations(pred, collider);
     b.inside_after = sim::count_penetrations(rr.garment, collider);
+    b.edges_pbs = sim::count_edges_through(TriMesh{T, rule.garment_faces}, collider);
+    b.edges_before = sim::count_edges_through(TriMesh{pred, rule.garment_faces}, collider);
+    b.edges_after = sim::count_edges_through(TriMesh{rr.garment, rule.garment_faces}, collider);
     ev.bodies.push_back(b);
   }
   std::vector<RowMatrixX3d> bodies;
@@ -154,6 +157,8 @@ TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX
     const sim::MeshCollider collider(TriMesh{bodies[k], body_faces});
     t.inside_before += sim::count_penetrations(cold.prediction[k], collider);
     t.inside_after += sim::count_penetrations(cold.refined[k], collider);
+    t.edges_before += sim::count_edges_through(TriMesh{cold.prediction[k], rule.garment_faces}, collider);
+    t.edges_after += sim::count_edges_through(TriMesh{cold.refined[k], rule.garment_faces}, collider);
   }
   return t;
 }
@@ -175,6 +180,9 @@ nlohmann::json to_json(const Evaluation& e) {
                            {"inside_pbs", b.inside_pbs},
                            {"inside_before", b.inside_before},
                            {"inside_after", b.inside_after},
+                           {"edges_through_pbs", b.edges_pbs},
+                           {"edges_through_before", b.edges_before},
+                           {"edges_through_after", b.edges_after},
                            {"pbs_time_s", b.pbs_time}});
   return j;
 }
@@ -200,6 +208,9 @@ Evaluation evaluation_from_json(const nlohmann::json& j) {
     x.inside_pbs = b.at("inside_pbs").get<int>();
     x.inside_before = b.at("inside_before").get<int>();
     x.inside_after = b.at("inside_after").get<int>();
+    x.edges_pbs = b.value("edges_through_pbs", -1);
+    x.edges_before = b.value("edges_through_before", -1);
+    x.edges_after = b.value("edges_through_after", -1);
     x.pbs_time = b.at("pbs_time_s").get<double>();
     e.bodies.push_back(x);
   }

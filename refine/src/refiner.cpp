@@ -5,6 +5,8 @@
 #include <Eigen/CholmodSupport>
 
 #include <chrono>
+#include <limits>
+#include <numeric>
 #include <optional>
 
 namespace vfit::refine {
@@ -37,22 +39,54 @@ struct FixedPatternSolver {
 
 /// Lower triangle of a symmetric sparse matrix.
 Eigen::SparseMatrix<double> lower(const Eigen::SparseMatrix<double>& A) { return A.triangularView<Eigen::Lower>(); }
+
+/// The contact points of a garment: its vertices, then the midpoint of every edge (`edges`) and
+/// the centroid of every face (`faces`), each a fixed convex combination of vertices (the rows
+/// of S).
+Eigen::SparseMatrix<double, Eigen::RowMajor> contact_points(const RowMatrixX3i& F, int nv, bool edges, bool faces) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < nv; ++i) t.emplace_back(i, i, 1.0);
+  int rows = nv;
+  if (edges) {
+    const RowMatrixX2i E = unique_edges(F);
+    for (Eigen::Index e = 0; e < E.rows(); ++e, ++rows) {
+      t.emplace_back(rows, E(e, 0), 0.5);
+      t.emplace_back(rows, E(e, 1), 0.5);
+    }
+  }
+  if (faces)
+    for (Eigen::Index f = 0; f < F.rows(); ++f, ++rows)
+      for (int k = 0; k < 3; ++k) t.emplace_back(rows, F(f, k), 1.0 / 3.0);
+  Eigen::SparseMatrix<double, Eigen::RowMajor> S(rows, nv);
+  S.setFromTriplets(t.begin(), t.end());
+  return S;
+}
+
+/// The (value index, weight) pairs that activating a point with weights `w` (over the system's
+/// unknowns) adds to the lower triangle of `solver`'s matrix, times w_p.
+template <typename Solver>
+std::vector<std::pair<int, double>> point_terms(const Solver& solver, const std::vector<std::pair<int, double>>& w) {
+  std::vector<std::pair<int, double>> out;
+  for (const auto& [a, wa] : w)
+    for (const auto& [b, wb] : w)
+      if (a >= b) out.emplace_back(solver.index(a, b), wa * wb);
+  return out;
+}
 }  // namespace
 
 struct Refiner::Impl {
   RefineOptions opt;
   int nv = 0;
   Eigen::SparseMatrix<double> M0;  ///< w_s L + w_d I (full, symmetric): the displacement energy
+  Eigen::SparseMatrix<double, Eigen::RowMajor> S;  ///< contact points × vertices (contact_points)
   BodyProximity proximity;
-  // Fine (direct) path: M = M0 + w_p D_A.
+  // Fine (direct) path: M = M0 + w_p Σ_{q∈A} s_qᵀ s_q.
   FixedPatternSolver<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>> fine;
-  std::vector<int> fine_diagonal;
-  // Two-level path: K = Pᵀ M0 P + w_p Pᵀ D_A P.
+  // Two-level path: K = Pᵀ M0 P + w_p Σ_{q∈A} (s_q P)ᵀ (s_q P).
   std::optional<Eigen::SparseMatrix<double>> P;
-  Eigen::SparseMatrix<double, Eigen::RowMajor> P_rows;
   FixedPatternSolver<Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>> coarse;
-  /// For each fine vertex, the (value index, weight product) pairs its activation adds to K.
-  std::vector<std::vector<std::pair<int, double>>> coarse_terms;
+  /// For each contact point, the (value index, weight product) pairs its activation adds.
+  std::vector<std::vector<std::pair<int, double>>> terms;
 
   Impl(const RowMatrixX3i& gf, const RowMatrixX3i& bf, const RefineOptions& o, const Eigen::SparseMatrix<double>* cs)
       : opt(o), proximity(bf) {
@@ -71,29 +105,30 @@ struct Refiner::Impl {
     for (int i = 0; i < nv; ++i) t.emplace_back(i, i, deg[i] + o.w_damping);
     M0.resize(nv, nv);
     M0.setFromTriplets(t.begin(), t.end());
+    S = contact_points(gf, nv, o.edge_points, o.face_points);
+    auto weights = [&](int q, const Eigen::SparseMatrix<double, Eigen::RowMajor>& A) {
+      std::vector<std::pair<int, double>> w;
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(A, q); it; ++it)
+        w.emplace_back(static_cast<int>(it.col()), it.value());
+      return w;
+    };
+    terms.resize(S.rows());
     if (!cs) {
+      // A point's vertices share a face, so every pair is an edge of M0's pattern.
       fine.set_base(lower(M0));
-      fine_diagonal.resize(nv);
-      for (int i = 0; i < nv; ++i) fine_diagonal[i] = fine.index(i, i);
+      for (int q = 0; q < S.rows(); ++q) terms[q] = point_terms(fine, weights(q, S));
       return;
     }
     if (cs->rows() != nv) throw InputError("refine: the coarse space has " + std::to_string(cs->rows()) + " rows, the garment " + std::to_string(nv) + " vertices");
     P = *cs;
-    P_rows = *cs;
-    // Pᵀ P has the pattern of Pᵀ D P for any D; adding it with weight 0 keeps every entry the
-    // active set can touch in the analysed pattern.
+    // (S P)ᵀ (S P) has the pattern of any Σ_A (s_q P)ᵀ (s_q P); adding it with weight 0 keeps
+    // every entry the active set can touch in the analysed pattern.
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> SP = S * (*P);
     Eigen::SparseMatrix<double> K = Eigen::SparseMatrix<double>(P->transpose()) * M0 * (*P);
-    Eigen::SparseMatrix<double> PtP = Eigen::SparseMatrix<double>(P->transpose()) * (*P);
-    K += 0.0 * PtP;
+    const Eigen::SparseMatrix<double> SPc = SP;
+    K += 0.0 * Eigen::SparseMatrix<double>(Eigen::SparseMatrix<double>(SPc.transpose()) * SPc);
     coarse.set_base(lower(K));
-    coarse_terms.resize(nv);
-    for (int i = 0; i < nv; ++i) {
-      std::vector<std::pair<int, double>> w;
-      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(P_rows, i); it; ++it) w.emplace_back(static_cast<int>(it.col()), it.value());
-      for (const auto& [a, wa] : w)
-        for (const auto& [b, wb] : w)
-          if (a >= b) coarse_terms[i].emplace_back(coarse.index(a, b), wa * wb);
-    }
+    for (int q = 0; q < S.rows(); ++q) terms[q] = point_terms(coarse, weights(q, SP));
   }
 };
 
@@ -113,107 +148,185 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
   if (!body.allFinite()) throw InputError("refine: non-finite body positions");
   const RefineOptions& o = m->opt;
   const double reach = o.clearance;
+  const int nq = static_cast<int>(m->S.rows());
   RefineResult r;
   r.garment = Yhat;
   auto tq = Clock::now();
   m->proximity.set_body(body);
-  Proximity px = m->proximity.query(Yhat, reach);
+  const RowMatrixX3d Qhat = m->S * Yhat;  // the contact points of the prediction
+  RowMatrixX3d Q = Qhat;
+  Proximity px;
+  // Queries contact points `rows`: the vertices first, then each edge or face point unless its
+  // vertices prove it far: when every vertex v of the point q is outside with a distance bound
+  // b_v, then d(q) ≥ b_v − |q − v| along the segment from v, and if that exceeds the reach for
+  // some v the whole segment, q included, stays outside and out of reach.
+  auto query_points = [&](const std::vector<int>& rows) {
+    std::vector<int> vertex_rows, point_rows;
+    for (int q : rows) (q < m->nv ? vertex_rows : point_rows).push_back(q);
+    m->proximity.update(Q, reach, vertex_rows, px);
+    std::vector<int> near;
+    for (int q : point_rows) {
+      double lb = -1;
+      bool outside = true;
+      int first = -1;
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m->S, q); it; ++it) {
+        const int v = static_cast<int>(it.col());
+        if (first < 0) first = v;
+        outside = outside && px.distance[v] > 0;
+        lb = std::max(lb, px.bound[v] - (Q.row(q) - Q.row(v)).norm());
+      }
+      if (outside && lb > reach) {
+        px.distance[q] = std::numeric_limits<double>::infinity();
+        px.bound[q] = lb;
+      } else {
+        m->proximity.share_hint(q, first);
+        near.push_back(q);
+      }
+    }
+    m->proximity.update(Q, reach, near, px);
+  };
+  {
+    // The first query of this refiner seeds every row's hint (BodyProximity::update).
+    px.distance = Eigen::VectorXd::Constant(nq, std::numeric_limits<double>::infinity());
+    px.point.resize(nq, 3);
+    px.normal.resize(nq, 3);
+    px.bound = Eigen::VectorXd::Zero(nq);
+    m->proximity.update(Q, reach, {}, px);
+    std::vector<int> all(nq);
+    std::iota(all.begin(), all.end(), 0);
+    query_points(all);
+  }
   r.time_proximity += since(tq);
-  // Re-queries after a solve only visit vertices that may now be within reach: those that were
+  // Re-queries after a solve only visit points that may now be within reach: those that were
   // inside or close, and those that moved by more than their margin (a lower bound of their
   // distance beyond reach) since their last query.
-  Eigen::VectorXd margin(m->nv);  // how far beyond reach each vertex was at its last query (lower bound)
-  auto margin_of = [&](int i) { return px.distance[i] < reach ? -1.0 : px.bound[i] - reach; };  // inside or close: always re-query
-  for (int i = 0; i < m->nv; ++i) margin[i] = margin_of(i);
-  RowMatrixX3d last = Yhat;
+  Eigen::VectorXd margin(nq);  // how far beyond reach each point was at its last query (lower bound)
+  auto margin_of = [&](int q) { return px.distance[q] < reach ? -1.0 : px.bound[q] - reach; };  // inside or close: always re-query
+  for (int q = 0; q < nq; ++q) margin[q] = margin_of(q);
+  RowMatrixX3d last = Qhat;
   for (int i = 0; i < m->nv; ++i) {
     r.inside_before += px.distance[i] < 0;
     r.close_before += px.distance[i] < o.clearance;
   }
-  if (r.close_before == 0) {
+  int close_points = 0;
+  for (int q = 0; q < nq; ++q) close_points += px.distance[q] < o.clearance;
+  r.close_points_before = close_points;
+  if (close_points == 0) {
     r.time = since(t0);
     return r;
   }
-  std::vector<char> active(m->nv, 0);
-  RowMatrixX3d T = Yhat;  // targets of the active vertices
+  auto requery = [&](const std::vector<int>& rows) {
+    tq = Clock::now();
+    query_points(rows);
+    for (int q : rows) margin[q] = margin_of(q);
+    for (int q : rows) last.row(q) = Q.row(q);
+    r.time_proximity += since(tq);
+  };
+  std::vector<char> active(nq, 0);
+  RowMatrixX3d T = Qhat;  // targets of the active points
   for (int it = 0; it < o.iterations; ++it) {
-    bool changed = false;
-    for (int i = 0; i < m->nv; ++i) {
-      if (px.distance[i] < o.clearance) {
-        T.row(i) = px.point.row(i) + o.clearance * px.normal.row(i);
-        changed |= !active[i];
-        active[i] = 1;
-      } else if (active[i]) {
-        T.row(i) = r.garment.row(i);
+    bool changed = false, inside = false;
+    for (int q = 0; q < nq; ++q) {
+      inside |= px.distance[q] < 0;
+      if (px.distance[q] < o.clearance) {
+        T.row(q) = px.point.row(q) + o.clearance * px.normal.row(q);
+        changed |= !active[q];
+        active[q] = 1;
+      } else if (active[q]) {
+        T.row(q) = Q.row(q);
       }
     }
-    if (!changed && it > 0) break;
+    if (!changed && !inside && it > 0) break;
     const auto tf = Clock::now();
-    auto load = [&](auto& S, auto&& add) {
-      std::copy(S.base.valuePtr(), S.base.valuePtr() + S.base.nonZeros(), S.M.valuePtr());
-      for (int i = 0; i < m->nv; ++i)
-        if (active[i]) add(S.M.valuePtr(), i);
-      S.llt.factorize(S.M);
-      if (S.llt.info() != Eigen::Success) throw Error("refine: the system is not positive definite");
+    auto load = [&](auto& solver) {
+      std::copy(solver.base.valuePtr(), solver.base.valuePtr() + solver.base.nonZeros(), solver.M.valuePtr());
+      double* v = solver.M.valuePtr();
+      for (int q = 0; q < nq; ++q)
+        if (active[q])
+          for (const auto& [k, w] : m->terms[q]) v[k] += o.w_penetration * w;
+      solver.llt.factorize(solver.M);
+      if (solver.llt.info() != Eigen::Success) throw Error("refine: the system is not positive definite");
     };
     if (m->P)
-      load(m->coarse, [&](double* v, int i) {
-        for (const auto& [k, w] : m->coarse_terms[i]) v[k] += o.w_penetration * w;
-      });
+      load(m->coarse);
     else
-      load(m->fine, [&](double* v, int i) { v[m->fine_diagonal[i]] += o.w_penetration; });
+      load(m->fine);
     r.time_factor += since(tf);
     const auto ts = Clock::now();
+    // Σ_{q∈A} s_qᵀ w_p (T_q − q̂): the pull of the active points, on the vertices.
+    RowMatrixX3d f = RowMatrixX3d::Zero(nq, 3);
+    for (int q = 0; q < nq; ++q)
+      if (active[q]) f.row(q) = o.w_penetration * (T.row(q) - Qhat.row(q));
+    const RowMatrixX3d pull = m->S.transpose() * f;
     if (m->P) {
-      // Coarse displacement z: (Pᵀ M0 P + w_p Pᵀ D P) z = w_p Pᵀ D (T − Ŷ).
-      RowMatrixX3d f = RowMatrixX3d::Zero(m->nv, 3);
-      for (int i = 0; i < m->nv; ++i)
-        if (active[i]) f.row(i) = o.w_penetration * (T.row(i) - Yhat.row(i));
-      const RowMatrixX3d rhs = m->P->transpose() * f;
-      const RowMatrixX3d z = m->coarse.llt.solve(rhs);
+      // Coarse displacement z: (Pᵀ M0 P + w_p Σ (s_q P)ᵀ(s_q P)) z = Pᵀ pull.
+      const RowMatrixX3d z = m->coarse.llt.solve(RowMatrixX3d(m->P->transpose() * pull));
       r.garment = Yhat + (*m->P) * z;
     } else {
-      RowMatrixX3d rhs = m->M0 * Yhat;
-      for (int i = 0; i < m->nv; ++i)
-        if (active[i]) rhs.row(i) += o.w_penetration * T.row(i);
-      r.garment = m->fine.llt.solve(rhs);
+      // Displacement u: (M0 + w_p Σ s_qᵀ s_q) u = pull (the prediction is M0's rest: u = 0).
+      r.garment = Yhat + RowMatrixX3d(m->fine.llt.solve(pull));
     }
     r.time_solve += since(ts);
     ++r.solves;
-    tq = Clock::now();
+    Q = m->S * r.garment;
     std::vector<int> rows;
-    for (int i = 0; i < m->nv; ++i)
-      if (margin[i] < 0 || (r.garment.row(i) - last.row(i)).norm() >= margin[i]) rows.push_back(i);
-    m->proximity.update(r.garment, reach, rows, px);
-    for (int i : rows) margin[i] = margin_of(i);
-    for (int i : rows) last.row(i) = r.garment.row(i);
-    r.time_proximity += since(tq);
+    for (int q = 0; q < nq; ++q)
+      if (margin[q] < 0 || (Q.row(q) - last.row(q)).norm() >= margin[q]) rows.push_back(q);
+    requery(rows);
   }
-  if (m->P) {
-    // The fine residual: every vertex still closer than ε goes out to ε along the body normal;
-    // moved vertices are queried again (a vertex deep inside may need a second push once its
-    // nearest body point is found from outside, and in a fold such as the armpit a push out of one
-    // surface can land in the other), at most ten rounds.
+  {
+    // The fine residual: every point still closer than ε goes out to ε along the body normal by
+    // moving its vertices (a vertex wanted by several points takes the longest push); moved points
+    // are queried again (a vertex deep inside may need a second push once its nearest body point
+    // is found from outside, and in a fold such as the armpit a push out of one surface can land
+    // in the other), at most ten rounds.
     for (int round = 0; round < 10; ++round) {
-      std::vector<int> moved;
+      RowMatrixX3d push = RowMatrixX3d::Zero(m->nv, 3);
+      Eigen::VectorXd length = Eigen::VectorXd::Zero(m->nv);
+      bool any = false;
+      for (int q = 0; q < nq; ++q) {
+        if (!(px.distance[q] < o.clearance)) continue;
+        any = true;
+        const double d = o.clearance - px.distance[q];
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m->S, q); it; ++it)
+          if (d > length(it.col())) {
+            length(it.col()) = d;
+            push.row(it.col()) = d * px.normal.row(q);
+          }
+      }
+      if (!any) break;
+      std::vector<char> moved_vertex(m->nv, 0);
       for (int i = 0; i < m->nv; ++i)
-        if (px.distance[i] < o.clearance) {
-          r.garment.row(i) += (o.clearance - px.distance[i]) * px.normal.row(i);
-          moved.push_back(i);
+        if (length(i) > 0) {
+          r.garment.row(i) += push.row(i);
+          moved_vertex[i] = 1;
+          ++r.projected;
         }
-      r.projected += static_cast<int>(moved.size());
-      if (moved.empty()) break;
-      tq = Clock::now();
-      m->proximity.update(r.garment, reach, moved, px);
-      r.time_proximity += since(tq);
-      // Within rounding, a vertex just pushed out to ε reads as at ε: not moved again.
-      for (int i : moved)
-        if (px.distance[i] > o.clearance - 1e-9) px.distance[i] = std::max(px.distance[i], o.clearance);
+      Q = m->S * r.garment;
+      std::vector<int> moved;
+      for (int q = 0; q < nq; ++q) {
+        bool touched = false;
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m->S, q); it && !touched; ++it)
+          touched = moved_vertex[it.col()];
+        if (touched) moved.push_back(q);
+      }
+      const std::vector<double> wanted = [&] {
+        std::vector<double> w(moved.size());
+        for (size_t k = 0; k < moved.size(); ++k) w[k] = px.distance[moved[k]];
+        return w;
+      }();
+      requery(moved);
+      // Within rounding, a point just pushed out to ε reads as at ε: not moved again.
+      for (size_t k = 0; k < moved.size(); ++k) {
+        const int q = moved[k];
+        if (wanted[k] < o.clearance && px.distance[q] > o.clearance - 1e-9) px.distance[q] = std::max(px.distance[q], o.clearance);
+      }
     }
   }
-  for (int i = 0; i < m->nv; ++i) {
-    r.inside_after += px.distance[i] < 0;
-    r.active += active[i];
+  for (int i = 0; i < m->nv; ++i) r.inside_after += px.distance[i] < 0;
+  for (int q = 0; q < nq; ++q) {
+    r.active += active[q];
+    r.close_points_after += px.distance[q] < o.clearance;
   }
   r.time = since(t0);
   return r;

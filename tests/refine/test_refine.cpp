@@ -3,10 +3,13 @@
 #include "vfit/refine/body_proximity.hpp"
 #include "vfit/refine/refiner.hpp"
 #include "vfit/sim/collider.hpp"
+#include "vfit/core/paths.hpp"
 #include "vfit/sim/drape.hpp"
+#include "vfit/sim/placement.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 using namespace vfit;
@@ -173,4 +176,33 @@ TEST(Refiner, BadInputsAreRejected) {
   bad(5, 1) = std::nan("");
   EXPECT_THROW(r.refine(s.body.skin.V, bad), InputError);
   EXPECT_THROW(r.refine(s.body.skin.V.topRows(100), s.garment.V), InputError);
+}
+
+// Contact points on the edges (RefineOptions::edge_points): a garment squeezed onto the body
+// (its vertices 35 % closer to the body axis, much of it inside) is refined with the vertices
+// alone and with the edge midpoints as well; garment edges through the body surface are counted
+// by an independent segment–triangle test (sim::count_edges_through). With vertices alone
+// shoulder tips and the bust pass between the vertices; the midpoints take those edges out.
+TEST(Refiner, EdgeContactPointsTakeGarmentEdgesOutOfTheBody) {
+  const body::Body b = body::BodyModel::shipped().build(body::BodyParams{});
+  const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.03);
+  RowMatrixX3d Y = g.welding.weld(sim::place_garment(g, b));
+  const Eigen::RowVector3d axis = b.joint("pelvis").transpose();
+  for (int i = 0; i < Y.rows(); ++i) {
+    Y(i, 0) = axis[0] + 0.65 * (Y(i, 0) - axis[0]);
+    Y(i, 2) = axis[2] + 0.65 * (Y(i, 2) - axis[2]);
+  }
+  const sim::MeshCollider collider(b.skin);
+  ASSERT_GT(sim::count_edges_through(TriMesh{Y, g.welded_faces}, collider), 100);
+  refine::RefineOptions vertices_only;
+  vertices_only.edge_points = false;
+  const auto r0 = refine::Refiner(g.welded_faces, b.skin.F, vertices_only).refine(b.skin.V, Y);
+  const auto r1 = refine::Refiner(g.welded_faces, b.skin.F).refine(b.skin.V, Y);
+  const int e0 = sim::count_edges_through(TriMesh{r0.garment, g.welded_faces}, collider);
+  const int e1 = sim::count_edges_through(TriMesh{r1.garment, g.welded_faces}, collider);
+  EXPECT_EQ(sim::count_penetrations(r0.garment, collider), 0) << "r0";
+  EXPECT_EQ(sim::count_penetrations(r1.garment, collider), 0) << "r1";
+  EXPECT_GT(e0, 0);
+  EXPECT_LE(e1, e0 / 5) << "edges through: vertices only " << e0 << ", with edge points " << e1;
+  std::printf("edges through the body: vertices only %d, with edge points %d\n", e0, e1);
 }

@@ -45,6 +45,9 @@ public:
     set_body(B);
     return query(Y, reach);
   }
+  /// Starts row `row`'s next walk from row `from`'s nearest body vertex (a point known to be
+  /// near it, e.g. an edge midpoint next to its vertex). Both rows must have been queried once.
+  void share_hint(int row, int from) { m_hint.at(row) = m_hint.at(from); }
   /// Forgets the hints (the next query seeds them again).
   void reset() { m_hint.clear(); }
 

@@ -4,27 +4,30 @@
 /// 2012, §5): the learned garment Ŷ is moved just outside the body by minimising, over the
 /// garment vertices Y,
 ///
-///   E(Y) = w_p Σ_{i∈A} ‖y_i − (p_i + ε n_i)‖²                (penetration)
+///   E(Y) = w_p Σ_{q∈A} ‖s_q Y − (p_q + ε n_q)‖²              (penetration)
 ///        + w_s Σ_{(i,j)∈edges} ‖(y_i − y_j) − (ŷ_i − ŷ_j)‖²  (smoothness: keep the local shape)
 ///        + w_d Σ_i ‖y_i − ŷ_i‖²                               (damping: stay near the prediction)
 ///
-/// where A holds the vertices inside the body or closer than the clearance ε to it, p_i is the
-/// nearest body point and n_i the body's outward normal there. E is quadratic; its normal
-/// equations (w_s L + w_d I + w_p D_A) Y = w_s L Ŷ + w_d Ŷ + w_p D_A T share one sparse SPD
+/// where q runs over contact points — the vertices and (RefineOptions::edge_points) the edge
+/// midpoints, s_q the row of weights that makes point q from the vertices — A holds the points
+/// inside the body or closer than the clearance ε to it, p_q is the nearest body point and n_q
+/// the body's outward normal there. E is quadratic; its normal equations
+/// (w_s L + w_d I + w_p Σ_A s_qᵀ s_q) Y = w_s L Ŷ + w_d Ŷ + w_p Σ_A s_qᵀ T_q share one sparse SPD
 /// matrix for x, y and z (L: the garment's graph Laplacian, D_A: the active-set indicator), solved
 /// with CHOLMOD. The pattern is analysed once per garment topology (in the constructor); each
 /// solve is a numeric factorisation and three right-hand sides. Correspondences are updated
-/// between solves; a vertex once active stays active, with its target at its own position once it
-/// is clear, so the set cannot oscillate. A garment already clear of the body is returned
+/// between solves (more solves while a point is still inside, up to `iterations`); a point once
+/// active stays active, with its target at its own position once it is clear, so the set cannot
+/// oscillate. Then every point still closer than ε is projected out to ε along the body normal
+/// (its vertices moved), at most ten rounds. A garment already clear of the body is returned
 /// unchanged (no solve).
 ///
 /// Two-level variant, for fine meshes: given a coarse space P (fine × coarse interpolation, e.g.
 /// from a coarser meshing of the same pattern, pipeline/upsample.hpp), the displacement is sought
-/// as u = P z, which turns the solves into coarse ones — (Pᵀ(w_s L + w_d I)P + w_p PᵀD_A P) z =
-/// w_p PᵀD_A (T − Ŷ), the constant part assembled once and its pattern analysed once — and the
-/// fine residual is removed by projecting every vertex still closer than ε out to ε along the
-/// body normal. The smooth, large-scale push comes from the coarse solve, the last millimetres
-/// from the projection; no vertex is left inside.
+/// as u = P z, which turns the solves into coarse ones — (Pᵀ(w_s L + w_d I)P + w_p Σ_A (s_q P)ᵀ(s_q P)) z =
+/// w_p Pᵀ Σ_A s_qᵀ (T_q − s_q Ŷ), the constant part assembled once and its pattern analysed once —
+/// and the fine residual is removed by the same projection. The smooth, large-scale push comes
+/// from the coarse solve, the last millimetres from the projection.
 #include "vfit/core/mesh.hpp"
 #include "vfit/refine/body_proximity.hpp"
 
@@ -40,13 +43,22 @@ struct RefineOptions {
   double w_smoothness = 10;     ///< w_s, per edge
   double w_damping = 1;         ///< w_d, per vertex
   int iterations = 2;           ///< solves (correspondences updated between them)
+  /// Contact points on the edges too, not only the vertices: the midpoint of every edge takes
+  /// part in the penetration term (a body feature narrower than a triangle, a nipple or a
+  /// shoulder tip, would otherwise pass through the cloth between its vertices). Garment edges
+  /// through the body after refinement, 9 test bodies of the main job, sum: vertices only 296
+  /// (T-shirt XL, 5 cm) / 287 (dress M, 5 cm) / 1 / 4 (both carried to full resolution); with
+  /// edge midpoints 7 / 9 / 0 / 0; with face centroids as well 5 / 9 / 0 / 0 at 1.5× the time.
+  bool edge_points = true;
+  bool face_points = false;  ///< the centroid of every face as well
 };
 
 struct RefineResult {
   RowMatrixX3d garment;
   int inside_before = 0, inside_after = 0;  ///< vertices with signed distance < 0 (this class's measure)
   int close_before = 0;                      ///< vertices closer than ε (or inside) before
-  int active = 0;                            ///< vertices in the final active set
+  int active = 0;                            ///< contact points in the final active set
+  int close_points_before = 0, close_points_after = 0;  ///< contact points closer than ε (or inside)
   int projected = 0;                         ///< vertices moved by the final projection (two-level variant)
   int solves = 0;
   double time = 0;                           ///< s, wall
