@@ -6,6 +6,7 @@
 #include "vfit/sim/spd_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -28,6 +29,12 @@ struct ClothSimulator::Assembly {
   // Contacts of the current step.
   std::vector<int> contact_vertex;
   std::vector<Contact> contact;
+  // Edge contact points (SimOptions::edge_contact): the edges, their (a,a), (b,b), (a,b) blocks,
+  // and the edges in contact this step.
+  RowMatrixX2i edges;
+  std::vector<std::array<int, 3>> edge_blk;
+  std::vector<int> contact_edge;
+  std::vector<Contact> edge_contact;
   std::vector<double> safe;  // per vertex: lower bound of its distance to every obstacle
   Eigen::VectorXd last_y;  // previous solution, warm start for PCG
 };
@@ -52,6 +59,20 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
     A.bend_blk.push_back(blk);
   }
   for (int i = 0; i < n; ++i) A.diag_blk.push_back(A.sparsity->block(i, i));
+  if (opt.edge_contact) {
+    // Every cloth edge is a spring's, so its off-diagonal block is in the pattern; an edge
+    // without one (a degenerate model) gets no contact point.
+    const RowMatrixX2i E = unique_edges(m_model.faces);
+    std::vector<int> keep;
+    for (Eigen::Index e = 0; e < E.rows(); ++e)
+      if (E(e, 0) != E(e, 1) && A.sparsity->block(E(e, 0), E(e, 1)) >= 0) keep.push_back(static_cast<int>(e));
+    A.edges.resize(static_cast<Eigen::Index>(keep.size()), 2);
+    for (size_t k = 0; k < keep.size(); ++k) {
+      const int a = E(keep[k], 0), b = E(keep[k], 1);
+      A.edges.row(static_cast<Eigen::Index>(k)) << a, b;
+      A.edge_blk.push_back({A.diag_blk[a], A.diag_blk[b], A.sparsity->block(a, b)});
+    }
+  }
   A.A = A.sparsity->pattern();
   A.solver = SpdSolver(n > opt.pcg_above ? SolverKind::Pcg : opt.solver, opt.pcg_tolerance);
   A.solver.analyze(A.A);
@@ -86,6 +107,22 @@ void ClothSimulator::gather_contacts(double h) {
     if (found && best.distance < m_opt.thickness + travel) {
       A.contact_vertex.push_back(i);
       A.contact.push_back(best);
+    }
+  }
+  // Edge midpoints: |m − p| ≥ d(x_a) − |m − x_a| bounds a midpoint's distance by its vertices'.
+  A.contact_edge.clear();
+  A.edge_contact.clear();
+  for (Eigen::Index e = 0; e < A.edges.rows(); ++e) {
+    const int a = A.edges(e, 0), b = A.edges(e, 1);
+    if (m_pinned[a] && m_pinned[b]) continue;
+    const double half = 0.5 * (m_x.row(a) - m_x.row(b)).norm();
+    const double travel = 0.5 * (m_v.row(a) + m_v.row(b)).norm() * h;
+    if (std::max(A.safe[a], A.safe[b]) - half > reach + travel) continue;
+    Contact best;
+    const Eigen::Vector3d xm = 0.5 * (m_x.row(a) + m_x.row(b)).transpose();
+    if (nearest_contact(m_colliders, xm, 1.0, best) && best.distance < m_opt.thickness + travel) {
+      A.contact_edge.push_back(static_cast<int>(e));
+      A.edge_contact.push_back(best);
     }
   }
   m_timers.collision += since(t0);
@@ -177,6 +214,35 @@ bool ClothSimulator::try_step(double h) {
     const double cf = m_opt.friction * fn / std::max(vt.norm(), m_opt.friction_slip_speed);
     f.row(i) -= cf * vt.transpose();
     A.sparsity->add(values, A.diag_blk[i], h * h * H + h * cf * T);
+  }
+  // Edge midpoints m = ½(x_a + x_b): the same penalty and friction damper at m; ∂m/∂x_a = ½ I,
+  // so each vertex takes half the force and the blocks (a,a), (b,b), (a,b) a quarter of the
+  // point's Hessian and damping.
+  for (size_t c = 0; c < A.contact_edge.size(); ++c) {
+    const int e = A.contact_edge[c];
+    const int a = A.edges(e, 0), b = A.edges(e, 1);
+    const Contact& ct = A.edge_contact[c];
+    const Eigen::Vector3d xm = 0.5 * (m_x.row(a) + m_x.row(b)).transpose();
+    const double dist = (xm - ct.point).dot(ct.normal);
+    const double offset = std::min(m_opt.thickness, dist + m_opt.max_push_speed * h);
+    const double depth = offset - dist;
+    if (depth <= 0) continue;
+    const double k = 0.25 * (m_model.mass(a) + m_model.mass(b)) * m_opt.contact_rate;
+    const Eigen::Vector3d& nrm = ct.normal;
+    const Eigen::Vector3d vm = 0.5 * (m_v.row(a) + m_v.row(b)).transpose();
+    const double fn = contact_force(depth, k, m_opt.contact_ramp);
+    const Eigen::Matrix3d H = contact_hessian(xm, nrm, ct.point, offset, k, m_opt.contact_ramp);
+    const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
+    const Eigen::Vector3d vt = T * vm;
+    const double cf = m_opt.friction * fn / std::max(vt.norm(), m_opt.friction_slip_speed);
+    const Eigen::RowVector3d fm = (-contact_gradient(xm, nrm, ct.point, offset, k, m_opt.contact_ramp) - cf * vt).transpose();
+    const Eigen::RowVector3d hv = (0.5 * H * vm).transpose();
+    for (int v : {a, b}) {
+      f.row(v) += 0.5 * fm;
+      Hv.row(v) += hv;
+    }
+    const Eigen::Matrix3d blk = 0.25 * (h * h * H + h * cf * T);
+    for (int s = 0; s < 3; ++s) A.sparsity->add(values, A.edge_blk[e][s], blk);
   }
   // Right-hand side.
   Eigen::VectorXd b(3 * n);

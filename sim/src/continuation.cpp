@@ -49,6 +49,7 @@ SimOptions stepper_options(const DrapeOptions& opt, const Fabric& fabric) {
   so.damping = opt.damping;
   so.friction = fabric.friction;
   so.contact_ramp = opt.continuation.contact_ramp;
+  so.edge_contact = opt.continuation.edge_contact;
   so.contact_rate = std::max(opt.sim.contact_rate, opt.continuation.contact_rate);  // the fine relaxation has its own, stiffer
   return so;
 }

@@ -61,6 +61,7 @@ StaticOptions static_options(const SimOptions& so, double friction, const DrapeO
   o.thickness = so.thickness;
   o.contact_rate = so.contact_rate;
   o.contact_ramp = so.contact_ramp;
+  o.edge_contact = so.edge_contact;
   o.friction = friction;
   o.tolerance = opt.equilibrium_tolerance;
   o.max_iterations = opt.equilibrium_iterations;

@@ -46,6 +46,10 @@ public:
     std::vector<int> first;
     std::vector<double> depth, bound;
     std::vector<Eigen::Vector3d> normal;
+    // The same for the edge midpoints (StaticOptions::edge_contact), per edge of edges().
+    std::vector<int> efirst;
+    std::vector<double> edepth, ebound;
+    std::vector<Eigen::Vector3d> enormal;
   };
   Potential(const ClothModel& m, const std::vector<const Collider*>& colliders, const StaticOptions& o,
             const RowMatrixX3d& anchor)
@@ -56,8 +60,24 @@ public:
     }
     anchor_normal_.assign(n_, Eigen::Vector3d::Zero());
     lambda_.assign(n_, 0.0);
+    vertex_edges_.resize(n_);
+    if (o.edge_contact) {
+      const RowMatrixX2i E = unique_edges(m.faces);
+      std::vector<int> keep;
+      for (Eigen::Index e = 0; e < E.rows(); ++e)
+        if (E(e, 0) != E(e, 1)) keep.push_back(static_cast<int>(e));
+      edges_.resize(static_cast<Eigen::Index>(keep.size()), 2);
+      for (size_t k = 0; k < keep.size(); ++k) {
+        edges_.row(static_cast<Eigen::Index>(k)) = E.row(keep[k]);
+        vertex_edges_[E(keep[k], 0)].push_back(static_cast<int>(k));
+        vertex_edges_[E(keep[k], 1)].push_back(static_cast<int>(k));
+      }
+    }
     update_friction(contacts(anchor));
   }
+
+  /// The edges whose midpoints are contact points (none without StaticOptions::edge_contact).
+  const RowMatrixX2i& edges() const { return edges_; }
 
   /// Lags the friction in the contact forces of contacts `c`: λ_i = |f_c,i| and the tangent
   /// plane normal to it (IPC's lagged friction, updated every Newton iteration so that the
@@ -99,18 +119,61 @@ public:
       }
       c.first.push_back(static_cast<int>(c.depth.size()));
     }
+    c.efirst.assign(1, 0);
+    c.ebound.assign(edges_.rows(), kFar);
+    for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
+      const Eigen::Vector3d xm = midpoint(x, e);
+      const double moved = near ? (xm - midpoint(*base, e)).norm() : 0.0;
+      if (near && near->ebound[e] - moved > o_.thickness) {
+        c.ebound[e] = near->ebound[e] - moved;
+      } else {
+        c.ebound[e] = reach;
+        for (const Collider* col : col_) {
+          Contact nearest;
+          if (!col->query(xm, reach, nearest)) continue;
+          c.ebound[e] = std::min(c.ebound[e], nearest.distance);
+          if (nearest.distance >= o_.thickness) continue;
+          col->query_all(xm, o_.thickness, nearest, found);
+          for (const Contact& ct : found) {
+            c.edepth.push_back(o_.thickness - ct.distance);
+            c.enormal.push_back(ct.normal);
+          }
+        }
+      }
+      c.efirst.push_back(static_cast<int>(c.edepth.size()));
+    }
     return c;
+  }
+
+  Eigen::Vector3d midpoint(const RowMatrixX3d& x, Eigen::Index e) const {
+    return 0.5 * (x.row(edges_(e, 0)) + x.row(edges_(e, 1))).transpose();
+  }
+  /// An edge midpoint's contact stiffness: a quarter of its two vertices' mass (SimOptions::edge_contact).
+  double edge_stiffness(Eigen::Index e) const { return 0.25 * (m_.mass(edges_(e, 0)) + m_.mass(edges_(e, 1))) * o_.contact_rate; }
+  /// The contact force on edge e's midpoint (N); each of its vertices takes half.
+  Eigen::Vector3d edge_force(const Contacts& c, Eigen::Index e) const {
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (int k = c.efirst[e]; k < c.efirst[e + 1]; ++k) f += contact_force(c.edepth[k], edge_stiffness(e), o_.contact_ramp) * c.enormal[k];
+    return f;
+  }
+  /// The positive semi-definite contact Hessian of edge e's midpoint (w.r.t. the midpoint).
+  Eigen::Matrix3d edge_hessian(const Contacts& c, Eigen::Index e) const {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (int k = c.efirst[e]; k < c.efirst[e + 1]; ++k)
+      H += contact_stiffness(c.edepth[k], edge_stiffness(e), o_.contact_ramp) * c.enormal[k] * c.enormal[k].transpose();
+    return H;
   }
 
   double stiffness(int i) const { return m_.mass(i) * o_.contact_rate; }
 
-  /// The total contact force on vertex i (N).
+  /// The total contact force on vertex i (N): its own and half of each of its edges' midpoints'.
   Eigen::Vector3d contact_force_of(const Contacts& c, int i) const {
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     for (int k = c.first[i]; k < c.first[i + 1]; ++k) f += contact_force(c.depth[k], stiffness(i), o_.contact_ramp) * c.normal[k];
+    for (int e : vertex_edges_[i]) f += 0.5 * edge_force(c, e);
     return f;
   }
-  /// The positive semi-definite contact Hessian of vertex i (the normal parts).
+  /// The positive semi-definite contact Hessian of vertex i's own contacts (the normal parts).
   Eigen::Matrix3d contact_hessian_of(const Contacts& c, int i) const {
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     for (int k = c.first[i]; k < c.first[i + 1]; ++k)
@@ -128,6 +191,8 @@ public:
       for (int k = c.first[i]; k < c.first[i + 1]; ++k) e += contact_penalty(c.depth[k], stiffness(i), o_.contact_ramp);
       if (lambda_[i] > 0) e += o_.friction * lambda_[i] * slip(tangential(x, i).norm(), o_.slip).f0;
     }
+    for (Eigen::Index ed = 0; ed < edges_.rows(); ++ed)
+      for (int k = c.efirst[ed]; k < c.efirst[ed + 1]; ++k) e += contact_penalty(c.edepth[k], edge_stiffness(ed), o_.contact_ramp);
     return e;
   }
 
@@ -211,6 +276,8 @@ private:
   std::vector<bool> pinned_;
   std::vector<Eigen::Vector3d> anchor_normal_;
   std::vector<double> lambda_;
+  RowMatrixX2i edges_;
+  std::vector<std::vector<int>> vertex_edges_;
 };
 
 std::pair<double, double> max_mean(const std::vector<double>& r) {
@@ -243,6 +310,8 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
   for (const auto& s : m.springs) spring_blk.push_back(sparsity.block(s.i, s.j));
   for (const auto& s : m.stitches) stitch_blk.push_back(s.i == s.j ? -1 : sparsity.block(s.i, s.j));
   for (int i = 0; i < n; ++i) diag_blk[i] = sparsity.block(i, i);
+  std::vector<int> edge_blk;  // the (a, b) block of each contact edge (every cloth edge is a spring's)
+  for (Eigen::Index e = 0; e < P.edges().rows(); ++e) edge_blk.push_back(sparsity.block(P.edges()(e, 0), P.edges()(e, 1)));
   // Bending's Hessian is constant: assembled once.
   std::vector<double> bending(sparsity.pattern().nonZeros(), 0.0);
   for (const auto& b : m.bends)
@@ -284,6 +353,14 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
       H += P.contact_hessian_of(contacts, i);
       if (P.anchored(i)) H += P.friction_hessian(x, i);
       sparsity.add(values, diag_blk[i], H);
+    }
+    // Edge midpoints: ∂m/∂x_a = ½ I, a quarter of the point's Hessian in (a,a), (b,b) and (a,b).
+    for (Eigen::Index e = 0; e < P.edges().rows(); ++e) {
+      const Eigen::Matrix3d He = 0.25 * P.edge_hessian(contacts, e);
+      if (He.isZero(0.0)) continue;
+      sparsity.add(values, diag_blk[P.edges()(e, 0)], He);
+      sparsity.add(values, diag_blk[P.edges()(e, 1)], He);
+      if (edge_blk[e] >= 0) sparsity.add(values, edge_blk[e], He);
     }
     // Pinned vertices: their rows and columns replaced by the identity, their step zero.
     for (int v : o.pinned)

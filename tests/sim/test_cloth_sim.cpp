@@ -4,12 +4,14 @@
 #include "vfit/sim/projective_sim.hpp"
 #include "vfit/sim/scene.hpp"
 #include "vfit/sim/sim_loop.hpp"
+#include "vfit/sim/static_equilibrium.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 
 using namespace vfit;
 using namespace vfit::sim;
@@ -265,4 +267,100 @@ TEST(ClothSim, PotentialEnergyCountsStitchesAtTheirCurrentScale) {
   const double e1 = sim.potential_energy();
   sim.set_stitch_scale(10.0);
   EXPECT_NEAR(sim.potential_energy() - e1, 9 * 0.5 * k * d * d, 1e-9 * (1 + e1));
+}
+
+namespace {
+/// A coarse sheet (15 cm triangles) pinned at its four corners over a 4 cm ball whose top is
+/// 1 cm below them, under the midpoint of the edge nearest the centre (`edge`).
+struct BallScene {
+  Sheet s = sheet(0.45, 0.15);
+  RowMatrixX2i E;
+  Eigen::Index edge = 0;
+  double r = 0.04, top = -0.01;
+  std::unique_ptr<MeshCollider> collider;
+  std::vector<int> corners;
+  BallScene() {
+    s.V.rowwise() -= s.V.colwise().mean();
+    E = unique_edges(s.F);
+    for (Eigen::Index e = 0; e < E.rows(); ++e)
+      if ((s.V.row(E(e, 0)) + s.V.row(E(e, 1))).norm() < (s.V.row(E(edge, 0)) + s.V.row(E(edge, 1))).norm()) edge = e;
+    const Eigen::RowVector3d mid = 0.5 * (s.V.row(E(edge, 0)) + s.V.row(E(edge, 1)));
+    TriMesh ball = unit_icosphere(3);
+    ball.V *= r;
+    ball.V.rowwise() += Eigen::RowVector3d(mid.x(), top - r, mid.z());
+    collider = std::make_unique<MeshCollider>(ball);
+    for (const Eigen::RowVector3d d : {Eigen::RowVector3d(1, 0, 1), Eigen::RowVector3d(1, 0, -1), Eigen::RowVector3d(-1, 0, 1),
+                                       Eigen::RowVector3d(-1, 0, -1)}) {
+      Eigen::Index c = 0;
+      (s.V * d.transpose()).maxCoeff(&c);
+      corners.push_back(static_cast<int>(c));
+    }
+  }
+  ClothModel model() const { return make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey")); }
+  /// Height of the edge's midpoint above the ball's top, m.
+  double mid_height(const RowMatrixX3d& X) const { return 0.5 * (X(E(edge, 0), 1) + X(E(edge, 1), 1)) - top; }
+  int edges_through(const RowMatrixX3d& X) const { return count_edges_through(TriMesh{X, s.F}, *collider); }
+};
+}  // namespace
+
+// Edge contact (SimOptions::edge_contact), dynamics: the pinned sheet sags onto the ball. With
+// contact at the vertices only, the ball passes between them and ends through the edge; with
+// contact at the edge midpoints too, the edge rests on the ball (its midpoint within the contact
+// band above the top) and no edge crosses the ball's surface (independent segment–triangle count).
+TEST(ClothSim, EdgeContactHoldsAnEdgeOnAnObstacleNarrowerThanTheTriangles) {
+  const BallScene b;
+  auto drop = [&](bool edge_contact) {
+    SimOptions o;
+    o.dt = 0.02;
+    o.damping = 2.0;
+    o.edge_contact = edge_contact;
+    ClothSimulator sim(b.model(), b.s.V, {b.collider.get()}, o);
+    for (int c : b.corners) sim.pin(c);
+    while (sim.time() < 2.0) sim.step();
+    return sim.positions();
+  };
+  const RowMatrixX3d without = drop(false), with = drop(true);
+  EXPECT_LT(b.mid_height(without), 0.0) << "vertex contact only: the edge sags through the ball";
+  EXPECT_GT(b.edges_through(without), 0);
+  EXPECT_GT(b.mid_height(with), 0.0) << "edge contact: the edge rests on the ball";
+  EXPECT_LT(b.mid_height(with), 0.004);  // within the contact band of the top
+  EXPECT_EQ(b.edges_through(with), 0);
+}
+
+// The same scene's static equilibrium (static_equilibrium.hpp, StaticOptions::edge_contact), from
+// the damped dynamics' rest state, with the dynamics' contact model (rate 1e7, no ramp, no
+// friction, so that the rest state is unique): the two independent assemblies of the midpoint's
+// force and Hessian agree — the solve converges and moves the sheet by under 1 mm, the edge still
+// on the ball and no edge through. Without edge contact the same start falls through the ball.
+// (A static solve from the flat sheet would tunnel through the ball in its first step: the
+// finish of a drape starts from the dynamics' state for that reason.)
+TEST(StaticEquilibrium, EdgeContactHoldsTheSameEdgeAsTheDynamics) {
+  const BallScene b;
+  SimOptions o;
+  o.dt = 0.02;
+  o.damping = 2.0;
+  o.friction = 0.0;
+  o.edge_contact = true;
+  ClothSimulator sim(b.model(), b.s.V, {b.collider.get()}, o);
+  for (int c : b.corners) sim.pin(c);
+  while (sim.time() < 6.0) sim.step();
+  StaticOptions so;
+  so.contact_rate = 1e7;
+  so.contact_ramp = 0.0;
+  so.friction = 0.0;
+  so.tolerance = 0.01;
+  so.max_iterations = 100;
+  so.pinned = b.corners;
+  so.edge_contact = true;
+  RowMatrixX3d x = sim.positions();
+  const StaticResult r = static_equilibrium(b.model(), x, {b.collider.get()}, so);
+  EXPECT_TRUE(r.converged) << "residual " << r.residual << " after " << r.iterations;
+  EXPECT_LT(r.max_move, 0.001);
+  EXPECT_GT(b.mid_height(x), 0.0);
+  EXPECT_LT(b.mid_height(x), 0.004);
+  EXPECT_EQ(b.edges_through(x), 0);
+  so.edge_contact = false;
+  RowMatrixX3d y = sim.positions();
+  static_equilibrium(b.model(), y, {b.collider.get()}, so);
+  EXPECT_LT(b.mid_height(y), 0.0);
 }

@@ -48,6 +48,12 @@ struct SimOptions {
   /// full μ·f_n opposes sliding.
   double friction_slip_speed = 1e-4;
   double max_push_speed = 0.3;     ///< m/s, fastest a penetrating vertex is pushed out (deep ones leave over several steps)
+  /// Contact at the midpoint of every cloth edge as well as at the vertices (the same penalty
+  /// and friction at the point ½(x_a + x_b), stiffness contact_rate·(m_a + m_b)/4, its force
+  /// split between the two vertices): a body feature narrower than a triangle (a shoulder tip,
+  /// the bust) can no longer pass between two vertices unopposed. Off by default (scenes,
+  /// from-scratch drapes); the shape continuation turns it on (ContinuationOptions::edge_contact).
+  bool edge_contact = false;
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
   /// Linear solver: `solver` below `pcg_above` vertices, Jacobi-PCG above. Measured on a 3 cm
   /// dress L drape (5 s simulated, one thread): CHOLMOD 6.1 s, lagged CHOLMOD 8.2 s (the friction

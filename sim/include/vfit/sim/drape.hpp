@@ -38,6 +38,9 @@ struct ContinuationOptions {
   /// 1/s², SimOptions::contact_rate while continuing (the ramp softens the first 3 mm, so a
   /// stiffer rate keeps tight fits out of the body).
   double contact_rate = 3e7;
+  /// Contact at the cloth edges' midpoints too (SimOptions::edge_contact), in the morph, the
+  /// settle and the static finish.
+  bool edge_contact = true;
 };
 
 struct DrapeOptions {

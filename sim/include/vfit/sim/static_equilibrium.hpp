@@ -47,6 +47,9 @@ struct StaticOptions {
   /// falls tenfold after a full Newton step and rises tenfold when the line search fails.
   double regularization = 100;
   std::vector<int> pinned;      ///< vertices held where they start
+  /// Contact at every cloth edge's midpoint as well (SimOptions::edge_contact): its penalty in Π,
+  /// half its force on each vertex (and so in each vertex's friction capacity and residual).
+  bool edge_contact = false;
 };
 
 struct StaticResult {
