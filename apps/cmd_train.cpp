@@ -30,6 +30,8 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--decay", a->opt.decay, "weight decays to cross-validate")->capture_default_str();
   cmd->add_option("--folds", a->opt.folds, "cross-validation folds")->capture_default_str()->check(CLI::Range(2, 100));
   cmd->add_option("--seed", a->opt.mlp.seed, "initialisation seed")->capture_default_str();
+  cmd->add_flag("!--no-skip-layer", a->opt.skip_layer,
+                "the plain network (no skip-layer connections: its linear part is not the ridge regression)");
   cmd->add_option("--max-training", a->opt.max_training,
                   "use at most this many training drapes, balanced over size classes (0: all)")
       ->capture_default_str()
@@ -44,6 +46,7 @@ void add_train_command(CLI::App& app) {
     side["size"] = t.rule.size;
     side["garment_vertices"] = t.rule.garment_vertices();
     side["seed"] = a->opt.mlp.seed;
+    side["skip_layer"] = a->opt.skip_layer;
     write_sidecar(a->output, side);
     std::printf("%s-%s: %s", t.rule.garment.c_str(), t.rule.size.c_str(), pipeline::format_report(t.report).c_str());
     std::printf("wrote %s (%d body, %d garment components, %d garment vertices)\n", a->output.c_str(),

@@ -80,7 +80,9 @@ for gs in "${GARMENTS[@]}"; do
   "$VFIT" dataset --pattern "patterns/$g.json" --size "$s" --bodies "$OUT/bodies" "${EDGE_OPT[@]}" \
     "${JOBS[@]}" -o "$OUT/drapes/$g-$s"
   echo "== rule: $g $s =="
-  if [ ! -f "$OUT/rules/$g-$s.rule" ] || [ "$OUT/drapes/$g-$s/positions.npy" -nt "$OUT/rules/$g-$s.rule" ]; then
+  # Trained again when the drapes or the vfit binary are newer than the rule.
+  if [ ! -f "$OUT/rules/$g-$s.rule" ] || [ "$OUT/drapes/$g-$s/positions.npy" -nt "$OUT/rules/$g-$s.rule" ] ||
+     [ "$(command -v "$VFIT" || echo "$VFIT")" -nt "$OUT/rules/$g-$s.rule" ]; then
     "$VFIT" train --drapes "$OUT/drapes/$g-$s" -o "$OUT/rules/$g-$s.rule"
   fi
   RULE_ARGS+=(--rule "$OUT/rules/$g-$s.rule" --drapes "$OUT/drapes/$g-$s")
@@ -92,7 +94,7 @@ if [ -x "$SENS" ]; then
   for gs in "tshirt XL" "dress M"; do
     set -- $gs
     f="$OUT/noise_floor_$1-$2.json"
-    if [ ! -f "$f" ] || [ "$OUT/drapes/$1-$2/positions.npy" -nt "$f" ]; then
+    if [ ! -f "$f" ] || [ "$OUT/drapes/$1-$2/positions.npy" -nt "$f" ] || [ "$SENS" -nt "$f" ]; then
       echo "== noise floor: $1 $2 =="
       "$SENS" --bodies "$OUT/bodies" --pattern "patterns/$1.json" --size "$2" --edge-cm "${EDGE:-0}" \
         ${JOBS[1]:+-j "${JOBS[1]}"} --json "$f" | tail -1

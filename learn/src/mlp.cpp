@@ -10,12 +10,16 @@
 namespace vfit::learn {
 
 Eigen::VectorXd Mlp::operator()(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  return W2 * (W1 * x + b1).array().tanh().matrix() + b2;
+  Eigen::VectorXd y = W2 * (W1 * x + b1).array().tanh().matrix() + b2;
+  if (W0.size()) y += W0 * x;
+  return y;
 }
 
 Eigen::MatrixXd Mlp::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& X) const {
   const Eigen::MatrixXd A = ((X * W1.transpose()).rowwise() + b1.transpose()).array().tanh();
-  return (A * W2.transpose()).rowwise() + b2.transpose();
+  Eigen::MatrixXd Y = (A * W2.transpose()).rowwise() + b2.transpose();
+  if (W0.size()) Y += X * W0.transpose();
+  return Y;
 }
 
 Eigen::VectorXd Mlp::parameters() const {
@@ -59,7 +63,8 @@ double mlp_loss(const Mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X, cons
   const double n = static_cast<double>(X.rows());
   const Eigen::MatrixXd Z = (X * net.W1.transpose()).rowwise() + net.b1.transpose();  // N × H
   const Eigen::MatrixXd A = Z.array().tanh();
-  const Eigen::MatrixXd R = ((A * net.W2.transpose()).rowwise() + net.b2.transpose()) - Y;  // N × out
+  Eigen::MatrixXd R = ((A * net.W2.transpose()).rowwise() + net.b2.transpose()) - Y;  // N × out
+  if (net.W0.size()) R += X * net.W0.transpose();
   const double loss = 0.5 * R.squaredNorm() / n + 0.5 * decay * (net.W1.squaredNorm() + net.W2.squaredNorm());
   if (grad) {
     // Backpropagation: dL/dW2 = Rᵀ A / n, dL/db2 = Σ R / n, δ = (R W2) ⊙ (1 − A²),

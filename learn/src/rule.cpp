@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[8] = {'V', 'F', 'I', 'T', 'R', 'U', 'L', 'E'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the network's skip-layer weights after b2 (version 1: none)
 
 std::uint64_t fnv1a(const char* data, size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -106,6 +106,7 @@ void Rule::validate(const std::string& what) const {
     fail("network is " + std::to_string(net.inputs()) + " → " + std::to_string(net.outputs()) + ", PCAs are " +
          std::to_string(body_pca.components()) + " → " + std::to_string(garment_pca.components()));
   if (body_scale.mean.size() != net.inputs() || garment_scale.mean.size() != net.outputs()) fail("standardisation size");
+  if (net.W0.size() && (net.W0.rows() != net.outputs() || net.W0.cols() != net.inputs())) fail("skip-layer weights size");
   if (garment_faces.size() > 0 && garment_faces.maxCoeff() >= garment_vertices()) fail("garment faces out of range");
 }
 
@@ -156,6 +157,7 @@ void write_rule(const fs::path& file, const Rule& r) {
   w.mat(r.net.b1);
   w.mat(r.net.W2);
   w.mat(r.net.b2);
+  w.mat(r.net.W0);
   w.mat(Eigen::MatrixXi(r.garment_faces));
   w.pod(fnv1a(w.buf.data(), w.buf.size()));
   write_bytes_atomic(file, w.buf.data(), w.buf.size());
@@ -170,7 +172,8 @@ Rule read_rule(const fs::path& file) {
   std::memcpy(&stored, r.buf.data() + r.end, 8);
   r.pos = 8;
   const auto version = r.pod<std::uint32_t>();
-  if (version != kVersion) throw InputError(file, "rule file version " + std::to_string(version) + " (this vfit reads 1)");
+  if (version != 1 && version != kVersion)
+    throw InputError(file, "rule file version " + std::to_string(version) + " (this vfit reads 1 and 2)");
   if (stored != fnv1a(r.buf.data(), r.end)) throw InputError(file, "corrupted rule file (checksum mismatch)");
   Rule rule;
   rule.garment = r.str();
@@ -185,6 +188,7 @@ Rule read_rule(const fs::path& file) {
   rule.net.b1 = r.mat<double>();
   rule.net.W2 = r.mat<double>();
   rule.net.b2 = r.mat<double>();
+  if (version >= 2) rule.net.W0 = r.mat<double>();
   rule.garment_faces = r.mat<int>();
   if (r.pos != r.end) throw InputError(file, "corrupted rule file (trailing bytes)");
   rule.validate(file.string());

@@ -135,23 +135,6 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
     }
     return sum / ntr;
   };
-  learn::TrainOptions mo = o.mlp;
-  double best = std::numeric_limits<double>::infinity();
-  for (int h : o.hidden)
-    for (double lam : o.decay) {
-      mo.decay = lam;
-      const double e = cv_error([&](const MatrixXd& Xa, const MatrixXd& Ya, const MatrixXd& Xb) {
-        learn::Mlp net = learn::make_mlp(kb, h, kg, mo.seed);
-        learn::train_mlp(net, Xa, Ya, mo);
-        return net.evaluate(Xb);
-      });
-      rep.cv.push_back({h, lam, 1000 * e});
-      if (e < best) {
-        best = e;
-        rep.hidden = h;
-        rep.decay = lam;
-      }
-    }
   double best_ridge = std::numeric_limits<double>::infinity();
   for (double lam : o.ridge) {
     const double e = cv_error([&](const MatrixXd& Xa, const MatrixXd& Ya, const MatrixXd& Xb) {
@@ -164,9 +147,41 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
       rep.ridge = lam;
     }
   }
+  learn::TrainOptions mo = o.mlp;
+  // The network: with skip-layer connections (TrainRuleOptions::skip_layer) its linear part is
+  // the ridge regression of the same rows, fixed, and its hidden layer starts silent (W2 = 0):
+  // training then fits what the linear map misses, and early stopping keeps the linear map
+  // where the hidden layer does not help on the held-out rows.
+  auto make_net = [&](const MatrixXd& Xa, const MatrixXd& Ya, int h) {
+    learn::Mlp net = learn::make_mlp(kb, h, kg, mo.seed);
+    if (o.skip_layer) {
+      Ridge r;
+      r.fit(Xa, Ya, rep.ridge);
+      net.W0 = r.W.topRows(kb).transpose();
+      net.b2 = r.W.row(kb).transpose();
+      net.W2.setZero();
+    }
+    return net;
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (int h : o.hidden)
+    for (double lam : o.decay) {
+      mo.decay = lam;
+      const double e = cv_error([&](const MatrixXd& Xa, const MatrixXd& Ya, const MatrixXd& Xb) {
+        learn::Mlp net = make_net(Xa, Ya, h);
+        learn::train_mlp(net, Xa, Ya, mo);
+        return net.evaluate(Xb);
+      });
+      rep.cv.push_back({h, lam, 1000 * e});
+      if (e < best) {
+        best = e;
+        rep.hidden = h;
+        rep.decay = lam;
+      }
+    }
   // The final network on every training body.
   mo.decay = rep.decay;
-  rule.net = learn::make_mlp(kb, rep.hidden, kg, mo.seed);
+  rule.net = make_net(X, Y, rep.hidden);
   rep.epochs = learn::train_mlp(rule.net, X, Y, mo).epochs;
   Ridge ridge;
   ridge.fit(X, Y, rep.ridge);

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -68,6 +70,36 @@ TEST(Mlp, BackpropagationMatchesFiniteDifferences) {
   }
 }
 
+// Skip-layer connections: the fixed linear part W0·x adds to the output, the gradient of the
+// trained parameters stays exact (finite differences), and a network whose hidden layer is
+// silent (W2 = 0) is exactly its linear part.
+TEST(Mlp, SkipLayerAddsTheLinearMapAndKeepsTheGradientExact) {
+  Mlp net = make_mlp(5, 7, 3, 42);
+  const Eigen::MatrixXd X = low_rank(11, 5, 5, 2), Y = low_rank(11, 3, 3, 3);
+  const Eigen::MatrixXd before = net.evaluate(X);
+  net.W0 = low_rank(3, 5, 3, 9);
+  EXPECT_LT((net.evaluate(X) - before - X * net.W0.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((net(X.row(3).transpose()) - net.evaluate(X).row(3).transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  Eigen::VectorXd g;
+  mlp_loss(net, X, Y, 0.01, &g);
+  const Eigen::VectorXd t = net.parameters();
+  ASSERT_EQ(t.size(), g.size());
+  Mlp probe = net;
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    Eigen::VectorXd a = t, b = t;
+    a(i) += 1e-6;
+    b(i) -= 1e-6;
+    probe.set_parameters(a);
+    const double la = mlp_loss(probe, X, Y, 0.01);
+    probe.set_parameters(b);
+    const double lb = mlp_loss(probe, X, Y, 0.01);
+    EXPECT_NEAR(g(i), (la - lb) / 2e-6, 1e-6 * (1 + std::abs(g(i)))) << i;
+  }
+  net.W2.setZero();
+  net.b2 = Eigen::Vector3d(0.1, -0.2, 0.3);
+  EXPECT_LT((net.evaluate(X) - ((X * net.W0.transpose()).rowwise() + net.b2.transpose())).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(Mlp, FitsAPlantedSmoothFunctionAndIsDeterministic) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -107,6 +139,7 @@ Rule small_rule() {
   r.garment_scale = fit_standardizer(cg);
   r.net = make_mlp(4, 5, 3, 1);
   train_mlp(r.net, r.body_scale.apply(cb), r.garment_scale.apply(cg), {200});
+  r.net.W0 = low_rank(3, 4, 3, 11);  // skip-layer weights (mlp.hpp), stored since version 2
   r.garment_faces.resize(2, 3);
   r.garment_faces << 0, 1, 2, 2, 3, 4;
   return r;
@@ -125,6 +158,7 @@ TEST(Rule, RoundTripsBitExactlyAndPredictsTheSame) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(back.garment, "tshirt");
   EXPECT_EQ(back.net.parameters(), r.net.parameters());
+  EXPECT_EQ(back.net.W0, r.net.W0);
   const RowMatrixX3d body = Eigen::Map<const RowMatrixX3d>(r.body_pca.mean.data(), 10, 3);
   EXPECT_EQ(back.predict(body), r.predict(body));
   EXPECT_EQ(r.predict(body).rows(), 8);
@@ -133,6 +167,40 @@ TEST(Rule, RoundTripsBitExactlyAndPredictsTheSame) {
   const RowMatrixX3d bumped = body.array() + 0.01;
   EXPECT_LT((plain.predict(bumped) - r.predict(bumped)).cwiseAbs().maxCoeff(), 1e-5);
   EXPECT_GT((plain.predict(bumped) - r.predict(body)).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// A version-1 file (written before the skip-layer weights existed) is still read, as a network
+// without them: made here from a version-2 file of a rule without skip weights by dropping the
+// empty W0 field, setting the version to 1 and recomputing the FNV-1a checksum.
+TEST(Rule, ReadsVersionOneFilesWithoutSkipLayerWeights) {
+  Rule r = small_rule();
+  r.net.W0.resize(0, 0);
+  write_rule(tmp("v2.rule"), r);
+  std::ifstream f(tmp("v2.rule"), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), {});
+  const size_t faces = 16 + 4 * static_cast<size_t>(r.garment_faces.size());
+  const size_t w0 = bytes.size() - 8 - faces - 16;
+  std::uint64_t rows = 1, cols = 1;
+  std::memcpy(&rows, bytes.data() + w0, 8);
+  std::memcpy(&cols, bytes.data() + w0 + 8, 8);
+  ASSERT_EQ(rows, 0u);
+  ASSERT_EQ(cols, 0u);
+  std::string v1 = bytes.substr(0, w0) + bytes.substr(w0 + 16, faces);
+  const std::uint32_t one = 1;
+  std::memcpy(v1.data() + 8, &one, 4);
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : v1) h = (h ^ c) * 1099511628211ull;
+  v1.append(reinterpret_cast<const char*>(&h), 8);
+  std::ofstream(tmp("v1.rule"), std::ios::binary) << v1;
+  const Rule back = read_rule(tmp("v1.rule"));
+  EXPECT_EQ(back.net.W0.size(), 0);
+  const RowMatrixX3d body = Eigen::Map<const RowMatrixX3d>(r.body_pca.mean.data(), 10, 3);
+  EXPECT_EQ(back.predict(body), read_rule(tmp("v2.rule")).predict(body));
+  // A version this vfit does not know is refused.
+  const std::uint32_t three = 3;
+  std::memcpy(v1.data() + 8, &three, 4);
+  std::ofstream(tmp("v3.rule"), std::ios::binary) << v1;
+  EXPECT_THROW(read_rule(tmp("v3.rule")), InputError);
 }
 
 TEST(Rule, CorruptedTruncatedAndMismatchedInputsAreRejected) {

@@ -1,7 +1,12 @@
 #pragma once
 /// \file mlp.hpp
 /// A single-hidden-layer, fully connected feed-forward network, y = W2·tanh(W1·x + b1) + b2,
-/// trained by backpropagation on a mean-squared error with weight decay (L2 on W1 and W2).
+/// optionally with skip-layer connections W0·x from the inputs straight to the outputs (Ripley
+/// 1996, "Pattern Recognition and Neural Networks", §5.2; R's nnet `skip = TRUE`), trained by
+/// backpropagation on a mean-squared error with weight decay (L2 on W1 and W2). The skip
+/// weights are held fixed while training (set them first, e.g. to a ridge regression: the hidden
+/// layer then learns what the linear map misses, and with W2 starting at zero the network starts
+/// as that linear map).
 /// The optimiser is full-batch Adam (Kingma & Ba 2015) with early stopping on a held-out share
 /// of the training set; initialisation is seeded (Glorot), so training is deterministic.
 #include <Eigen/Core>
@@ -15,6 +20,7 @@ struct Mlp {
   Eigen::VectorXd b1;  ///< H
   Eigen::MatrixXd W2;  ///< out × H
   Eigen::VectorXd b2;  ///< out
+  Eigen::MatrixXd W0;  ///< out × in skip-layer weights, or empty (none); not trained by train_mlp
 
   int inputs() const { return static_cast<int>(W1.cols()); }
   int hidden() const { return static_cast<int>(W1.rows()); }
@@ -22,7 +28,7 @@ struct Mlp {
   Eigen::VectorXd operator()(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// Row-wise evaluation of N inputs (N × in) → N × out.
   Eigen::MatrixXd evaluate(const Eigen::Ref<const Eigen::MatrixXd>& X) const;
-  /// All parameters as one vector (W1, b1, W2, b2, column-major) and back.
+  /// The trained parameters as one vector (W1, b1, W2, b2, column-major; not W0) and back.
   Eigen::VectorXd parameters() const;
   void set_parameters(const Eigen::Ref<const Eigen::VectorXd>& theta);
 };

@@ -4,7 +4,8 @@
 /// PCA (20 components in the study), the garment PCA (10), the standardisation of both
 /// coefficient sets, the MLP between them and the garment topology.
 ///
-/// File format (binary, little-endian, version 1): the magic "VFITRULE", u32 version, then
+/// File format (binary, little-endian, version 2; version 1, without the network's skip-layer
+/// weights, is still read): the magic "VFITRULE", u32 version, then
 /// length-prefixed fields (strings: u64 length + bytes; arrays: u64 rows, u64 cols + doubles or
 /// i32), and last a u64 FNV-1a checksum of every byte before it. A truncated file, a checksum
 /// mismatch, a wrong magic or version, or inconsistent dimensions are rejected with InputError

@@ -34,6 +34,9 @@ struct TrainRuleOptions {
   /// training-size curve of bench/table1.sh).
   int max_training = 0;
   learn::TrainOptions mlp;  ///< epochs, learning rate, early stopping; decay is overridden
+  /// Skip-layer connections (mlp.hpp): the network's linear part is the cross-validated ridge
+  /// regression, its hidden layer learns the rest. Off: the plain network of the original work.
+  bool skip_layer = true;
 };
 
 /// Errors of one method on the test bodies (m).
