@@ -265,6 +265,15 @@ void add_table1_command(CLI::App& app) {
       }
       return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
     }, -1);
+    row("self-intersecting garment triangle pairs: PBS / learned / refined (sum)", [](const Entry& e) {
+      int p = 0, b = 0, r = 0;
+      for (const auto& x : e.eval.bodies) {
+        p += x.self_pbs;
+        b += x.self_before;
+        r += x.self_after;
+      }
+      return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
+    }, -1);
     row("warm (the same body repeated): prediction / penetration removal, s", [](const Entry& e) {
       return fmt("%.5f", e.eval.mean(&BE::predict_time)) + " / " + fmt("%.5f", e.eval.mean(&BE::refine_time));
     }, -1);
@@ -278,6 +287,9 @@ void add_table1_command(CLI::App& app) {
     }, -1);
     row("  garment edges through the body: learned / refined (sum)", [](const Entry& e) {
       return e.full ? std::to_string(e.full->edges_before) + " / " + std::to_string(e.full->edges_after) : std::string("-");
+    }, -1);
+    row("  self-intersecting garment triangle pairs: learned / refined (sum)", [](const Entry& e) {
+      return e.full ? std::to_string(e.full->self_before) + " / " + std::to_string(e.full->self_after) : std::string("-");
     }, -1);
     row("PBS drape (vfit sim), s per body", [](const Entry& e) { return fmt("%.1f", e.eval.mean(&BE::pbs_time)); }, -1);
     // The noise floor: how much the PBS drape itself moves under tiny body changes.
@@ -338,7 +350,8 @@ void add_table1_command(CLI::App& app) {
         ej["full_resolution"] = {{"vertices", e.full->vertices}, {"predict_time_s", e.full->predict_time},
                                  {"refine_time_s", e.full->refine_time}, {"inside_before", e.full->inside_before},
                                  {"inside_after", e.full->inside_after}, {"edges_through_before", e.full->edges_before},
-                                 {"edges_through_after", e.full->edges_after}};
+                                 {"edges_through_after", e.full->edges_after}, {"self_intersections_before", e.full->self_before},
+                                 {"self_intersections_after", e.full->self_after}};
       ej["drape_dataset"] = e.data.garment;
       js["rules"].push_back(ej);
     }

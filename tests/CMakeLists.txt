@@ -15,7 +15,7 @@ vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/te
 vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp body/test_measurements.cpp
               body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render)
 vfit_add_test(test_patterns SOURCES patterns/test_pattern.cpp patterns/test_panel_mesh.cpp LIBS vfit::patterns)
-vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/test_drape.cpp sim/test_cusick.cpp sim/test_static_equilibrium.cpp sim/test_welding.cpp
+vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/test_drape.cpp sim/test_cusick.cpp sim/test_static_equilibrium.cpp sim/test_welding.cpp sim/test_self_intersections.cpp
               LIBS vfit::sim vfit::body)
 target_compile_definitions(test_sim PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 vfit_add_test(test_learn SOURCES learn/test_learn.cpp LIBS vfit::learn)

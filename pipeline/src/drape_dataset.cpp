@@ -35,6 +35,7 @@ nlohmann::json to_json(const DrapeRecord& r) {
           {"window_speed_mm_s", 1000 * r.window_speed},
           {"penetrations", r.penetrations},
           {"edges_through_body", r.edges_through},
+          {"self_intersecting_triangle_pairs", r.self_intersections},
           {"static_residual_of_weight", r.static_residual},
           {"steps", r.steps}};
 }
@@ -51,6 +52,7 @@ DrapeRecord drape_record_from_json(const nlohmann::json& j) {
   r.window_speed = j.value("window_speed_mm_s", 0.0) / 1000;
   r.penetrations = j.value("penetrations", 0);
   r.edges_through = j.value("edges_through_body", 0);
+  r.self_intersections = j.value("self_intersecting_triangle_pairs", -1);
   r.static_residual = j.value("static_residual_of_weight", -1.0);
   r.steps = j.value("steps", 0);
   return r;
@@ -99,6 +101,7 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
     r.max_seam_gap = d.max_seam_gap;
     r.penetrations = d.penetrations;
     r.edges_through = d.edges_through;
+    r.self_intersections = d.self_intersections;
     if (d.equilibrium) r.static_residual = d.equilibrium->residual;
     r.steps = d.sewing.steps + d.draping.steps + d.fine.steps;
     // The last phase decides: the fine relaxation when draped coarse to fine.
@@ -143,15 +146,15 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
 
 std::string md_table(const std::vector<DrapeRecord>& rows) {
   std::ostringstream md;
-  md << "| body | split | class | status | wall s | seam gap mm | net motion mm/s | penetrating | edges through body | static residual (weights) | steps | reason |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| body | split | class | status | wall s | seam gap mm | net motion mm/s | penetrating | edges through body | self-intersecting triangle pairs | static residual (weights) | steps | reason |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const auto& r : rows) {
     char residual[32] = "—";
     if (r.static_residual >= 0) std::snprintf(residual, sizeof residual, "%.3g", r.static_residual);
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %.1f | %.2f | %.1f | %d | %d | %s | %d | %s |\n", r.id.c_str(),
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %.1f | %.2f | %.1f | %d | %d | %d | %s | %d | %s |\n", r.id.c_str(),
                   r.split.c_str(), r.size_class.c_str(), r.status.c_str(), r.wall_time, 1000 * r.max_seam_gap,
-                  1000 * r.window_speed, r.penetrations, r.edges_through, residual, r.steps, r.reason.c_str());
+                  1000 * r.window_speed, r.penetrations, r.edges_through, r.self_intersections, residual, r.steps, r.reason.c_str());
     md << line;
   }
   return md.str();

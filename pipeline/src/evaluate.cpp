@@ -5,6 +5,7 @@
 #include "vfit/pipeline/metrics.hpp"
 #include "vfit/sim/collider.hpp"
 #include "vfit/sim/drape.hpp"
+#include "vfit/sim/self_intersections.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -130,6 +131,9 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
     b.edges_pbs = sim::count_edges_through(TriMesh{T, rule.garment_faces}, collider);
     b.edges_before = sim::count_edges_through(TriMesh{pred, rule.garment_faces}, collider);
     b.edges_after = sim::count_edges_through(TriMesh{rr.garment, rule.garment_faces}, collider);
+    b.self_pbs = sim::count_self_intersections(TriMesh{T, rule.garment_faces});
+    b.self_before = sim::count_self_intersections(TriMesh{pred, rule.garment_faces});
+    b.self_after = sim::count_self_intersections(TriMesh{rr.garment, rule.garment_faces});
     ev.bodies.push_back(b);
   }
   std::vector<RowMatrixX3d> bodies;
@@ -159,6 +163,8 @@ TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX
     t.inside_after += sim::count_penetrations(cold.refined[k], collider);
     t.edges_before += sim::count_edges_through(TriMesh{cold.prediction[k], rule.garment_faces}, collider);
     t.edges_after += sim::count_edges_through(TriMesh{cold.refined[k], rule.garment_faces}, collider);
+    t.self_before += sim::count_self_intersections(TriMesh{cold.prediction[k], rule.garment_faces});
+    t.self_after += sim::count_self_intersections(TriMesh{cold.refined[k], rule.garment_faces});
   }
   return t;
 }
@@ -183,6 +189,9 @@ nlohmann::json to_json(const Evaluation& e) {
                            {"edges_through_pbs", b.edges_pbs},
                            {"edges_through_before", b.edges_before},
                            {"edges_through_after", b.edges_after},
+                           {"self_intersections_pbs", b.self_pbs},
+                           {"self_intersections_before", b.self_before},
+                           {"self_intersections_after", b.self_after},
                            {"pbs_time_s", b.pbs_time}});
   return j;
 }
@@ -211,6 +220,9 @@ Evaluation evaluation_from_json(const nlohmann::json& j) {
     x.edges_pbs = b.value("edges_through_pbs", -1);
     x.edges_before = b.value("edges_through_before", -1);
     x.edges_after = b.value("edges_through_after", -1);
+    x.self_pbs = b.value("self_intersections_pbs", -1);
+    x.self_before = b.value("self_intersections_before", -1);
+    x.self_after = b.value("self_intersections_after", -1);
     x.pbs_time = b.at("pbs_time_s").get<double>();
     e.bodies.push_back(x);
   }

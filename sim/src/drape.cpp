@@ -1,6 +1,7 @@
 #include "vfit/sim/drape.hpp"
 
 #include "vfit/sim/garment_upsampling.hpp"
+#include "vfit/sim/self_intersections.hpp"
 #include "vfit/sim/sewn_model.hpp"
 
 #include <algorithm>
@@ -85,6 +86,7 @@ void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const
   for (const auto& [i, j] : g.stitches) r.max_seam_gap = std::max(r.max_seam_gap, (X.row(i) - X.row(j)).norm());
   r.penetrations = count_penetrations(X, body);
   r.edges_through = count_edges_through(r.garment, body);
+  r.self_intersections = count_self_intersections(r.garment);
   std::tie(r.max_strain, r.mean_strain) = sim.strain();
 }
 
@@ -174,6 +176,7 @@ nlohmann::json to_json(const DrapeResult& r) {
                       {"max_seam_gap_mm", 1000 * r.max_seam_gap},
                       {"penetrations", r.penetrations},
                       {"edges_through_body", r.edges_through},
+                      {"self_intersecting_triangle_pairs", r.self_intersections},
                       {"max_strain", r.max_strain},
                       {"mean_strain", r.mean_strain},
                       {"wall_time_s", r.wall_time},

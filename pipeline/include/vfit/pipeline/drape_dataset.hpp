@@ -60,6 +60,7 @@ struct DrapeRecord {
   double window_speed = 0;                 ///< m/s, net motion over the last rest window (99.5 % quantile; of the fine relaxation when draped coarse to fine)
   int penetrations = 0, steps = 0;
   int edges_through = 0;         ///< garment edges through the body (sim::count_edges_through)
+  int self_intersections = 0;    ///< intersecting triangle pairs of the drape (sim::count_self_intersections; −1: not recorded)
   double static_residual = -1;   ///< largest static residual, vertex weights (-1: no Newton finish)
   bool usable() const { return status == "ok"; }
 };

@@ -33,6 +33,8 @@ struct BodyEvaluation {
   int inside_pbs = 0, inside_before = 0, inside_after = 0;  ///< vertices inside the body (winding number)
   /// garment edges through the body surface (sim::count_edges_through): PBS, learned, refined
   int edges_pbs = 0, edges_before = 0, edges_after = 0;
+  /// intersecting triangle pairs of the garment (sim::count_self_intersections): PBS, learned, refined
+  int self_pbs = 0, self_before = 0, self_after = 0;
   double pbs_time = 0;                       ///< s, wall time of the PBS drape of this body
 };
 
@@ -58,6 +60,7 @@ struct TimingEvaluation {
   double predict_time = 0, refine_time = 0;  ///< s, cold (each call on another body than the last), medians per body, mean
   int inside_before = 0, inside_after = 0;
   int edges_before = 0, edges_after = 0;  ///< garment edges through the body, summed
+  int self_before = 0, self_after = 0;    ///< self-intersecting triangle pairs, summed
 };
 /// With `coarse_space`, the two-level refinement (refiner.hpp) is timed.
 TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX3d>& bodies, const EvaluateOptions& options = {},

@@ -109,6 +109,7 @@ struct DrapeResult {
   double max_seam_gap = 0;  ///< m
   int penetrations = 0;     ///< garment vertices inside the body (winding number test)
   int edges_through = 0;    ///< garment edges that meet the body surface (count_edges_through)
+  int self_intersections = 0;  ///< intersecting triangle pairs of the welded garment (self_intersections.hpp)
   double max_strain = 0, mean_strain = 0;
   double wall_time = 0;     ///< s
 };
