@@ -54,8 +54,8 @@ void add_bodies_command(CLI::App& app) {
       "Classes follow JIS L 4005:2001 by bust girth: S [72, 79.5), M [79.5, 86.5), L [86.5, 94] cm.");
   cmd->add_option("-o,--output", args->output, "output folder")->capture_default_str();
   cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
-  cmd->add_option("--per-class", args->per_class, "bodies per size class")->capture_default_str()->check(CLI::Range(1, 1000));
-  cmd->add_option("--test-per-class", args->test_per_class, "test bodies per size class")->capture_default_str()->check(CLI::Range(0, 1000));
+  cmd->add_option("--per-class", args->per_class, "bodies per size class")->capture_default_str()->check(in_range(1, 1000));
+  cmd->add_option("--test-per-class", args->test_per_class, "test bodies per size class")->capture_default_str()->check(in_range(0, 1000));
   cmd->add_flag("--no-sheet", args->no_sheet, "skip the contact sheet");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bars");
   cmd->callback([args] {

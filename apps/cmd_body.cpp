@@ -34,10 +34,10 @@ void add_body_command(CLI::App& app) {
       "Measurements are fitted within 0.5 cm; requests the model cannot reach are refused.\n"
       "The mesh is the hm08 skin (13,380 vertices, metres, +Y up, feet on y = 0); a sidecar\n"
       "<output>.json holds the sliders, the measurements and the joint positions.");
-  cmd->add_option("--height", args->height, "body height in metres (e.g. 1.60)")->check(CLI::Range(0.5, 2.5));
-  cmd->add_option("--bust", args->bust, "bust girth in cm")->check(CLI::Range(30.0, 200.0));
-  cmd->add_option("--waist", args->waist, "waist girth in cm")->check(CLI::Range(30.0, 200.0));
-  cmd->add_option("--hips", args->hips, "hip girth in cm")->check(CLI::Range(30.0, 200.0));
+  cmd->add_option("--height", args->height, "body height in metres (e.g. 1.60)")->check(in_range(0.5, 2.5));
+  cmd->add_option("--bust", args->bust, "bust girth in cm")->check(in_range(30.0, 200.0));
+  cmd->add_option("--waist", args->waist, "waist girth in cm")->check(in_range(30.0, 200.0));
+  cmd->add_option("--hips", args->hips, "hip girth in cm")->check(in_range(30.0, 200.0));
   cmd->add_option("--sliders", args->sliders, "JSON file of MakeHuman slider values instead of measurements")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "output mesh (.obj, .ply or .glb)")->required();

@@ -52,21 +52,21 @@ void add_dataset_command(CLI::App& app) {
   cmd->add_option("--size", a->opt.size, "garment size (default: the file's default)");
   cmd->add_option("--bodies", a->bodies, "body dataset folder (from vfit bodies)")->capture_default_str();
   cmd->add_option("-o,--output", a->output, "output folder");
-  cmd->add_option("--edge-cm", a->edge_cm, "garment mesh resolution in cm (default: the pattern's)")->check(CLI::Range(0.2, 20.0));
-  cmd->add_option("--shard", a->shard, "K/N: drape only bodies K, K+N, K+2N, … (0-based)");
-  cmd->add_option("-j,--threads", a->opt.threads, "parallel drapes (default: one per core)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--edge-cm", a->edge_cm, "garment mesh resolution in cm (default: the pattern's)")->check(in_range(0.2, 20.0));
+  cmd->add_option("--shard", a->shard, "K/N: drape only bodies K, K+N, K+2N, … (0-based)")->check(shard_spec());
+  cmd->add_option("-j,--threads", a->opt.threads, "parallel drapes (default: one per core)")->check(in_range(1, 1024));
   cmd->add_option("--only", a->opt.only, "drape only these body ids (e.g. body_000 body_038)");
   cmd->add_option("--accept-seam-gap-mm", a->opt.accept_seam_gap, "largest seam gap of a usable drape, mm")
-      ->transform([](std::string s) { return std::to_string(std::stod(s) / 1000); })
+      ->transform(thousandths(0.0, 100.0))
       ->default_str("2");
-  cmd->add_option("--max-drape-s", a->opt.drape.rest.max_time, "longest draping phase, simulated s")->capture_default_str();
+  cmd->add_option("--max-drape-s", a->opt.drape.rest.max_time, "longest draping phase, simulated s")->capture_default_str()->check(in_range(0.1, 100.0));
   cmd->add_option("--rest-speed-mm-s", a->opt.drape.rest.rest_speed,
                   "at rest when the net motion over the 1 s rest window stays below this (99.5% of vertices), mm/s; "
                   "drapes coarse to fine (the default at full resolution) are judged by their fine relaxation (2 mm/s)")
-      ->transform([](std::string s) { return std::to_string(std::stod(s) / 1000); })
+      ->transform(thousandths(0.01, 1000.0))
       ->default_str(std::to_string(1000 * a->opt.drape.rest.rest_speed).substr(0, 3));
   cmd->add_option("--accept-penetrating", a->opt.accept_penetrating, "most vertices inside the body in a usable drape")
-      ->capture_default_str()->check(CLI::Range(0, 1 << 30));
+      ->capture_default_str()->check(in_range(0, 1 << 30));
   cmd->add_flag("--retry-failed", a->opt.retry_failed, "rerun bodies whose earlier drape failed");
   cmd->add_flag("--from-scratch", a->opt.from_scratch,
                 "sew and drape every body from scratch (default: continue from the reference drape)");

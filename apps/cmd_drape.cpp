@@ -4,6 +4,7 @@
 #include "body_output.hpp"
 #include "frame_writer.hpp"
 
+#include "vfit/core/atomic_file.hpp"
 #include "vfit/body/body_model.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/mesh_io.hpp"
@@ -54,25 +55,29 @@ void add_drape_command(CLI::App& app) {
   cmd->add_option("--size", a->size, "garment size (default: the file's default)");
   cmd->add_option("--body", a->body, "body mesh written by vfit body / vfit bodies (with its .json sidecar)")->required();
   cmd->add_option("-o,--output", a->output, "draped garment (.ply, .obj, .glb)")->required();
-  cmd->add_option("--edge-cm", a->edge_cm, "mesh resolution in cm (default: the pattern's)")->check(CLI::Range(0.2, 20.0));
+  cmd->add_option("--edge-cm", a->edge_cm, "mesh resolution in cm (default: the pattern's)")->check(in_range(0.2, 20.0));
   cmd->add_option("--frames", a->frames, "folder for intermediate frames (every 0.1 s)");
   cmd->add_option("--png", a->png, "also render the garment on the body, front and side");
   cmd->add_option("--integrator", a->integrator, "newton (Baraff-Witkin) or projective (local/global, experimental)")
       ->check(CLI::IsMember({"newton", "projective"}))
       ->capture_default_str();
-  cmd->add_option("--damping", a->damping, "mass damping while sewing and draping, 1/s")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
-  cmd->add_option("--max-drape-s", a->max_drape, "longest draping phase, simulated s")->capture_default_str()->check(CLI::Range(0.1, 100.0));
+  cmd->add_option("--damping", a->damping, "mass damping while sewing and draping, 1/s")->capture_default_str()->check(in_range(0.0, 1000.0));
+  cmd->add_option("--max-drape-s", a->max_drape, "longest draping phase, simulated s")->capture_default_str()->check(in_range(0.1, 100.0));
   cmd->add_option("--coarse-cm", a->coarse_cm,
                   "sew and drape meshed at this edge length first, then relax at the garment's own mesh (0: off; "
                   "used when the coarse mesh has under half the vertices)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 20.0));
+      ->check(in_range(0.0, 20.0));
   cmd->add_option("--from", a->from,
                   "continue from this reference drape (a vfit drape output of the same pattern and size; its sidecar names "
                   "its body): the body morphs from the reference's to --body with the cloth in contact, then settles")
       ->check(CLI::ExistingFile);
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
+    refuse_overwrite("-o", a->output, {a->pattern, a->body, a->from});
+    ensure_parent_dir(a->output);
+    if (!a->png.empty()) ensure_parent_dir(a->png);
+    if (!a->png.empty()) refuse_overwrite("--png", a->png, {a->pattern, a->body, a->from, a->output});
     const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
     const body::Body b = load_body_with_joints(a->body);
     const sim::Garment g = sim::make_garment(a->pattern, size, a->edge_cm / 100.0);

@@ -57,10 +57,11 @@ void add_pattern_command(CLI::App& app) {
   mesh->add_option("--size", mesh_args->size, "size to mesh (default: the file's default size)");
   mesh->add_option("-o,--output", mesh_args->output, "flat mesh (.obj, .ply, .glb), metres, z = 0")->required();
   mesh->add_option("--edge-cm", mesh_args->edge_cm, "target edge length in cm (default: the file's resolution)")
-      ->check(CLI::Range(0.1, 20.0));
+      ->check(in_range(0.1, 20.0));
   mesh->add_option("--min-angle", mesh_args->min_angle, "minimum triangle angle, degrees")->capture_default_str()
-      ->check(CLI::Range(5.0, 30.0));
+      ->check(in_range(5.0, 30.0));
   mesh->callback([a = mesh_args] {
+    refuse_overwrite("-o", a->output, {a->file});
     const std::string size = a->size.empty() ? patterns::default_size(a->file) : a->size;
     const auto pat = patterns::load_pattern(a->file, size);
     patterns::MeshOptions opt;
@@ -96,6 +97,7 @@ void add_pattern_command(CLI::App& app) {
   svg->add_option("--size", svg_args->size, "size drawn bold with edge names (default: the file's default)");
   svg->add_option("-o,--output", svg_args->output, "SVG file")->required();
   svg->callback([a = svg_args] {
+    refuse_overwrite("-o", a->output, {a->file});
     write_text_atomic(a->output, patterns::pattern_svg(a->file, a->size));
     std::printf("wrote %s\n", a->output.c_str());
   });
@@ -106,6 +108,7 @@ void add_pattern_command(CLI::App& app) {
   exp->add_option("--size", exp_args->size, "size to export")->required();
   exp->add_option("-o,--output", exp_args->output, "output pattern file (.json)")->required();
   exp->callback([a = exp_args] {
+    refuse_overwrite("-o", a->output, {a->file});
     write_text_atomic(a->output, patterns::export_size(a->file, a->size));
     std::printf("wrote %s\n", a->output.c_str());
   });

@@ -3,6 +3,7 @@
 
 #include "body_output.hpp"
 
+#include "vfit/core/atomic_file.hpp"
 #include "vfit/body/body_fit.hpp"
 #include "vfit/body/body_model.hpp"
 #include "vfit/core/error.hpp"
@@ -35,10 +36,10 @@ void add_predict_command(CLI::App& app) {
       "The body must have the vfit body topology (from vfit body / vfit bodies).");
   cmd->add_option("--rule", a->rule, "rule file (from vfit train)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--body", a->body, "body mesh (vfit topology)");
-  cmd->add_option("--height", a->height, "body height in metres, instead of --body")->check(CLI::Range(0.5, 2.5));
-  cmd->add_option("--bust", a->bust, "bust girth in cm")->check(CLI::Range(30.0, 200.0));
-  cmd->add_option("--waist", a->waist, "waist girth in cm")->check(CLI::Range(30.0, 200.0));
-  cmd->add_option("--hips", a->hips, "hip girth in cm")->check(CLI::Range(30.0, 200.0));
+  cmd->add_option("--height", a->height, "body height in metres, instead of --body")->check(in_range(0.5, 2.5));
+  cmd->add_option("--bust", a->bust, "bust girth in cm")->check(in_range(30.0, 200.0));
+  cmd->add_option("--waist", a->waist, "waist girth in cm")->check(in_range(30.0, 200.0));
+  cmd->add_option("--hips", a->hips, "hip girth in cm")->check(in_range(30.0, 200.0));
   cmd->add_option("-o,--output", a->output, "predicted garment (.ply, .obj, .glb)")->required();
   cmd->add_option("--png", a->png, "also render garment on body, front and side");
   cmd->add_flag("--no-refine", a->no_refine, "skip the interpenetration removal");
@@ -46,6 +47,10 @@ void add_predict_command(CLI::App& app) {
   cmd->callback([a] {
     const bool by_measure = a->height || a->bust || a->waist || a->hips;
     if (by_measure == !a->body.empty()) throw CLI::ValidationError("body", "give either --body or measurements (--height --bust …)");
+    refuse_overwrite("-o", a->output, {a->rule, a->body});
+    ensure_parent_dir(a->output);
+    if (!a->png.empty()) ensure_parent_dir(a->png);
+    if (!a->png.empty()) refuse_overwrite("--png", a->png, {a->rule, a->body, a->output});
     const learn::Rule rule = learn::read_rule(a->rule);
     TriMesh body;
     nlohmann::json side = {{"rule", a->rule}, {"garment", rule.garment}, {"size", rule.size}};

@@ -16,12 +16,12 @@ namespace vfit::app {
 
 void add_refine_options(CLI::App& cmd, refine::RefineOptions& o) {
   cmd.add_option("--clearance-mm", o.clearance, "clearance ε kept from the body, mm")
-      ->transform([](std::string s) { return std::to_string(std::stod(s) / 1000); })
+      ->transform(thousandths(0.0, 50.0))
       ->default_str(std::to_string(1000 * o.clearance).substr(0, 3));
-  cmd.add_option("--w-penetration", o.w_penetration, "weight of the penetration term")->capture_default_str();
-  cmd.add_option("--w-smoothness", o.w_smoothness, "weight of the smoothness term")->capture_default_str();
-  cmd.add_option("--w-damping", o.w_damping, "weight of the damping term")->capture_default_str();
-  cmd.add_option("--refine-iterations", o.iterations, "least-squares solves at most")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd.add_option("--w-penetration", o.w_penetration, "weight of the penetration term")->capture_default_str()->check(above(0.0, 1e12));
+  cmd.add_option("--w-smoothness", o.w_smoothness, "weight of the smoothness term")->capture_default_str()->check(in_range(0.0, 1e12));
+  cmd.add_option("--w-damping", o.w_damping, "weight of the damping term")->capture_default_str()->check(above(0.0, 1e12));
+  cmd.add_option("--refine-iterations", o.iterations, "least-squares solves at most")->capture_default_str()->check(in_range(1, 100));
   cmd.add_flag("!--vertex-contact-only", o.edge_points,
                "penetration term on the garment vertices only (default: also on every edge midpoint, so that no "
                "body feature passes between two vertices)");
@@ -32,6 +32,7 @@ void add_refine_command(CLI::App& app) {
   struct Args {
     std::string body, garment, reference, output;
     refine::RefineOptions opt;
+    bool in_place = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("refine", "Move a garment just outside a body, keeping its shape (DRAPE refinement).");
@@ -41,8 +42,11 @@ void add_refine_command(CLI::App& app) {
   cmd->add_option("--body", a->body, "body mesh (vfit topology)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--garment", a->garment, "garment mesh to refine")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", a->output, "refined garment")->required();
+  cmd->add_flag("--in-place", a->in_place, "allow -o to be the --garment file itself (it is replaced)");
   add_refine_options(*cmd, a->opt);
   cmd->callback([a] {
+    refuse_overwrite("-o", a->output, {a->body});
+    if (!a->in_place) refuse_overwrite("-o", a->output, {a->garment});
     const TriMesh body = body::read_body_mesh(a->body);
     const TriMesh g = read_mesh(a->garment);
     if (!g.V.allFinite()) throw InputError(a->garment, "non-finite vertex positions");

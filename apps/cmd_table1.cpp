@@ -155,7 +155,7 @@ void add_table1_command(CLI::App& app) {
   cmd->add_option("--rule", a->rules, "rule files (from vfit train), in pairs with --drapes")->required();
   cmd->add_option("--drapes", a->drapes, "drape dataset folder of each rule")->required();
   cmd->add_option("-o,--output", a->output, "output folder")->capture_default_str();
-  cmd->add_option("--repeats", a->repeats, "timing repeats per body (median)")->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--repeats", a->repeats, "timing repeats per body (median)")->capture_default_str()->check(in_range(1, 10000));
   cmd->add_option("--noise-floor", a->noise,
                   "PBS repeatability figures (bench_sensitivity --json) of the main rules, for the noise-floor row")
       ->check(CLI::ExistingFile);

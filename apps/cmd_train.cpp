@@ -24,11 +24,11 @@ void add_train_command(CLI::App& app) {
       "The report is also written as the rule's sidecar (RULE.json).");
   cmd->add_option("--drapes", a->drapes, "drape dataset folder (from vfit dataset)")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("-o,--output", a->output, "rule file")->required();
-  cmd->add_option("--body-components", a->opt.body_components, "body PCA components")->capture_default_str()->check(CLI::Range(1, 500));
-  cmd->add_option("--garment-components", a->opt.garment_components, "garment PCA components")->capture_default_str()->check(CLI::Range(1, 500));
-  cmd->add_option("--hidden", a->opt.hidden, "hidden sizes to cross-validate")->capture_default_str();
-  cmd->add_option("--decay", a->opt.decay, "weight decays to cross-validate")->capture_default_str();
-  cmd->add_option("--folds", a->opt.folds, "cross-validation folds")->capture_default_str()->check(CLI::Range(2, 100));
+  cmd->add_option("--body-components", a->opt.body_components, "body PCA components")->capture_default_str()->check(in_range(1, 500));
+  cmd->add_option("--garment-components", a->opt.garment_components, "garment PCA components")->capture_default_str()->check(in_range(1, 500));
+  cmd->add_option("--hidden", a->opt.hidden, "hidden sizes to cross-validate")->capture_default_str()->check(in_range(1, 4096));
+  cmd->add_option("--decay", a->opt.decay, "weight decays to cross-validate")->capture_default_str()->check(in_range(0.0, 1e6));
+  cmd->add_option("--folds", a->opt.folds, "cross-validation folds")->capture_default_str()->check(in_range(2, 100));
   cmd->add_option("--seed", a->opt.mlp.seed, "initialisation seed")->capture_default_str();
   cmd->add_flag("!--no-skip-layer", a->opt.skip_layer,
                 "the plain network (no skip-layer connections: its linear part is not the ridge regression)");
@@ -37,7 +37,9 @@ void add_train_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->callback([a] {
+    refuse_overwrite_in("-o", a->output, a->drapes);
     const auto data = pipeline::read_drape_dataset(a->drapes);
+    if (data.garment.contains("pattern")) refuse_overwrite("-o", a->output, {data.garment["pattern"].get<std::string>()});
     const auto t = pipeline::train_rule(data, a->opt);
     learn::write_rule(a->output, t.rule);
     nlohmann::json side = pipeline::to_json(t.report);

@@ -2,6 +2,8 @@
 /// \file commands.hpp
 /// One registration function per `vfit` subcommand; each adds its options to the CLI11 app and
 /// sets a callback. Callbacks throw vfit::Error on bad input; main() turns that into exit code 1.
+#include "validators.hpp"
+
 #include <CLI/CLI.hpp>
 
 namespace vfit::refine {

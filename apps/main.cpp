@@ -28,7 +28,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version print and succeed; every other parse error is bad input: exit 1, as
+    // for a bad file (CLI11's own codes, 100 and up, are not documented to users).
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
   } catch (const vfit::Error& e) {
     std::fprintf(stderr, "vfit: error: %s\n", e.what());
     return 1;

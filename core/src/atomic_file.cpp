@@ -12,6 +12,13 @@
 namespace vfit {
 namespace fs = std::filesystem;
 
+void ensure_parent_dir(const fs::path& target) {
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw IoError(dir, "cannot create folder: " + (ec ? ec.message() : std::string("not a folder")));
+}
+
 void atomic_write(const fs::path& target, const std::function<void(const fs::path&)>& write) {
   static std::atomic<unsigned> counter{0};
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");

@@ -107,7 +107,8 @@ void Rule::validate(const std::string& what) const {
          std::to_string(body_pca.components()) + " → " + std::to_string(garment_pca.components()));
   if (body_scale.mean.size() != net.inputs() || garment_scale.mean.size() != net.outputs()) fail("standardisation size");
   if (net.W0.size() && (net.W0.rows() != net.outputs() || net.W0.cols() != net.inputs())) fail("skip-layer weights size");
-  if (garment_faces.size() > 0 && garment_faces.maxCoeff() >= garment_vertices()) fail("garment faces out of range");
+  if (garment_faces.size() > 0 && (garment_faces.maxCoeff() >= garment_vertices() || garment_faces.minCoeff() < 0))
+    fail("garment face index out of range 0.." + std::to_string(garment_vertices() - 1));
 }
 
 void Rule::prepare() {

@@ -159,7 +159,18 @@ std::vector<double> flip(const std::vector<double>& t) {
 
 MeshedPattern mesh_pattern(const Pattern& pat, const MeshOptions& opt) {
   const double h = opt.edge_length > 0 ? opt.edge_length : pat.edge_length;
-  if (!(h > 0)) throw InputError(pat.source, "mesh edge length must be positive");
+  if (!(h >= 1e-3)) throw InputError(pat.source, "mesh edge length " + std::to_string(h) + " m: at least 0.001 m");
+  {
+    // Refused before meshing: a meshing that would need more than kMaxVertices vertices.
+    constexpr double kMaxVertices = 2e6;
+    double area = 0;
+    for (const auto& panel : pat.panels) area += std::abs(panel.area());
+    const double estimate = area / (0.433 * h * h);
+    if (!(estimate <= kMaxVertices))
+      throw InputError(pat.source, "meshing at " + std::to_string(h) + " m would need about " +
+                                       std::to_string(static_cast<long long>(std::min(estimate, 9e18))) + " vertices; at most " +
+                                       std::to_string(static_cast<long long>(kMaxVertices)));
+  }
   // Initial discretisation: uniform, same count on both sides of each seam. The boundary
   // spacing is a little under h so that the boundary is rarely split.
   const double spacing = 0.85 * h;

@@ -110,7 +110,12 @@ Pattern load_pattern(const fs::path& file, const std::string& size) {
     }
     pat.garment = doc.at("garment").get<std::string>();
     pat.fabric = doc.at("fabric").get<std::string>();
-    if (doc.contains("mesh")) pat.edge_length = doc["mesh"].value("edge_length_cm", 1.0) * kCm;
+    if (doc.contains("mesh")) {
+      const auto& e = doc["mesh"].contains("edge_length_cm") ? doc["mesh"]["edge_length_cm"] : nlohmann::json(1.0);
+      if (!e.is_number() || !(e.get<double>() >= 0.2 && e.get<double>() <= 20.0))
+        throw InputError(file, "mesh.edge_length_cm = " + e.dump() + ": allowed 0.2 to 20");
+      pat.edge_length = e.get<double>() * kCm;
+    }
     pat.seam_tolerance = doc.value("seam_tolerance_cm", 0.3) * kCm;
     for (const auto& jp : doc.at("panels")) {
       Panel panel;
@@ -128,6 +133,9 @@ Pattern load_pattern(const fs::path& file, const std::string& size) {
           fail(file, where, "point '" + pname + "' must be [x, y] in cm");
         pts[pname] = Eigen::Vector2d(xy[0].get<double>(), xy[1].get<double>()) * kCm;
         if (!pts[pname].allFinite()) fail(file, where, "point '" + pname + "' is not finite");
+        // A garment panel fits in a 5 m square; far larger coordinates are a typo or garbage.
+        if (pts[pname].cwiseAbs().maxCoeff() > 5.0)
+          fail(file, where, "point '" + pname + "' = [" + xy[0].dump() + ", " + xy[1].dump() + "] cm: allowed -500 to 500 cm");
       }
       auto point = [&](const std::string& n, const std::string& edge) -> Eigen::Vector2d {
         auto it = pts.find(n);

@@ -221,22 +221,23 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                                                               {"max_iterations", opt.drape.equilibrium_iterations}}
                                              : nlohmann::json(false)}};
   }
+  // Bad --only ids are refused before anything is written.
+  const std::set<std::string> only(opt.only.begin(), opt.only.end());
+  for (const auto& id : only) {
+    bool found = false;
+    for (const auto& b : manifest.bodies) found |= b.id == id;
+    if (!found) throw InputError(opt.bodies / "manifest.json", "--only " + id + ": no such body in the manifest");
+  }
   check_or_write_garment(opt.output, g, garment);
   fs::create_directories(opt.output / "drapes");
   // The manifest travels with the drapes, so the folder is self-contained.
   if (!fs::exists(opt.output / "bodies_manifest.json"))
     write_text_atomic(opt.output / "bodies_manifest.json", read_text(opt.bodies / "manifest.json"));
 
-  const std::set<std::string> only(opt.only.begin(), opt.only.end());
   DatasetRun run;
   std::vector<int> mine;  // manifest indices of this shard
   for (int i = 0; i < static_cast<int>(manifest.bodies.size()); ++i)
     if (i % opt.shards == opt.shard && (only.empty() || only.count(manifest.bodies[i].id))) mine.push_back(i);
-  for (const auto& id : only) {
-    bool found = false;
-    for (const auto& b : manifest.bodies) found |= b.id == id;
-    if (!found) throw InputError(opt.bodies / "manifest.json", "no body " + id);
-  }
   run.total = static_cast<int>(mine.size());
   run.records.resize(mine.size());
   std::vector<int> todo;

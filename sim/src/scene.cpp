@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <sstream>
 
 namespace vfit::sim {
 namespace fs = std::filesystem;
@@ -43,9 +44,41 @@ void from_panel(const patterns::PanelMesh& m, RowMatrixX3d& V, RowMatrixX3i& F) 
   F = m.F;
 }
 
+/// The number j (field `key` of `file`), checked to be finite and in [lo, hi]: an InputError
+/// "FILE: KEY = VALUE: allowed LO to HI" otherwise.
+double number(const json& j, const fs::path& file, const std::string& key, double lo, double hi) {
+  if (!j.is_number()) throw InputError(file, key + " = " + j.dump() + ": not a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    std::ostringstream m;
+    m << key << " = " << j.dump() << ": allowed " << lo << " to " << hi;
+    throw InputError(file, m.str());
+  }
+  return v;
+}
+/// The same for an optional field, `fallback` when absent.
+double number(const json& parent, const char* key, double fallback, const fs::path& file, const std::string& path,
+              double lo, double hi) {
+  return parent.contains(key) ? number(parent[key], file, path + key, lo, hi) : fallback;
+}
+
 Eigen::Vector3d vec3(const json& j, const fs::path& file, const char* key) {
   if (!j.is_array() || j.size() != 3) throw InputError(file, std::string("'") + key + "' must be [x, y, z]");
-  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+  const std::string k = key;
+  return {number(j[0], file, k + "[0]", -1e3, 1e3), number(j[1], file, k + "[1]", -1e3, 1e3), number(j[2], file, k + "[2]", -1e3, 1e3)};
+}
+
+/// Generated cloths: refuse a meshing that would need more than this many vertices (a huge
+/// cloth or a tiny edge), before meshing.
+constexpr double kMaxClothVertices = 2e6;
+void check_cloth_size(double area, double edge, const fs::path& file) {
+  const double estimate = area / (0.433 * edge * edge);  // equilateral triangles, one vertex per two
+  if (estimate > kMaxClothVertices) {
+    std::ostringstream m;
+    m << "cloth: about " << static_cast<long long>(estimate) << " vertices at edge_length " << edge
+      << " m; at most " << static_cast<long long>(kMaxClothVertices) << " (use a longer edge_length or a smaller cloth)";
+    throw InputError(file, m.str());
+  }
 }
 
 }  // namespace
@@ -92,11 +125,17 @@ Scene load_scene(const fs::path& file) {
   try {
     const json& c = j.at("cloth");
     const std::string type = c.at("type").get<std::string>();
+    const double edge = number(c, "edge_length", 0.02, file, "cloth.", 0.001, 1.0);
     if (type == "rectangle") {
       const auto size = c.at("size");
-      make_rectangle(size.at(0).get<double>(), size.at(1).get<double>(), c.value("edge_length", 0.02), s.rest, s.faces);
+      if (!size.is_array() || size.size() != 2) throw InputError(file, "cloth.size = " + size.dump() + ": must be [width, depth] in m");
+      const double w = number(size[0], file, "cloth.size[0]", 0.005, 20.0), d = number(size[1], file, "cloth.size[1]", 0.005, 20.0);
+      check_cloth_size(w * d, edge, file);
+      make_rectangle(w, d, edge, s.rest, s.faces);
     } else if (type == "disc") {
-      make_disc(c.at("radius").get<double>(), c.value("edge_length", 0.02), s.rest, s.faces);
+      const double r = number(c.at("radius"), file, "cloth.radius", 0.005, 10.0);
+      check_cloth_size(3.1416 * r * r, edge, file);
+      make_disc(r, edge, s.rest, s.faces);
     } else if (type == "obj") {
       fs::path mesh = c.at("file").get<std::string>();
       if (mesh.is_relative()) mesh = file.parent_path() / mesh;
@@ -116,12 +155,12 @@ Scene load_scene(const fs::path& file) {
       throw InputError(file, std::string("cloth.grain: ") + e.what() + "; give a \"grain\" tangent to the cloth");
     }
     s.start = s.rest;
-    if (type != "obj") s.start.col(1).array() += c.value("height", 1.0);
+    if (type != "obj") s.start.col(1).array() += number(c, "height", 1.0, file, "cloth.", -1e3, 1e3);
     if (j.contains("perturbation")) {
       // Seeded uniform jitter of the start along y: the imperfections that let a real specimen
       // buckle (a perfectly flat disc on a perfectly round support has no preferred fold).
       const json& p = j["perturbation"];
-      const double a = p.at("amplitude").get<double>();
+      const double a = number(p.at("amplitude"), file, "perturbation.amplitude", 0.0, 1.0);
       std::mt19937 rng(p.value("seed", 1u));
       std::uniform_real_distribution<double> u(-a, a);
       for (Eigen::Index i = 0; i < s.start.rows(); ++i) s.start(i, 1) += u(rng);
@@ -130,27 +169,32 @@ Scene load_scene(const fs::path& file) {
     s.options.damping = s.fabric.damping;
     s.options.friction = s.fabric.friction;
     if (j.contains("gravity")) s.options.gravity = vec3(j["gravity"], file, "gravity");
-    s.options.dt = j.value("dt", s.options.dt);
-    s.options.thickness = j.value("thickness", s.options.thickness);
-    if (j.contains("damping")) s.options.damping = j["damping"].get<double>();
-    if (j.contains("friction")) s.options.friction = j["friction"].get<double>();
+    s.options.dt = number(j, "dt", s.options.dt, file, "", 1e-5, 1.0);
+    s.options.thickness = number(j, "thickness", s.options.thickness, file, "", 0.0, 0.1);
+    s.options.damping = number(j, "damping", s.options.damping, file, "", 0.0, 1000.0);
+    s.options.friction = number(j, "friction", s.options.friction, file, "", 0.0, 10.0);
     if (j.contains("solver")) {
       const std::string solver = j["solver"].get<std::string>();
       if (solver != "pcg" && solver != "cholmod") throw InputError(file, "solver must be pcg or cholmod");
       s.options.pcg_above = solver == "pcg" ? 0 : 1 << 30;
     }
-    s.rule.max_time = j.value("duration", 3.0);
-    s.rule.rest_speed = j.value("rest_speed", s.rule.rest_speed);
+    s.rule.max_time = number(j, "duration", 3.0, file, "", 0.0, 1e4);
+    s.rule.rest_speed = number(j, "rest_speed", s.rule.rest_speed, file, "", 0.0, 100.0);
     s.stop_at_rest = j.value("stop_at_rest", true);
     for (const auto& o : j.value("obstacles", json::array())) {
       const std::string ot = o.at("type").get<std::string>();
-      if (ot == "sphere")
-        s.obstacles.push_back(std::make_unique<SphereCollider>(vec3(o.at("centre"), file, "centre"), o.at("radius").get<double>()));
-      else if (ot == "box")
-        s.obstacles.push_back(std::make_unique<BoxCollider>(vec3(o.at("min"), file, "min"), vec3(o.at("max"), file, "max")));
-      else if (ot == "cylinder") {
+      if (ot == "sphere") {
+        s.obstacles.push_back(std::make_unique<SphereCollider>(vec3(o.at("centre"), file, "centre"),
+                                                               number(o.at("radius"), file, "obstacle radius", 1e-4, 1e3)));
+      } else if (ot == "box") {
+        const Eigen::Vector3d lo = vec3(o.at("min"), file, "min"), hi = vec3(o.at("max"), file, "max");
+        if (!(lo.array() < hi.array()).all())
+          throw InputError(file, "box obstacle: min = " + o.at("min").dump() + " must be below max = " + o.at("max").dump() + " in x, y and z");
+        s.obstacles.push_back(std::make_unique<BoxCollider>(lo, hi));
+      } else if (ot == "cylinder") {
         s.obstacles.push_back(std::make_unique<MeshCollider>(
-            make_cylinder(vec3(o.at("centre"), file, "centre"), o.at("radius").get<double>(), o.at("height").get<double>())));
+            make_cylinder(vec3(o.at("centre"), file, "centre"), number(o.at("radius"), file, "cylinder radius", 1e-3, 100.0),
+                          number(o.at("height"), file, "cylinder height", 1e-3, 100.0))));
       } else if (ot == "mesh") {
         fs::path mesh = o.at("file").get<std::string>();
         if (mesh.is_relative()) mesh = file.parent_path() / mesh;
@@ -161,8 +205,7 @@ Scene load_scene(const fs::path& file) {
     if (j.contains("clamp_radius")) {
       // The clamping top disc of ISO 9073-9: every cloth vertex within this horizontal distance
       // of the cloth's centre is held (the specimen is pressed flat between the two discs).
-      const double r = j["clamp_radius"].get<double>();
-      if (!(r > 0)) throw InputError(file, "clamp_radius must be positive");
+      const double r = number(j["clamp_radius"], file, "clamp_radius", 1e-4, 100.0);
       const Eigen::RowVector3d c = s.rest.colwise().mean();
       for (int i = 0; i < s.rest.rows(); ++i)
         if (std::hypot(s.rest(i, 0) - c.x(), s.rest(i, 2) - c.z()) <= r) s.pinned.push_back(i);
@@ -176,10 +219,10 @@ Scene load_scene(const fs::path& file) {
                                              Eigen::Vector2d(hi.x(), hi.z()), Eigen::Vector2d(lo.x(), hi.z())}) {
           // A small clamp: the vertices within `pin_radius` (default 1.5 cm) of the corner, as a
           // clip holds cloth (a single pinned vertex concentrates the load on one triangle).
-          const double radius = j.value("pin_radius", 0.015);
+          const double radius = number(j, "pin_radius", 0.015, file, "", 1e-4, 10.0);
           for (int i = 0; i < s.rest.rows(); ++i)
             if ((Eigen::Vector2d(s.rest(i, 0), s.rest(i, 2)) - corner).norm() <= radius) s.pinned.push_back(i);
-          if (++corners_done == j.value("pin_count", 4)) break;
+          if (++corners_done == static_cast<int>(number(j, "pin_count", 4, file, "", 1, 4))) break;
         }
       } else {
         for (const auto& v : j["pin"]) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 
 #include <filesystem>
 #include <fstream>
@@ -201,6 +202,16 @@ TEST(Rule, ReadsVersionOneFilesWithoutSkipLayerWeights) {
   std::memcpy(v1.data() + 8, &three, 4);
   std::ofstream(tmp("v3.rule"), std::ios::binary) << v1;
   EXPECT_THROW(read_rule(tmp("v3.rule")), InputError);
+}
+
+// A rule whose face list holds a negative index (once a crash in the refinement) is refused.
+TEST(Rule, NegativeFaceIndicesAreRejected) {
+  Rule r = small_rule();
+  r.garment_faces(1, 2) = -1;
+  EXPECT_THROW(r.validate("x.rule"), InputError);
+  EXPECT_THROW(write_rule(tmp("neg.rule"), r), InputError);
+  r.garment_faces(1, 2) = std::numeric_limits<int>::min();
+  EXPECT_THROW(r.validate("x.rule"), InputError);
 }
 
 TEST(Rule, CorruptedTruncatedAndMismatchedInputsAreRejected) {

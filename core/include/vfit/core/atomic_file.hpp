@@ -15,6 +15,11 @@ void atomic_write(const std::filesystem::path& target,
                   const std::function<void(const std::filesystem::path& tmp)>& write);
 
 /// Atomically writes `text` to `target`.
+/// Creates the folder that will hold `target` (and its parents); throws IoError naming it when
+/// that is impossible (a file in the way, no permission). Commands call it for every output
+/// before writing any, so a bad path fails before the first file is written.
+void ensure_parent_dir(const std::filesystem::path& target);
+
 void write_text_atomic(const std::filesystem::path& target, const std::string& text);
 
 /// Atomically writes raw bytes to `target`.
