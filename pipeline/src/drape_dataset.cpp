@@ -218,7 +218,8 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                          {"contact_ramp_m", c.contact_ramp}, {"contact_rate_per_s2", c.contact_rate}, {"edge_contact", c.edge_contact}, {"reference_body", "BodyParams{} (the model's default)"},
                          {"equilibrium", opt.drape.equilibrium
                                              ? nlohmann::json{{"tolerance_of_weight", opt.drape.equilibrium_tolerance},
-                                                              {"max_iterations", opt.drape.equilibrium_iterations}}
+                                                              {"max_iterations", opt.drape.equilibrium_iterations},
+                                                              {"max_vertices", opt.drape.equilibrium_max_vertices}}
                                              : nlohmann::json(false)}};
   }
   // Bad --only ids are refused before anything is written.

@@ -63,6 +63,11 @@ Garment continued_garment(const Garment& g, const DrapeOptions& opt) {
 DrapeReference make_drape_reference(const Garment& g, const body::Body& reference_body, const DrapeOptions& opt) {
   DrapeOptions copt = opt;
   copt.coarse_edge = 0;
+  // The reference is draped once per garment size and must be at rest: it may settle for up to
+  // 60 s simulated (the 3 cm T-shirt XL on the default body creeps at 1.8 mm/s after 20 s and
+  // rests at 22 s). A drape at rest sooner stops there, so the longer limit changes no reference
+  // that the usual one already accepted.
+  copt.rest.max_time = std::max(opt.rest.max_time, 60.0);
   DrapeReference ref;
   ref.continued = continued_garment(g, opt);
   ref.drape = drape(ref.continued, reference_body, copt);
@@ -153,7 +158,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
     finish_drape(r, g, X, s, *collider);
     r.garment.V.rowwise() += centre;
   };
-  if (!coarse_to_fine && opt.equilibrium) {
+  if (!coarse_to_fine && opt.equilibrium && sewn.model.num_vertices <= opt.equilibrium_max_vertices) {
     r.equilibrium = settle_to_equilibrium(sim, stepper_options(opt, c.fabric), c.fabric.friction, opt, *collider);
   }
   const RowMatrixX3d X = sewn.scatter(sim.positions());
@@ -175,7 +180,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::
     return true;
   });
   r.converged = r.converged && r.fine.converged;
-  if (opt.equilibrium) {
+  if (opt.equilibrium && fsewn.model.num_vertices <= opt.equilibrium_max_vertices) {
     r.equilibrium = settle_to_equilibrium(fine, stepper_options(fopt, g.fabric), g.fabric.friction, opt, *collider);
   }
   finish(fsewn.scatter(fine.positions()), fine);

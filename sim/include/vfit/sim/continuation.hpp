@@ -37,8 +37,9 @@ struct DrapeReference {
 /// The mesh a garment is continued at: coarse_garment(g, options) or g itself.
 Garment continued_garment(const Garment& g, const DrapeOptions& options);
 
-/// Sews and drapes `g` from scratch on `reference_body` (at the continued mesh). Throws Error
-/// when that drape is not usable as a reference (seams open, not at rest, vertices inside).
+/// Sews and drapes `g` from scratch on `reference_body` (at the continued mesh), settling for up
+/// to 60 s simulated (or options.rest.max_time if longer). Throws Error when that drape is not
+/// usable as a reference (seams open, not at rest, vertices inside).
 DrapeReference make_drape_reference(const Garment& g, const body::Body& reference_body, const DrapeOptions& options = {});
 
 /// A reference from a welded drape of `g` at any meshing of its pattern: positions at the continued

@@ -95,6 +95,11 @@ struct DrapeOptions {
   /// body_038, body_075): 1 % is reached in 35–49 iterations on two, the third stalls at 2–3 %.
   double equilibrium_tolerance = 0.05;
   int equilibrium_iterations = 60;
+  /// The finish runs on meshes of at most this many (merged) vertices. Measured on the
+  /// full-resolution T-shirt XL (34,840 vertices), edge contact on: 60 iterations took 51 s of a
+  /// 62 s drape and left 8–60 vertex weights unbalanced (not converged), so the fine drapes stop
+  /// at the dynamics' rest rule.
+  int equilibrium_max_vertices = 10000;
 };
 
 struct DrapeResult {
