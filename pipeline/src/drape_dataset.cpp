@@ -76,9 +76,15 @@ void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const 
   const fs::path file = dir / "garment.json";
   if (fs::exists(file)) {
     const auto old = read_json(file);
-    if (garment_identity(old) != garment_identity(g))
-      throw InputError(file, "this folder holds drapes of another garment or resolution (" + garment_identity(old).dump() +
-                                 "); use another output folder");
+    if (garment_identity(old) != garment_identity(g)) {
+      // Name the settings that differ, so that a folder made by an older vfit is recognised.
+      const nlohmann::json was = garment_identity(old), now = garment_identity(g);
+      std::string diff;
+      for (const auto& [k, v] : now.items())
+        if (!was.contains(k) || was[k] != v) diff += (diff.empty() ? "" : ", ") + k + ": " + (was.contains(k) ? was[k].dump() : "absent") + " → " + v.dump();
+      throw InputError(file, "this folder holds drapes made with other settings (" + diff +
+                                 "); use another output folder, or delete this one to remake it");
+    }
     return;
   }
   fs::create_directories(dir / "drapes");
