@@ -9,6 +9,7 @@ endif()
 add_library(vfit_core
   src/atomic_file.cpp
   src/blas_threads.cpp
+  src/folder_lock.cpp
   src/mesh.cpp
   src/mesh_io.cpp
   src/npy.cpp

@@ -11,7 +11,7 @@ function(vfit_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1")
 endfunction()
 
-vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp core/test_npy.cpp LIBS vfit::core)
+vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp core/test_folder_lock.cpp core/test_npy.cpp LIBS vfit::core)
 vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp body/test_measurements.cpp
               body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render)
 vfit_add_test(test_patterns SOURCES patterns/test_pattern.cpp patterns/test_panel_mesh.cpp LIBS vfit::patterns)

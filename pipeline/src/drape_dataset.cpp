@@ -3,6 +3,7 @@
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
+#include "vfit/core/folder_lock.hpp"
 #include "vfit/core/npy.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/core/sidecar.hpp"
@@ -235,6 +236,9 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     for (const auto& b : manifest.bodies) found |= b.id == id;
     if (!found) throw InputError(opt.bodies / "manifest.json", "--only " + id + ": no such body in the manifest");
   }
+  // One run per shard of this folder (shards of one dataset may share it).
+  const FolderLock lock(opt.output, "vfit dataset",
+                        opt.shards > 1 ? ".vfit-lock-shard-" + std::to_string(opt.shard) + "-of-" + std::to_string(opt.shards) : ".vfit-lock");
   check_or_write_garment(opt.output, g, garment);
   fs::create_directories(opt.output / "drapes");
   // The manifest travels with the drapes, so the folder is self-contained.

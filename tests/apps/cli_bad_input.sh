@@ -102,6 +102,15 @@ mkdir -p "$T/bodies_empty"
 touch "$T/afile"
 expect partial-png-under-a-file "cannot create folder" "$T/o13.ply" -- "$VFIT" drape --pattern "$T/dress.json" --body "$T/body.obj" -o "$T/o13.ply" --png "$T/afile/x.png"
 
+# --- a second run on a folder in use ---
+mkdir -p "$T/locked"
+"$VFIT" bodies --per-class 1 --test-per-class 0 -o "$T/bodies3" >/dev/null 2>&1
+sleep 60 &
+holder=$!
+echo "$holder $(hostname) 0 vfit dataset" >"$T/locked/.vfit-lock"
+expect locked-dataset-folder "in use by vfit dataset (process $holder" "$T/locked/garment.json" -- "$VFIT" dataset --pattern "$T/dress.json" --bodies "$T/bodies3" --edge-cm 5 -o "$T/locked"
+kill "$holder" 2>/dev/null
+
 # --- unclear messages ---
 scene "$T/dt_text.json" '{"type": "rectangle", "size": [0.3, 0.3]}' ', "dt": "fast"'
 expect unclear-type-error 'dt = "fast": not a number' "$T/o14.ply" -- "$VFIT" sim "$T/dt_text.json" -o "$T/o14.ply"
