@@ -45,6 +45,7 @@ void add_dataset_command(CLI::App& app) {
       "Cluster: run with --shard K/N for K = 0…N-1 (e.g. a Slurm array, SLURM_ARRAY_TASK_ID), all into one folder or\n"
       "into one folder each, then 'vfit dataset merge DIR… -o DIR'. Drapes that fail, do not come to rest, leave a seam\n"
       "open or cut into the body are listed in summary.md and excluded from positions.npy.\n"
+      "A run locks its folder (one lock per shard): a second run on it is refused while the first is alive.\n"
       "Drapes are continued from one reference drape (the garment sewn and draped once on the model's default body,\n"
       "cached in DIR/reference/; the body morphs from that shape to each target): a drape follows its body (it no\n"
       "longer jumps with tiny shifts; see the README's noise floor) and is independent of the other bodies. --from-scratch sews and drapes every body anew instead.");

@@ -46,9 +46,10 @@ struct RefineOptions {
   /// Contact points on the edges too, not only the vertices: the midpoint of every edge takes
   /// part in the penetration term (a body feature narrower than a triangle, a nipple or a
   /// shoulder tip, would otherwise pass through the cloth between its vertices). Garment edges
-  /// through the body after refinement, 9 test bodies of the main job, sum: vertices only 296
-  /// (T-shirt XL, 5 cm) / 287 (dress M, 5 cm) / 1 / 4 (both carried to full resolution); with
-  /// edge midpoints 7 / 9 / 0 / 0; with face centroids as well 5 / 9 / 0 / 0 at 1.5× the time.
+  /// through the body after refinement, 9 test bodies of the main job, sum, on drapes made with
+  /// vertex contact: vertices only 296 (T-shirt XL, 5 cm) / 287 (dress M, 5 cm) / 1 / 4 (both
+  /// carried to full resolution); with edge midpoints 7 / 9 / 0 / 0; with face centroids as well
+  /// 5 / 9 / 0 / 0 at 1.5× the time. On today's edge-contact drapes: 4 / 11 / 0 / 0.
   bool edge_points = true;
   bool face_points = false;  ///< the centroid of every face as well
 };
