@@ -247,33 +247,22 @@ void add_table1_command(CLI::App& app) {
     row("before refinement: position / shape error, mm", [](const Entry& e) {
       return fmt("%.2f", 1000 * e.eval.mean(&BE::position_error_raw)) + " / " + fmt("%.2f", 1000 * e.eval.mean(&BE::shape_error_raw));
     }, -1);
-    row("vertices inside the body: PBS / learned / refined (sum)", [](const Entry& e) {
+    // "PBS / learned / refined" counts summed over the test bodies.
+    auto sums = [](const Entry& e, int BE::*pbs, int BE::*learned, int BE::*refined) {
       int p = 0, b = 0, r = 0;
       for (const auto& x : e.eval.bodies) {
-        p += x.inside_pbs;
-        b += x.inside_before;
-        r += x.inside_after;
+        p += x.*pbs;
+        b += x.*learned;
+        r += x.*refined;
       }
       return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
-    }, -1);
-    row("garment edges through the body: PBS / learned / refined (sum)", [](const Entry& e) {
-      int p = 0, b = 0, r = 0;
-      for (const auto& x : e.eval.bodies) {
-        p += x.edges_pbs;
-        b += x.edges_before;
-        r += x.edges_after;
-      }
-      return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
-    }, -1);
-    row("self-intersecting garment triangle pairs: PBS / learned / refined (sum)", [](const Entry& e) {
-      int p = 0, b = 0, r = 0;
-      for (const auto& x : e.eval.bodies) {
-        p += x.self_pbs;
-        b += x.self_before;
-        r += x.self_after;
-      }
-      return std::to_string(p) + " / " + std::to_string(b) + " / " + std::to_string(r);
-    }, -1);
+    };
+    row("vertices inside the body: PBS / learned / refined (sum)",
+        [sums](const Entry& e) { return sums(e, &BE::inside_pbs, &BE::inside_before, &BE::inside_after); }, -1);
+    row("garment edges through the body: PBS / learned / refined (sum)",
+        [sums](const Entry& e) { return sums(e, &BE::edges_pbs, &BE::edges_before, &BE::edges_after); }, -1);
+    row("self-intersecting garment triangle pairs: PBS / learned / refined (sum)",
+        [sums](const Entry& e) { return sums(e, &BE::self_pbs, &BE::self_before, &BE::self_after); }, -1);
     row("warm (the same body repeated): prediction / penetration removal, s", [](const Entry& e) {
       return fmt("%.5f", e.eval.mean(&BE::predict_time)) + " / " + fmt("%.5f", e.eval.mean(&BE::refine_time));
     }, -1);

@@ -194,54 +194,55 @@ bool ClothSimulator::try_step(double h) {
   // tangential damper c = μ·f_n / max(|v_t|, ε_v): sliding vertices feel μ·f_n, slower ones
   // stick; being linear in v it enters the matrix (h·c·T) and keeps the step implicit. Smooth
   // in x, so a resting garment has no active set to toggle and settles.
+  // The penalty and the friction damper at one contact point x (velocity v, distance `dist` to
+  // the contact's plane, stiffness k). A deep point (placement, a fast impact) is pushed out by at
+  // most max_push_speed·h per step: the plane's offset d* = min(δ, d + max_push_speed·h).
+  struct PointTerms {
+    Eigen::Vector3d gradient, vt;  // ∇ of the penalty; tangential velocity
+    Eigen::Matrix3d H, T;          // the penalty's Hessian; tangent projector
+    double cf = 0;                 // friction damping coefficient
+  };
+  auto point_terms = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Contact& ct, double dist, double k,
+                         PointTerms& t) {
+    const double offset = std::min(m_opt.thickness, dist + m_opt.max_push_speed * h);
+    const double depth = offset - dist;
+    if (depth <= 0) return false;
+    const Eigen::Vector3d& nrm = ct.normal;
+    const double fn = contact_force(depth, k, m_opt.contact_ramp);
+    t.gradient = contact_gradient(x, nrm, ct.point, offset, k, m_opt.contact_ramp);
+    t.H = contact_hessian(x, nrm, ct.point, offset, k, m_opt.contact_ramp);
+    t.T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
+    t.vt = t.T * v;
+    t.cf = m_opt.friction * fn / std::max(t.vt.norm(), m_opt.friction_slip_speed);
+    return true;
+  };
+  PointTerms t;
   for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
     const int i = A.contact_vertex[c];
     const Contact& ct = A.contact[c];
-    // A deep vertex (placement, a fast impact) is pushed out by at most max_push_speed·h per
-    // step: the plane's offset d* = min(δ, d + max_push_speed·h).
-    const double offset = std::min(m_opt.thickness, ct.distance + m_opt.max_push_speed * h);
-    const double depth = offset - ct.distance;
-    if (depth <= 0) continue;
-    const double k = m_model.mass(i) * m_opt.contact_rate;
-    const Eigen::Vector3d& nrm = ct.normal;
-    const Eigen::Vector3d xi = m_x.row(i).transpose();
-    const double fn = contact_force(depth, k, m_opt.contact_ramp);
-    f.row(i) -= contact_gradient(xi, nrm, ct.point, offset, k, m_opt.contact_ramp).transpose();
-    const Eigen::Matrix3d H = contact_hessian(xi, nrm, ct.point, offset, k, m_opt.contact_ramp);
-    Hv.row(i) += (H * m_v.row(i).transpose()).transpose();
-    const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
-    const Eigen::Vector3d vt = T * m_v.row(i).transpose();
-    const double cf = m_opt.friction * fn / std::max(vt.norm(), m_opt.friction_slip_speed);
-    f.row(i) -= cf * vt.transpose();
-    A.sparsity->add(values, A.diag_blk[i], h * h * H + h * cf * T);
+    if (!point_terms(m_x.row(i).transpose(), m_v.row(i).transpose(), ct, ct.distance, m_model.mass(i) * m_opt.contact_rate, t)) continue;
+    f.row(i) -= t.gradient.transpose();
+    Hv.row(i) += (t.H * m_v.row(i).transpose()).transpose();
+    f.row(i) -= t.cf * t.vt.transpose();
+    A.sparsity->add(values, A.diag_blk[i], h * h * t.H + h * t.cf * t.T);
   }
-  // Edge midpoints m = ½(x_a + x_b): the same penalty and friction damper at m; ∂m/∂x_a = ½ I,
-  // so each vertex takes half the force and the blocks (a,a), (b,b), (a,b) a quarter of the
-  // point's Hessian and damping.
+  // Edge midpoints m = ½(x_a + x_b): the same terms at m; ∂m/∂x_a = ½ I, so each vertex takes
+  // half the force and the blocks (a,a), (b,b), (a,b) a quarter of the point's Hessian and damping.
   for (size_t c = 0; c < A.contact_edge.size(); ++c) {
     const int e = A.contact_edge[c];
     const int a = A.edges(e, 0), b = A.edges(e, 1);
     const Contact& ct = A.edge_contact[c];
     const Eigen::Vector3d xm = 0.5 * (m_x.row(a) + m_x.row(b)).transpose();
-    const double dist = (xm - ct.point).dot(ct.normal);
-    const double offset = std::min(m_opt.thickness, dist + m_opt.max_push_speed * h);
-    const double depth = offset - dist;
-    if (depth <= 0) continue;
-    const double k = 0.25 * (m_model.mass(a) + m_model.mass(b)) * m_opt.contact_rate;
-    const Eigen::Vector3d& nrm = ct.normal;
     const Eigen::Vector3d vm = 0.5 * (m_v.row(a) + m_v.row(b)).transpose();
-    const double fn = contact_force(depth, k, m_opt.contact_ramp);
-    const Eigen::Matrix3d H = contact_hessian(xm, nrm, ct.point, offset, k, m_opt.contact_ramp);
-    const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
-    const Eigen::Vector3d vt = T * vm;
-    const double cf = m_opt.friction * fn / std::max(vt.norm(), m_opt.friction_slip_speed);
-    const Eigen::RowVector3d fm = (-contact_gradient(xm, nrm, ct.point, offset, k, m_opt.contact_ramp) - cf * vt).transpose();
-    const Eigen::RowVector3d hv = (0.5 * H * vm).transpose();
+    const double k = 0.25 * (m_model.mass(a) + m_model.mass(b)) * m_opt.contact_rate;
+    if (!point_terms(xm, vm, ct, (xm - ct.point).dot(ct.normal), k, t)) continue;
+    const Eigen::RowVector3d fm = (-t.gradient - t.cf * t.vt).transpose();
+    const Eigen::RowVector3d hv = (0.5 * t.H * vm).transpose();
     for (int v : {a, b}) {
       f.row(v) += 0.5 * fm;
       Hv.row(v) += hv;
     }
-    const Eigen::Matrix3d blk = 0.25 * (h * h * H + h * cf * T);
+    const Eigen::Matrix3d blk = 0.25 * (h * h * t.H + h * t.cf * t.T);
     for (int s = 0; s < 3; ++s) A.sparsity->add(values, A.edge_blk[e][s], blk);
   }
   // Right-hand side.

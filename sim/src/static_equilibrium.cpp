@@ -8,13 +8,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 
 namespace vfit::sim {
 
 namespace {
-
-constexpr double kFar = std::numeric_limits<double>::infinity();
 
 /// IPC's friction smoothing f0 of |u| over ε (Li et al. 2020, eq. 15) and its derivatives,
 /// as f1(y) = f0'(y), f1(y)/y and f1'(y).
@@ -39,17 +36,33 @@ Eigen::Matrix<double, 4, 3> stencil(const RowMatrixX3d& x, const Bend& b) {
 /// the other, still sees a smooth energy.
 class Potential {
 public:
-  /// Per vertex, its contacts in the band: depths δ − d (> 0) and outward normals, from
+  /// Per contact point, its contacts in the band: depths δ − d (> 0) and outward normals, from
   /// first[i] to first[i + 1]; and a lower bound of its distance to every obstacle (for skipping
   /// queries near this state).
-  struct Contacts {
-    std::vector<int> first;
+  struct PointContacts {
+    std::vector<int> first{0};
     std::vector<double> depth, bound;
     std::vector<Eigen::Vector3d> normal;
-    // The same for the edge midpoints (StaticOptions::edge_contact), per edge of edges().
-    std::vector<int> efirst;
-    std::vector<double> edepth, ebound;
-    std::vector<Eigen::Vector3d> enormal;
+    /// Σ over point i's contacts of the penalty, its force and its (normal) Hessian at stiffness k.
+    double penalty(int i, double k, double ramp) const {
+      double e = 0;
+      for (int j = first[i]; j < first[i + 1]; ++j) e += contact_penalty(depth[j], k, ramp);
+      return e;
+    }
+    Eigen::Vector3d force(int i, double k, double ramp) const {
+      Eigen::Vector3d f = Eigen::Vector3d::Zero();
+      for (int j = first[i]; j < first[i + 1]; ++j) f += contact_force(depth[j], k, ramp) * normal[j];
+      return f;
+    }
+    Eigen::Matrix3d hessian(int i, double k, double ramp) const {
+      Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+      for (int j = first[i]; j < first[i + 1]; ++j) H += contact_stiffness(depth[j], k, ramp) * normal[j] * normal[j].transpose();
+      return H;
+    }
+  };
+  /// The vertices' contacts, and the edge midpoints' (StaticOptions::edge_contact; per edge of edges()).
+  struct Contacts {
+    PointContacts vertex, edge;
   };
   Potential(const ClothModel& m, const std::vector<const Collider*>& colliders, const StaticOptions& o,
             const RowMatrixX3d& anchor)
@@ -95,52 +108,34 @@ public:
   /// allows are known to be out of the band without a query.
   Contacts contacts(const RowMatrixX3d& x, const Contacts* near = nullptr, const RowMatrixX3d* base = nullptr) const {
     Contacts c;
-    c.first.assign(1, 0);
-    c.bound.assign(n_, kFar);
-    const double reach = o_.thickness + 0.02;
     std::vector<Contact> found;
-    for (int i = 0; i < n_; ++i) {
-      const double moved = near ? (x.row(i) - base->row(i)).norm() : 0.0;
-      if (near && near->bound[i] - moved > o_.thickness) {
-        c.bound[i] = near->bound[i] - moved;
+    // Point i at p, having moved `moved` since `prev` (its contacts near the base state, or null).
+    auto gather = [&](PointContacts& out, const PointContacts* prev, int i, const Eigen::Vector3d& p, double moved) {
+      const double reach = o_.thickness + 0.02;
+      if (prev && prev->bound[i] - moved > o_.thickness) {
+        out.bound.push_back(prev->bound[i] - moved);
       } else {
-        c.bound[i] = reach;
+        double bound = reach;
         for (const Collider* col : col_) {
           Contact nearest;
-          if (!col->query(x.row(i).transpose(), reach, nearest)) continue;
-          c.bound[i] = std::min(c.bound[i], nearest.distance);
+          if (!col->query(p, reach, nearest)) continue;
+          bound = std::min(bound, nearest.distance);
           if (nearest.distance >= o_.thickness) continue;
-          col->query_all(x.row(i).transpose(), o_.thickness, nearest, found);
+          col->query_all(p, o_.thickness, nearest, found);
           for (const Contact& ct : found) {
-            c.depth.push_back(o_.thickness - ct.distance);
-            c.normal.push_back(ct.normal);
+            out.depth.push_back(o_.thickness - ct.distance);
+            out.normal.push_back(ct.normal);
           }
         }
+        out.bound.push_back(bound);
       }
-      c.first.push_back(static_cast<int>(c.depth.size()));
-    }
-    c.efirst.assign(1, 0);
-    c.ebound.assign(edges_.rows(), kFar);
+      out.first.push_back(static_cast<int>(out.depth.size()));
+    };
+    for (int i = 0; i < n_; ++i)
+      gather(c.vertex, near ? &near->vertex : nullptr, i, x.row(i).transpose(), near ? (x.row(i) - base->row(i)).norm() : 0.0);
     for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
       const Eigen::Vector3d xm = midpoint(x, e);
-      const double moved = near ? (xm - midpoint(*base, e)).norm() : 0.0;
-      if (near && near->ebound[e] - moved > o_.thickness) {
-        c.ebound[e] = near->ebound[e] - moved;
-      } else {
-        c.ebound[e] = reach;
-        for (const Collider* col : col_) {
-          Contact nearest;
-          if (!col->query(xm, reach, nearest)) continue;
-          c.ebound[e] = std::min(c.ebound[e], nearest.distance);
-          if (nearest.distance >= o_.thickness) continue;
-          col->query_all(xm, o_.thickness, nearest, found);
-          for (const Contact& ct : found) {
-            c.edepth.push_back(o_.thickness - ct.distance);
-            c.enormal.push_back(ct.normal);
-          }
-        }
-      }
-      c.efirst.push_back(static_cast<int>(c.edepth.size()));
+      gather(c.edge, near ? &near->edge : nullptr, static_cast<int>(e), xm, near ? (xm - midpoint(*base, e)).norm() : 0.0);
     }
     return c;
   }
@@ -152,33 +147,24 @@ public:
   double edge_stiffness(Eigen::Index e) const { return 0.25 * (m_.mass(edges_(e, 0)) + m_.mass(edges_(e, 1))) * o_.contact_rate; }
   /// The contact force on edge e's midpoint (N); each of its vertices takes half.
   Eigen::Vector3d edge_force(const Contacts& c, Eigen::Index e) const {
-    Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    for (int k = c.efirst[e]; k < c.efirst[e + 1]; ++k) f += contact_force(c.edepth[k], edge_stiffness(e), o_.contact_ramp) * c.enormal[k];
-    return f;
+    return c.edge.force(static_cast<int>(e), edge_stiffness(e), o_.contact_ramp);
   }
   /// The positive semi-definite contact Hessian of edge e's midpoint (w.r.t. the midpoint).
   Eigen::Matrix3d edge_hessian(const Contacts& c, Eigen::Index e) const {
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    for (int k = c.efirst[e]; k < c.efirst[e + 1]; ++k)
-      H += contact_stiffness(c.edepth[k], edge_stiffness(e), o_.contact_ramp) * c.enormal[k] * c.enormal[k].transpose();
-    return H;
+    return c.edge.hessian(static_cast<int>(e), edge_stiffness(e), o_.contact_ramp);
   }
 
   double stiffness(int i) const { return m_.mass(i) * o_.contact_rate; }
 
   /// The total contact force on vertex i (N): its own and half of each of its edges' midpoints'.
   Eigen::Vector3d contact_force_of(const Contacts& c, int i) const {
-    Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    for (int k = c.first[i]; k < c.first[i + 1]; ++k) f += contact_force(c.depth[k], stiffness(i), o_.contact_ramp) * c.normal[k];
+    Eigen::Vector3d f = c.vertex.force(i, stiffness(i), o_.contact_ramp);
     for (int e : vertex_edges_[i]) f += 0.5 * edge_force(c, e);
     return f;
   }
   /// The positive semi-definite contact Hessian of vertex i's own contacts (the normal parts).
   Eigen::Matrix3d contact_hessian_of(const Contacts& c, int i) const {
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    for (int k = c.first[i]; k < c.first[i + 1]; ++k)
-      H += contact_stiffness(c.depth[k], stiffness(i), o_.contact_ramp) * c.normal[k] * c.normal[k].transpose();
-    return H;
+    return c.vertex.hessian(i, stiffness(i), o_.contact_ramp);
   }
 
   double energy(const RowMatrixX3d& x, const Contacts& c) const {
@@ -188,11 +174,10 @@ public:
     for (const auto& b : m_.bends) e += bending_energy(stencil(x, b), b.K);
     for (int i = 0; i < n_; ++i) {
       e -= m_.mass(i) * o_.gravity.dot(x.row(i).transpose());
-      for (int k = c.first[i]; k < c.first[i + 1]; ++k) e += contact_penalty(c.depth[k], stiffness(i), o_.contact_ramp);
+      e += c.vertex.penalty(i, stiffness(i), o_.contact_ramp);
       if (lambda_[i] > 0) e += o_.friction * lambda_[i] * slip(tangential(x, i).norm(), o_.slip).f0;
     }
-    for (Eigen::Index ed = 0; ed < edges_.rows(); ++ed)
-      for (int k = c.efirst[ed]; k < c.efirst[ed + 1]; ++k) e += contact_penalty(c.edepth[k], edge_stiffness(ed), o_.contact_ramp);
+    for (Eigen::Index ed = 0; ed < edges_.rows(); ++ed) e += c.edge.penalty(static_cast<int>(ed), edge_stiffness(ed), o_.contact_ramp);
     return e;
   }
 

@@ -52,35 +52,9 @@ TEST(Pca, ErrorFallsWithComponentsAndVanishesAtFullRank) {
   EXPECT_THROW(fit_pca(X, 31), InputError);
 }
 
-TEST(Mlp, BackpropagationMatchesFiniteDifferences) {
-  const Mlp net = make_mlp(5, 7, 3, 42);
-  const Eigen::MatrixXd X = low_rank(11, 5, 5, 2), Y = low_rank(11, 3, 3, 3);
-  Eigen::VectorXd g;
-  mlp_loss(net, X, Y, 0.01, &g);
-  const Eigen::VectorXd t = net.parameters();
-  Mlp probe = net;
-  for (Eigen::Index i = 0; i < t.size(); ++i) {
-    Eigen::VectorXd a = t, b = t;
-    a(i) += 1e-6;
-    b(i) -= 1e-6;
-    probe.set_parameters(a);
-    const double la = mlp_loss(probe, X, Y, 0.01);
-    probe.set_parameters(b);
-    const double lb = mlp_loss(probe, X, Y, 0.01);
-    EXPECT_NEAR(g(i), (la - lb) / 2e-6, 1e-6 * (1 + std::abs(g(i)))) << i;
-  }
-}
-
-// Skip-layer connections: the fixed linear part W0·x adds to the output, the gradient of the
-// trained parameters stays exact (finite differences), and a network whose hidden layer is
-// silent (W2 = 0) is exactly its linear part.
-TEST(Mlp, SkipLayerAddsTheLinearMapAndKeepsTheGradientExact) {
-  Mlp net = make_mlp(5, 7, 3, 42);
-  const Eigen::MatrixXd X = low_rank(11, 5, 5, 2), Y = low_rank(11, 3, 3, 3);
-  const Eigen::MatrixXd before = net.evaluate(X);
-  net.W0 = low_rank(3, 5, 3, 9);
-  EXPECT_LT((net.evaluate(X) - before - X * net.W0.transpose()).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((net(X.row(3).transpose()) - net.evaluate(X).row(3).transpose()).cwiseAbs().maxCoeff(), 1e-12);
+namespace {
+/// mlp_loss's gradient of the trained parameters against central differences (step 1e-6).
+void expect_gradient_matches_fd(const Mlp& net, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) {
   Eigen::VectorXd g;
   mlp_loss(net, X, Y, 0.01, &g);
   const Eigen::VectorXd t = net.parameters();
@@ -96,6 +70,26 @@ TEST(Mlp, SkipLayerAddsTheLinearMapAndKeepsTheGradientExact) {
     const double lb = mlp_loss(probe, X, Y, 0.01);
     EXPECT_NEAR(g(i), (la - lb) / 2e-6, 1e-6 * (1 + std::abs(g(i)))) << i;
   }
+}
+}  // namespace
+
+TEST(Mlp, BackpropagationMatchesFiniteDifferences) {
+  const Mlp net = make_mlp(5, 7, 3, 42);
+  const Eigen::MatrixXd X = low_rank(11, 5, 5, 2), Y = low_rank(11, 3, 3, 3);
+  expect_gradient_matches_fd(net, X, Y);
+}
+
+// Skip-layer connections: the fixed linear part W0·x adds to the output, the gradient of the
+// trained parameters stays exact (finite differences), and a network whose hidden layer is
+// silent (W2 = 0) is exactly its linear part.
+TEST(Mlp, SkipLayerAddsTheLinearMapAndKeepsTheGradientExact) {
+  Mlp net = make_mlp(5, 7, 3, 42);
+  const Eigen::MatrixXd X = low_rank(11, 5, 5, 2), Y = low_rank(11, 3, 3, 3);
+  const Eigen::MatrixXd before = net.evaluate(X);
+  net.W0 = low_rank(3, 5, 3, 9);
+  EXPECT_LT((net.evaluate(X) - before - X * net.W0.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((net(X.row(3).transpose()) - net.evaluate(X).row(3).transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  expect_gradient_matches_fd(net, X, Y);
   net.W2.setZero();
   net.b2 = Eigen::Vector3d(0.1, -0.2, 0.3);
   EXPECT_LT((net.evaluate(X) - ((X * net.W0.transpose()).rowwise() + net.b2.transpose())).cwiseAbs().maxCoeff(), 1e-12);

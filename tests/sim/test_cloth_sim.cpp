@@ -300,6 +300,18 @@ struct BallScene {
   /// Height of the edge's midpoint above the ball's top, m.
   double mid_height(const RowMatrixX3d& X) const { return 0.5 * (X(E(edge, 0), 1) + X(E(edge, 1), 1)) - top; }
   int edges_through(const RowMatrixX3d& X) const { return count_edges_through(TriMesh{X, s.F}, *collider); }
+  /// The sheet dropped from flat, corners pinned, stepped for `time` s (0.02 s steps, damping 2/s).
+  RowMatrixX3d drop(bool edge_contact, double friction, double time) const {
+    SimOptions o;
+    o.dt = 0.02;
+    o.damping = 2.0;
+    o.friction = friction;
+    o.edge_contact = edge_contact;
+    ClothSimulator sim(model(), s.V, {collider.get()}, o);
+    for (int c : corners) sim.pin(c);
+    while (sim.time() < time) sim.step();
+    return sim.positions();
+  }
 };
 }  // namespace
 
@@ -309,17 +321,8 @@ struct BallScene {
 // band above the top) and no edge crosses the ball's surface (independent segment–triangle count).
 TEST(ClothSim, EdgeContactHoldsAnEdgeOnAnObstacleNarrowerThanTheTriangles) {
   const BallScene b;
-  auto drop = [&](bool edge_contact) {
-    SimOptions o;
-    o.dt = 0.02;
-    o.damping = 2.0;
-    o.edge_contact = edge_contact;
-    ClothSimulator sim(b.model(), b.s.V, {b.collider.get()}, o);
-    for (int c : b.corners) sim.pin(c);
-    while (sim.time() < 2.0) sim.step();
-    return sim.positions();
-  };
-  const RowMatrixX3d without = drop(false), with = drop(true);
+  const double friction = SimOptions{}.friction;
+  const RowMatrixX3d without = b.drop(false, friction, 2.0), with = b.drop(true, friction, 2.0);
   EXPECT_LT(b.mid_height(without), 0.0) << "vertex contact only: the edge sags through the ball";
   EXPECT_GT(b.edges_through(without), 0);
   EXPECT_GT(b.mid_height(with), 0.0) << "edge contact: the edge rests on the ball";
@@ -336,14 +339,7 @@ TEST(ClothSim, EdgeContactHoldsAnEdgeOnAnObstacleNarrowerThanTheTriangles) {
 // finish of a drape starts from the dynamics' state for that reason.)
 TEST(StaticEquilibrium, EdgeContactHoldsTheSameEdgeAsTheDynamics) {
   const BallScene b;
-  SimOptions o;
-  o.dt = 0.02;
-  o.damping = 2.0;
-  o.friction = 0.0;
-  o.edge_contact = true;
-  ClothSimulator sim(b.model(), b.s.V, {b.collider.get()}, o);
-  for (int c : b.corners) sim.pin(c);
-  while (sim.time() < 6.0) sim.step();
+  const RowMatrixX3d rest = b.drop(true, 0.0, 6.0);
   StaticOptions so;
   so.contact_rate = 1e7;
   so.contact_ramp = 0.0;
@@ -352,7 +348,7 @@ TEST(StaticEquilibrium, EdgeContactHoldsTheSameEdgeAsTheDynamics) {
   so.max_iterations = 100;
   so.pinned = b.corners;
   so.edge_contact = true;
-  RowMatrixX3d x = sim.positions();
+  RowMatrixX3d x = rest;
   const StaticResult r = static_equilibrium(b.model(), x, {b.collider.get()}, so);
   EXPECT_TRUE(r.converged) << "residual " << r.residual << " after " << r.iterations;
   EXPECT_LT(r.max_move, 0.001);
@@ -360,7 +356,7 @@ TEST(StaticEquilibrium, EdgeContactHoldsTheSameEdgeAsTheDynamics) {
   EXPECT_LT(b.mid_height(x), 0.004);
   EXPECT_EQ(b.edges_through(x), 0);
   so.edge_contact = false;
-  RowMatrixX3d y = sim.positions();
+  RowMatrixX3d y = rest;
   static_equilibrium(b.model(), y, {b.collider.get()}, so);
   EXPECT_LT(b.mid_height(y), 0.0);
 }
