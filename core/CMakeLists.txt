@@ -10,6 +10,7 @@ add_library(vfit_core
   src/atomic_file.cpp
   src/blas_threads.cpp
   src/folder_lock.cpp
+  src/garment_rest.cpp
   src/mesh.cpp
   src/mesh_io.cpp
   src/npy.cpp

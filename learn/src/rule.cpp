@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[8] = {'V', 'F', 'I', 'T', 'R', 'U', 'L', 'E'};
-constexpr std::uint32_t kVersion = 2;  // 2: the network's skip-layer weights after b2 (version 1: none)
+constexpr std::uint32_t kVersion = 3;  // 3: the garment rest shape after the faces; 2: the skip-layer weights after b2
 
 std::uint64_t fnv1a(const char* data, size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -109,6 +109,7 @@ void Rule::validate(const std::string& what) const {
   if (net.W0.size() && (net.W0.rows() != net.outputs() || net.W0.cols() != net.inputs())) fail("skip-layer weights size");
   if (garment_faces.size() > 0 && (garment_faces.maxCoeff() >= garment_vertices() || garment_faces.minCoeff() < 0))
     fail("garment face index out of range 0.." + std::to_string(garment_vertices() - 1));
+  if (!garment_rest.empty()) garment_rest.validate(static_cast<int>(garment_faces.rows()), garment_vertices(), what);
 }
 
 void Rule::prepare() {
@@ -160,6 +161,13 @@ void write_rule(const fs::path& file, const Rule& r) {
   w.mat(r.net.b2);
   w.mat(r.net.W0);
   w.mat(Eigen::MatrixXi(r.garment_faces));
+  const GarmentRest& g = r.garment_rest;
+  w.str(nlohmann::json{{"fabric", g.fabric}, {"stretch_warp_N_per_m", g.stretch_warp}, {"stretch_weft_N_per_m", g.stretch_weft},
+                       {"shear_N_per_m", g.shear}, {"stretch_limit", g.stretch_limit}, {"pattern_hash", g.pattern_hash},
+                       {"size_chart_cm", g.size_chart}}
+            .dump());
+  w.mat(Eigen::MatrixXd(g.rest));
+  w.mat(Eigen::MatrixXi(g.feature));
   w.pod(fnv1a(w.buf.data(), w.buf.size()));
   write_bytes_atomic(file, w.buf.data(), w.buf.size());
 }
@@ -173,8 +181,8 @@ Rule read_rule(const fs::path& file) {
   std::memcpy(&stored, r.buf.data() + r.end, 8);
   r.pos = 8;
   const auto version = r.pod<std::uint32_t>();
-  if (version != 1 && version != kVersion)
-    throw InputError(file, "rule file version " + std::to_string(version) + " (this vfit reads 1 and 2)");
+  if (version < 1 || version > kVersion)
+    throw InputError(file, "rule file version " + std::to_string(version) + " (this vfit reads 1 to 3)");
   if (stored != fnv1a(r.buf.data(), r.end)) throw InputError(file, "corrupted rule file (checksum mismatch)");
   Rule rule;
   rule.garment = r.str();
@@ -191,6 +199,28 @@ Rule read_rule(const fs::path& file) {
   rule.net.b2 = r.mat<double>();
   if (version >= 2) rule.net.W0 = r.mat<double>();
   rule.garment_faces = r.mat<int>();
+  if (version >= 3) {
+    GarmentRest& g = rule.garment_rest;
+    nlohmann::json meta;
+    try {
+      meta = nlohmann::json::parse(r.str());
+      g.fabric = meta.at("fabric").get<std::string>();
+      g.stretch_warp = meta.at("stretch_warp_N_per_m").get<double>();
+      g.stretch_weft = meta.at("stretch_weft_N_per_m").get<double>();
+      g.shear = meta.at("shear_N_per_m").get<double>();
+      g.stretch_limit = meta.at("stretch_limit").get<double>();
+      g.pattern_hash = meta.at("pattern_hash").get<std::string>();
+      g.size_chart = meta.at("size_chart_cm");
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(file, "corrupted rule file (garment metadata)");
+    }
+    const Eigen::MatrixXd rest = r.mat<double>();
+    const Eigen::MatrixXi feature = r.mat<int>();
+    if (rest.size() && rest.cols() != 4) throw InputError(file, "corrupted rule file (rest shape is not #F×4)");
+    if (feature.size() && feature.cols() != 1) throw InputError(file, "corrupted rule file (vertex features are not #V×1)");
+    g.rest = rest;
+    g.feature = feature.size() ? Eigen::VectorXi(feature.col(0)) : Eigen::VectorXi();
+  }
   if (r.pos != r.end) throw InputError(file, "corrupted rule file (trailing bytes)");
   rule.validate(file.string());
   rule.prepare();

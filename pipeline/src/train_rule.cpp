@@ -1,7 +1,9 @@
 #include "vfit/pipeline/train_rule.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/paths.hpp"
 #include "vfit/pipeline/metrics.hpp"
+#include "vfit/sim/garment.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -19,6 +21,24 @@ namespace vfit::pipeline {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+namespace fs = std::filesystem;
+
+GarmentRest dataset_garment_rest(const DrapeDataset& d) {
+  const auto& g = d.garment;
+  if (!g.contains("pattern") || !g.contains("edge_length_m")) return {};
+  fs::path pattern = g["pattern"].get<std::string>();
+  if (!fs::exists(pattern) && pattern.is_relative() && fs::exists(pattern_dir() / pattern.filename()))
+    pattern = pattern_dir() / pattern.filename();
+  if (!fs::exists(pattern))
+    throw InputError("the dataset's pattern " + g["pattern"].get<std::string>() +
+                     " is not found (needed for the garment's rest shape in the rule)");
+  const sim::Garment garment = sim::make_garment(pattern, g.at("size").get<std::string>(), g["edge_length_m"].get<double>());
+  if (garment.welded_vertices() != d.faces.maxCoeff() + 1 || garment.welded_faces != d.faces)
+    throw InputError(pattern, "the pattern no longer meshes to the dataset's garment (" + std::to_string(garment.welded_vertices()) +
+                                  " vertices, the dataset has " + std::to_string(d.faces.maxCoeff() + 1) +
+                                  "): the pattern changed since the drapes were made; make the dataset again");
+  return sim::rest_shape(garment, pattern);
+}
 
 double MethodErrors::mean_shape() const { return shape.empty() ? 0 : VectorXd::Map(shape.data(), shape.size()).mean(); }
 double MethodErrors::mean_position() const {
@@ -100,6 +120,7 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
   rule.body_pca = learn::fit_pca(Btr, kb);
   rule.garment_pca = learn::fit_pca(Gtr, kg);
   rule.garment_faces = d.faces;
+  rule.garment_rest = dataset_garment_rest(d);
   rep.body_explained = rule.body_pca.explained();
   rep.garment_explained = rule.garment_pca.explained();
   double acc = 0;

@@ -1,6 +1,7 @@
 #include "vfit/sim/garment.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/sidecar.hpp"
 
 namespace vfit::sim {
 
@@ -49,6 +50,43 @@ Garment make_garment(const patterns::Pattern& pattern, double edge_length) {
                        " has two vertices sewn to each other (face " + std::to_string(f) + "); refine the mesh near its seam");
   }
   return g;
+}
+
+GarmentRest rest_shape(const Garment& g, const std::filesystem::path& pattern_file) {
+  GarmentRest r;
+  const RowMatrixX3i& W = g.welded_faces;
+  r.rest.resize(W.rows(), 4);
+  for (Eigen::Index f = 0; f < g.faces.rows(); ++f) {
+    const Eigen::Vector2d u = g.grain.row(f).head<2>().transpose().normalized();
+    const Eigen::Vector2d v(-u.y(), u.x());
+    const Eigen::Vector2d x0 = g.rest.row(g.faces(f, 0)).head<2>().transpose();
+    const Eigen::Vector2d e1 = g.rest.row(g.faces(f, 1)).head<2>().transpose() - x0;
+    const Eigen::Vector2d e2 = g.rest.row(g.faces(f, 2)).head<2>().transpose() - x0;
+    r.rest.row(f) << e1.dot(u), e1.dot(v), e2.dot(u), e2.dot(v);
+  }
+  r.feature = Eigen::VectorXi::Zero(g.welding.count);
+  const auto offsets = g.meshed.vertex_offsets();
+  for (size_t p = 0; p < g.meshed.panels.size(); ++p) {
+    const auto& panel = g.pattern.panels[p];
+    const int e = panel.edge_index("hem");
+    if (e < 0) continue;
+    const std::string& region = panel.placement.region;
+    const GarmentFeature feature = region == "arm_left"    ? GarmentFeature::SleeveEndLeft
+                                   : region == "arm_right" ? GarmentFeature::SleeveEndRight
+                                                           : GarmentFeature::Hem;
+    for (int v : g.meshed.panels[p].edge_vertices[e]) r.feature(g.welding.of[offsets[p] + v]) = static_cast<int>(feature);
+  }
+  r.fabric = g.fabric.name;
+  r.stretch_warp = g.fabric.stretch_warp;
+  r.stretch_weft = g.fabric.stretch_weft;
+  r.shear = g.fabric.shear;
+  r.stretch_limit = g.fabric.stretch_limit;
+  if (!pattern_file.empty()) {
+    r.pattern_hash = file_hash(pattern_file);
+    const auto doc = read_json(pattern_file);
+    if (doc.contains("size_chart_cm") && doc["size_chart_cm"].contains(g.pattern.size)) r.size_chart = doc["size_chart_cm"][g.pattern.size];
+  }
+  return r;
 }
 
 }  // namespace vfit::sim

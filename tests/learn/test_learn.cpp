@@ -174,7 +174,10 @@ TEST(Rule, ReadsVersionOneFilesWithoutSkipLayerWeights) {
   std::ifstream f(tmp("v2.rule"), std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(f)), {});
   const size_t faces = 16 + 4 * static_cast<size_t>(r.garment_faces.size());
-  const size_t w0 = bytes.size() - 8 - faces - 16;
+  // Version 3's garment rest shape (its metadata JSON, then two arrays) follows the faces.
+  const size_t tail = bytes.rfind("{\"fabric\"") - 8;
+  ASSERT_LT(tail, bytes.size());
+  const size_t w0 = tail - faces - 16;
   std::uint64_t rows = 1, cols = 1;
   std::memcpy(&rows, bytes.data() + w0, 8);
   std::memcpy(&cols, bytes.data() + w0 + 8, 8);
@@ -192,10 +195,10 @@ TEST(Rule, ReadsVersionOneFilesWithoutSkipLayerWeights) {
   const RowMatrixX3d body = Eigen::Map<const RowMatrixX3d>(r.body_pca.mean.data(), 10, 3);
   EXPECT_EQ(back.predict(body), read_rule(tmp("v2.rule")).predict(body));
   // A version this vfit does not know is refused.
-  const std::uint32_t three = 3;
-  std::memcpy(v1.data() + 8, &three, 4);
-  std::ofstream(tmp("v3.rule"), std::ios::binary) << v1;
-  EXPECT_THROW(read_rule(tmp("v3.rule")), InputError);
+  const std::uint32_t four = 4;
+  std::memcpy(v1.data() + 8, &four, 4);
+  std::ofstream(tmp("v4.rule"), std::ios::binary) << v1;
+  EXPECT_THROW(read_rule(tmp("v4.rule")), InputError);
 }
 
 // A rule whose face list holds a negative index (once a crash in the refinement) is refused.

@@ -4,12 +4,13 @@
 /// PCA (20 components in the study), the garment PCA (10), the standardisation of both
 /// coefficient sets, the MLP between them and the garment topology.
 ///
-/// File format (binary, little-endian, version 2; version 1, without the network's skip-layer
-/// weights, is still read): the magic "VFITRULE", u32 version, then
+/// File format (binary, little-endian, version 3; versions 1 (without the network's skip-layer
+/// weights) and 2 (without the garment's rest shape) are still read): the magic "VFITRULE", u32 version, then
 /// length-prefixed fields (strings: u64 length + bytes; arrays: u64 rows, u64 cols + doubles or
 /// i32), and last a u64 FNV-1a checksum of every byte before it. A truncated file, a checksum
 /// mismatch, a wrong magic or version, or inconsistent dimensions are rejected with InputError
 /// naming the file. Writes are atomic.
+#include "vfit/core/garment_rest.hpp"
 #include "vfit/core/mesh.hpp"
 #include "vfit/learn/mlp.hpp"
 #include "vfit/learn/pca.hpp"
@@ -27,6 +28,9 @@ struct Rule {
   Standardizer body_scale, garment_scale;
   Mlp net;
   RowMatrixX3i garment_faces;
+  /// The garment's flat pattern shape, fabric and features, for fit reports (empty in rules of
+  /// version 1 and 2).
+  GarmentRest garment_rest;
 
   /// Single-precision copies of the PCA bases and means that predict() reads: prediction is
   /// memory-bound (the two bases are ~11 MB at the study's resolutions), and floats halve the

@@ -22,6 +22,12 @@
 
 namespace vfit::pipeline {
 
+/// The garment's rest shape for the rule (garment_rest.hpp): the dataset's pattern meshed again at
+/// its resolution (found as recorded, else by name in pattern_dir()), which must give the
+/// dataset's faces. Empty for a dataset that records no pattern. Throws InputError when the
+/// pattern is missing or meshes to another garment.
+GarmentRest dataset_garment_rest(const DrapeDataset& dataset);
+
 struct TrainRuleOptions {
   int body_components = 20;
   int garment_components = 10;

@@ -3,6 +3,7 @@
 /// A garment ready to simulate: the meshed panels of one pattern size concatenated into one
 /// vertex set (panel order, then each panel's vertex order), their material-space rest shape,
 /// the faces and the stitches. The vertex count and order are the same for every body.
+#include "vfit/core/garment_rest.hpp"
 #include "vfit/core/mesh.hpp"
 #include "vfit/patterns/panel_mesh.hpp"
 #include "vfit/sim/fabric.hpp"
@@ -32,6 +33,11 @@ struct Garment {
   TriMesh welded(const RowMatrixX3d& X) const { return TriMesh{welding.weld(X), welded_faces}; }
 };
 
+/// The garment's flat shape on its welded faces in each panel's grain frame, its fabric's
+/// membrane stiffness and its features (the torso panels' edges named "hem" are the hem, the
+/// arm panels' "hem" edges the sleeve ends), for fit reports. `pattern_file` (may be empty) gives
+/// the pattern's identity hash and size chart row.
+GarmentRest rest_shape(const Garment& garment, const std::filesystem::path& pattern_file = {});
 /// Loads, meshes (`edge_length` m, 0 = the pattern's default) and assembles a garment.
 Garment make_garment(const std::filesystem::path& pattern_file, const std::string& size, double edge_length = 0);
 /// The same from a pattern already loaded at its size (e.g. another meshing of a garment).

@@ -1,0 +1,37 @@
+#include "vfit/core/garment_rest.hpp"
+
+#include "vfit/core/atomic_file.hpp"
+#include "vfit/core/error.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace vfit {
+
+void GarmentRest::validate(int faces, int vertices, const std::string& what) const {
+  auto fail = [&](const std::string& m) { throw InputError(what + ": inconsistent garment rest shape (" + m + ")"); };
+  if (rest.rows() != faces) fail(std::to_string(rest.rows()) + " rest triangles for " + std::to_string(faces) + " faces");
+  if (feature.size() != vertices)
+    fail(std::to_string(feature.size()) + " vertex features for " + std::to_string(vertices) + " vertices");
+  if (!rest.allFinite()) fail("non-finite rest edges");
+  for (Eigen::Index f = 0; f < rest.rows(); ++f)
+    if (rest(f, 0) * rest(f, 3) - rest(f, 1) * rest(f, 2) <= 0) fail("rest triangle " + std::to_string(f) + " is degenerate or flipped");
+  if (feature.size() && (feature.minCoeff() < 0 || feature.maxCoeff() > 3)) fail("unknown vertex feature");
+  for (double k : {stretch_warp, stretch_weft, shear})
+    if (!(k > 0) || !std::isfinite(k)) fail("fabric stiffness must be positive");
+  if (!(stretch_limit > 0) || !std::isfinite(stretch_limit)) fail("stretch limit must be positive");
+}
+
+std::string file_hash(const std::filesystem::path& file) {
+  const std::string bytes = read_text(file);
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace vfit
