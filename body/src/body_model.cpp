@@ -3,6 +3,7 @@
 #include "vfit/core/error.hpp"
 #include "vfit/core/mesh_io.hpp"
 #include "vfit/core/paths.hpp"
+#include "vfit/core/sidecar.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -204,6 +205,26 @@ Body BodyModel::build(const BodyParams& p) const { return to_body(blend_raw(p));
 
 TriMesh read_body_mesh(const fs::path& file, const BodyModel& model) {
   return read_mesh_like(file, model.faces(), model.num_vertices(), "the vfit body (hm08 skin)");
+}
+
+Body read_body(const fs::path& file, const BodyModel& model) {
+  Body b;
+  b.skin = read_body_mesh(file, model);
+  const auto side = sidecar_path(file);
+  if (!fs::exists(side))
+    throw InputError(file, "no sidecar " + side.filename().string() +
+                               " with the joint positions (make bodies with 'vfit body' or 'vfit bodies')");
+  const auto j = read_json(side);
+  if (!j.contains("joints_m") || !j["joints_m"].is_object()) throw InputError(side, "the sidecar has no joints_m");
+  try {
+    for (const auto& [name, c] : j["joints_m"].items())
+      b.joints[name] = Eigen::Vector3d(c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>());
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(side, "joints_m: every joint must be [x, y, z] in metres");
+  }
+  for (const auto& [name, c] : b.joints)
+    if (!c.allFinite()) throw InputError(side, "joints_m: joint " + name + " is not finite");
+  return b;
 }
 
 Body translated(Body b, const Eigen::Vector3d& d) {

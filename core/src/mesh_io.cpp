@@ -101,8 +101,16 @@ TriMesh read_mesh_like(const fs::path& file, const RowMatrixX3i& ref, int num_ve
   return out;
 }
 
-void write_mesh(const fs::path& file, const TriMesh& mesh) {
+void write_mesh(const fs::path& file, const TriMesh& mesh) { write_mesh(file, mesh, RowMatrixX3d()); }
+
+void write_mesh(const fs::path& file, const TriMesh& mesh, const RowMatrixX3d& colors) {
   require_known_extension(file);
+  if (colors.rows() > 0) {
+    if (colors.rows() != mesh.V.rows())
+      throw InputError(file, std::to_string(colors.rows()) + " vertex colours for " + std::to_string(mesh.V.rows()) + " vertices");
+    if (lower_extension(file) == ".obj") throw InputError(file, "OBJ files hold no vertex colours (use .glb or .ply)");
+    check_finite(colors, "vertex colours for " + file.string());
+  }
   check_mesh(mesh, "mesh to write to " + file.string());
   const std::string ext = lower_extension(file);
   const char* format = ext == ".obj" ? "objnomtl" : ext == ".ply" ? "plyb" : "glb2";
@@ -123,6 +131,12 @@ void write_mesh(const fs::path& file, const TriMesh& mesh) {
   for (unsigned i = 0; i < am->mNumVertices; ++i)
     am->mVertices[i] = aiVector3D(static_cast<ai_real>(mesh.V(i, 0)), static_cast<ai_real>(mesh.V(i, 1)),
                                   static_cast<ai_real>(mesh.V(i, 2)));
+  if (colors.rows() > 0) {
+    am->mColors[0] = new aiColor4D[am->mNumVertices];
+    for (unsigned i = 0; i < am->mNumVertices; ++i)
+      am->mColors[0][i] = aiColor4D(static_cast<ai_real>(colors(i, 0)), static_cast<ai_real>(colors(i, 1)),
+                                    static_cast<ai_real>(colors(i, 2)), 1);
+  }
   am->mNumFaces = static_cast<unsigned>(mesh.F.rows());
   am->mFaces = new aiFace[am->mNumFaces];
   for (unsigned f = 0; f < am->mNumFaces; ++f) {

@@ -26,6 +26,17 @@ struct RowCloud {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, RowCloud>, RowCloud, 3>;
 }  // namespace
 
+/// Holds its own copy of the positions, so that copies and moves of a BodyProximity may share it.
+struct BodyProximity::SeedTree {
+  RowMatrixX3d B;
+  RowCloud cloud;
+  KdTree tree;
+  explicit SeedTree(const RowMatrixX3d& positions)
+      : B(positions), cloud{B}, tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
+    tree.buildIndex();
+  }
+};
+
 BodyProximity::BodyProximity(const RowMatrixX3i& F) : m_faces(F) {
   const int nv = F.size() ? F.maxCoeff() + 1 : 0;
   m_vertex_neighbours.resize(nv);
@@ -48,6 +59,7 @@ void BodyProximity::set_body(const RowMatrixX3d& B) {
     throw InputError("body proximity: the body has " + std::to_string(B.rows()) + " vertices, the topology " +
                      std::to_string(m_vertex_faces.size()));
   m_B = B;
+  m_tree.reset();
   m_N = vertex_normals(B, m_faces);
   // How far the triangles around each vertex rise above or sink below its tangent plane.
   m_radius = Eigen::VectorXd::Zero(B.rows());
@@ -74,9 +86,8 @@ void BodyProximity::update(const RowMatrixX3d& Y, double reach, const std::vecto
   if (m_B.rows() == 0) throw Error("body proximity: no body set");
   const int n = static_cast<int>(Y.rows());
   if (static_cast<int>(m_hint.size()) != n) {
-    RowCloud cloud{m_B};
-    KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
+    if (!m_tree) m_tree = std::make_shared<SeedTree>(m_B);
+    const KdTree& tree = m_tree->tree;
     m_hint.resize(n);
     for (int i = 0; i < n; ++i) {
       unsigned idx = 0;

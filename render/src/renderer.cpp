@@ -6,6 +6,7 @@
 #include <GL/gl.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <mutex>
 
@@ -108,6 +109,29 @@ std::vector<Rgb> colormap(const Eigen::VectorXd& values, double vmax) {
     out[i] = {static_cast<std::uint8_t>(255 * r), static_cast<std::uint8_t>(255 * g), static_cast<std::uint8_t>(255 * b)};
   }
   return out;
+}
+
+Image colour_bar(int height, double vmax, const std::string& caption) {
+  const int bar_w = 24, top = 30, bottom = 12;
+  const int width = std::max(bar_w + 70, text_width(caption, 2) + 10);
+  Image img(width, height);
+  draw_text(img, 4, 6, caption, {0, 0, 0}, 2);
+  const int h = height - top - bottom;
+  Eigen::VectorXd v(1);
+  for (int y = 0; y < h; ++y) {
+    v[0] = vmax * (1.0 - double(y) / std::max(h - 1, 1));
+    const Rgb c = colormap(v, vmax)[0];
+    for (int x = 0; x < bar_w; ++x) img.set(8 + x, top + y, c);
+  }
+  for (int k = 0; k <= 2; ++k) {
+    const double value = vmax * (1.0 - k / 2.0);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, value >= 10 ? "%.0f" : value >= 1 ? "%.1f" : "%.2f", value);
+    const int y = top + (h - 1) * k / 2;
+    for (int x = 0; x < 5; ++x) img.set(8 + bar_w + x, y, {0, 0, 0});
+    draw_text(img, 8 + bar_w + 8, std::max(0, y - 6), buf, {0, 0, 0}, 2);
+  }
+  return img;
 }
 
 Image contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title) {

@@ -80,4 +80,9 @@ private:
 /// not in the file and are left empty. Throws InputError for a wrong topology.
 TriMesh read_body_mesh(const std::filesystem::path& file, const BodyModel& model = BodyModel::shipped());
 
+/// Reads a body file with its joints from the sidecar that `vfit body` / `vfit bodies` write
+/// (FILE.json, "joints_m"). Throws InputError naming the file for a wrong topology or a missing
+/// sidecar or joints.
+Body read_body(const std::filesystem::path& file, const BodyModel& model = BodyModel::shipped());
+
 }  // namespace vfit::body

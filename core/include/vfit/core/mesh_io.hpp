@@ -31,5 +31,8 @@ TriMesh read_mesh_like(const std::filesystem::path& file, const RowMatrixX3i& re
 /// atomic. Throws InputError for an unknown extension or non-finite positions, IoError on
 /// failure.
 void write_mesh(const std::filesystem::path& file, const TriMesh& mesh);
+/// The same with per-vertex colours (#V×3, each in [0, 1]), written as the vertex colours of
+/// the format (glTF COLOR_0, PLY red/green/blue); OBJ has none and refuses them.
+void write_mesh(const std::filesystem::path& file, const TriMesh& mesh, const RowMatrixX3d& colors);
 
 }  // namespace vfit

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace vfit::refine {
@@ -48,6 +49,12 @@ public:
   /// Starts row `row`'s next walk from row `from`'s nearest body vertex (a point known to be
   /// near it, e.g. an edge midpoint next to its vertex). Both rows must have been queried once.
   void share_hint(int row, int from) { m_hint.at(row) = m_hint.at(from); }
+  /// The body vertex nearest to row `row` of the last query (its walk's end).
+  int nearest_vertex(int row) const { return m_hint.at(row); }
+  /// The body's vertex adjacency (sorted neighbours of each vertex).
+  const std::vector<std::vector<int>>& vertex_neighbours() const { return m_vertex_neighbours; }
+  /// Outward unit vertex normals of the body set last.
+  const RowMatrixX3d& body_normals() const { return m_N; }
   /// Forgets the hints (the next query seeds them again).
   void reset() { m_hint.clear(); }
 
@@ -55,6 +62,8 @@ private:
   RowMatrixX3i m_faces;
   std::vector<std::vector<int>> m_vertex_neighbours, m_vertex_faces;
   std::vector<int> m_hint;
+  struct SeedTree;                     ///< nanoflann k-d tree over the body set last, built on first need
+  std::shared_ptr<SeedTree> m_tree;
   RowMatrixX3d m_B, m_N;
   Eigen::VectorXd m_radius;  ///< per body vertex: how far its triangles leave its tangent plane, m
   void query_row(const RowMatrixX3d& Y, int i, double reach, Proximity& out);

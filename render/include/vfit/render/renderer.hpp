@@ -34,6 +34,9 @@ Image render(const std::vector<RenderItem>& items, const RenderOptions& options)
 /// A blue→red colour map of `values` over [0, vmax].
 std::vector<Rgb> colormap(const Eigen::VectorXd& values, double vmax);
 
+/// A vertical colour bar of `colormap` over [0, vmax], `height` pixels tall, with tick labels
+/// (0, vmax/2, vmax) and a caption above (e.g. "stretch %").
+Image colour_bar(int height, double vmax, const std::string& caption);
 /// A labelled grid: each entry is a list of images drawn side by side in one cell, with the
 /// label underneath.
 struct SheetCell {
