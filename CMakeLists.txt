@@ -41,6 +41,7 @@ add_subdirectory(patterns)
 add_subdirectory(sim)
 add_subdirectory(learn)
 add_subdirectory(refine)
+add_subdirectory(fit)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
 

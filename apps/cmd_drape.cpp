@@ -20,20 +20,6 @@
 
 namespace vfit::app {
 
-namespace {
-/// A body mesh with its joints from the sidecar that `vfit body` / `vfit bodies` write.
-body::Body load_body_with_joints(const std::filesystem::path& file) {
-  body::Body b;
-  b.skin = body::read_body_mesh(file);
-  const auto side = sidecar_path(file);
-  if (!std::filesystem::exists(side))
-    throw InputError(file, "no sidecar " + side.filename().string() + " with the joint positions (make bodies with 'vfit body' or 'vfit bodies')");
-  const auto j = read_json(side);
-  if (!j.contains("joints_m")) throw InputError(side, "the sidecar has no joints_m");
-  for (const auto& [name, c] : j["joints_m"].items()) b.joints[name] = Eigen::Vector3d(c[0], c[1], c[2]);
-  return b;
-}
-}  // namespace
 
 void add_drape_command(CLI::App& app) {
   struct Args {
@@ -79,7 +65,7 @@ void add_drape_command(CLI::App& app) {
     if (!a->png.empty()) ensure_parent_dir(a->png);
     if (!a->png.empty()) refuse_overwrite("--png", a->png, {a->pattern, a->body, a->from, a->output});
     const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
-    const body::Body b = load_body_with_joints(a->body);
+    const body::Body b = body::read_body(a->body);
     const sim::Garment g = sim::make_garment(a->pattern, size, a->edge_cm / 100.0);
     sim::DrapeOptions opt;
     opt.newton = a->integrator == "newton";
@@ -107,7 +93,7 @@ void add_drape_command(CLI::App& app) {
       if (!std::filesystem::exists(ref_sidecar)) throw InputError(a->from, "no sidecar naming its body (write it with vfit drape)");
       const nlohmann::json ref_side = read_json(ref_sidecar);
       if (!ref_side.contains("body")) throw InputError(ref_sidecar, "names no body (write the reference with vfit drape)");
-      const body::Body ref_body = load_body_with_joints(ref_side["body"].get<std::string>());
+      const body::Body ref_body = body::read_body(ref_side["body"].get<std::string>());
       const sim::DrapeReference ref = sim::reference_from_positions(g, ref_mesh.V, ref_body.skin, opt);
       r = sim::drape_from(g, ref, b, opt, frame);
     }

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   vfit::app::add_predict_command(app);
   vfit::app::add_refine_command(app);
   vfit::app::add_table1_command(app);
+  vfit::app::add_fit_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -20,6 +20,7 @@ vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/
 target_compile_definitions(test_sim PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 vfit_add_test(test_learn SOURCES learn/test_learn.cpp LIBS vfit::learn)
 vfit_add_test(test_refine SOURCES refine/test_refine.cpp LIBS vfit::refine vfit::sim vfit::body)
+vfit_add_test(test_fit SOURCES fit/test_fit.cpp LIBS vfit::fit vfit::sim vfit::learn vfit::pipeline)
 vfit_add_test(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS vfit::pipeline)
 target_compile_definitions(test_pipeline PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The CLI on bad inputs (issue 17): exit code 1, a clear message, nothing written.

@@ -1,0 +1,93 @@
+#pragma once
+/// \file garment_fit.hpp
+/// How one draped garment fits one body: ease, strain and pressure per region, and lengths.
+///
+/// - Ease: the signed distance from each garment vertex to the body surface (negative inside),
+///   mm; a vertex is in the body region of its nearest skin vertex (fit_body.hpp), the hem region
+///   is the garment's hem (GarmentRest::feature). Per region: mean and minimum.
+/// - Strain (strain.hpp): per region, over the faces with at least two vertices in it: the
+///   area-weighted mean, the 95th percentile and the maximum of the stretch (the larger of warp
+///   and weft), the area-weighted mean weft strain, and the 95th percentiles of warp, weft and
+///   |shear|, %. Every panel of the shipped patterns has its grain along the body's length, so
+///   the weft runs around the body: its mean is the region's girth stretch, which the labels use
+///   (the warp carries the garment's own weight from the shoulders in every size).
+/// - Pressure, where the garment touches the body (ease below `contact_gap`): Laplace's law for a
+///   membrane on a curved support, p = S : C = Σ T_i κ_i (the garment's tension tensor S of
+///   strain.hpp, averaged over the vertex's faces, contracted with the body's curvature tensor C
+///   at the nearest skin vertex, body_curvature.hpp), clamped at 0 (cloth cannot pull the skin);
+///   kPa. Per region: p95 and maximum over its contact vertices, and the share in contact.
+/// - Length: the hem's mean height relative to the hip level and the knees, cm (negative:
+///   below); each sleeve end's mean distance above its elbow along the shoulder–elbow line, cm.
+#include "vfit/core/garment_rest.hpp"
+#include "vfit/fit/fit_body.hpp"
+#include "vfit/refine/body_proximity.hpp"
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace vfit::fit {
+
+/// The fit regions: the five body regions (body::Region, same numbers) and the hem.
+enum class FitRegion : int { Bust = 0, Waist = 1, Hips = 2, Shoulders = 3, UpperArms = 4, Hem = 5 };
+inline constexpr int kFitRegions = 6;
+const char* to_string(FitRegion r);
+/// "Bust", "Waist", … for tables.
+const char* title(FitRegion r);
+
+struct RegionFit {
+  int vertices = 0;                          ///< garment vertices in the region
+  double ease_mean_mm = 0, ease_min_mm = 0;
+  double stretch_mean_pct = 0;               ///< area-weighted mean of the stretch over the region's faces
+  double weft_mean_pct = 0;                  ///< area-weighted mean weft strain: the girth stretch the labels use
+  double stretch_p95_pct = 0, stretch_max_pct = 0;
+  double warp_p95_pct = 0, weft_p95_pct = 0, shear_p95_pct = 0;
+  double contact_fraction = 0;               ///< share of the region's vertices in contact
+  double pressure_p95_kpa = 0, pressure_max_kpa = 0;
+};
+
+struct LengthFit {
+  double hem_height_m = 0;
+  double hem_below_hips_cm = 0;   ///< hip level − hem height (positive: the hem is below the hips)
+  double hem_below_knee_cm = 0;   ///< knee level − hem height
+  std::array<std::optional<double>, 2> sleeve_above_elbow_cm;  ///< left, right; none without sleeves
+};
+
+struct GarmentFit {
+  std::array<std::optional<RegionFit>, kFitRegions> regions;  ///< none where the garment has too few vertices
+  LengthFit length;
+  Eigen::VectorXd ease_mm, stretch_pct, pressure_kpa;  ///< per garment vertex
+};
+
+struct FitOptions {
+  double contact_gap = 0.005;   ///< m: a vertex closer than this to the body is in contact (refinement clearance 3 mm + 2 mm)
+  int min_region_vertices = 5;  ///< fewer garment vertices in a region: the region is not reported
+};
+
+/// Measures garments on bodies of one topology: build once, `set_body` per body, `measure` per
+/// garment size (the body's curvature is estimated once per skin vertex that a garment touches).
+class FitMeasurer {
+public:
+  explicit FitMeasurer(const RowMatrixX3i& body_faces, FitOptions options = {});
+  /// The same, then set_body(body).
+  explicit FitMeasurer(FitBody body, FitOptions options = {});
+  /// Throws InputError for a body of another topology, non-finite positions or missing labels.
+  void set_body(FitBody body);
+  /// Throws InputError when X has another vertex count than `rest` or is not finite, or when
+  /// the rest shape is missing (a rule of an older version).
+  GarmentFit measure(const RowMatrixX3d& X, const RowMatrixX3i& F, const GarmentRest& rest);
+  /// The same with the strain (and so the tension and pressure) taken from `X_strain`, the
+  /// garment before its interpenetration removal: the removal pushes single vertices out of the
+  /// body, a local correction whose added stretch the cloth would not carry (it would slide).
+  GarmentFit measure(const RowMatrixX3d& X, const RowMatrixX3d& X_strain, const RowMatrixX3i& F, const GarmentRest& rest);
+  const FitBody& body() const { return m_body; }
+
+private:
+  FitBody m_body;
+  FitOptions m_opt;
+  refine::BodyProximity m_prox;
+  std::vector<Eigen::Matrix3d> m_curvature;  ///< lazily computed per skin vertex
+  std::vector<char> m_has_curvature;
+};
+
+}  // namespace vfit::fit

@@ -1,0 +1,23 @@
+#include "vfit/fit/fit_body.hpp"
+
+#include "vfit/body/body_regions.hpp"
+
+namespace vfit::fit {
+
+FitBody make_fit_body(const body::Body& body, const body::BodyModel& model) {
+  return make_fit_body(body, body::measure(body, model), model);
+}
+
+FitBody make_fit_body(const body::Body& body, const body::Measurements& measurements, const body::BodyModel& model) {
+  FitBody b;
+  b.measurements = measurements;
+  b.skin = body.skin;
+  b.region = body::body_regions(body, b.measurements, model);
+  b.hips_level = b.measurements.hips_level;
+  b.knee_level = 0.5 * (body.joint("l-knee").y() + body.joint("r-knee").y());
+  b.shoulder = {body.joint("l-shoulder"), body.joint("r-shoulder")};
+  b.elbow = {body.joint("l-elbow"), body.joint("r-elbow")};
+  return b;
+}
+
+}  // namespace vfit::fit

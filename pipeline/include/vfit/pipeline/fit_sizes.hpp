@@ -1,0 +1,63 @@
+#pragma once
+/// \file fit_sizes.hpp
+/// The fit report of a garment in every size on one body, from the rules: predict each size,
+/// remove its interpenetration (refine), measure its fit (fit/garment_fit.hpp: ease on the
+/// refined garment, strain and pressure on the prediction, see FitMeasurer::measure), label the
+/// regions and recommend a size.
+#include "vfit/body/body_model.hpp"
+#include "vfit/fit/fit_report.hpp"
+#include "vfit/learn/rule.hpp"
+#include "vfit/refine/refiner.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace vfit::pipeline {
+
+/// One garment's rules, one per size of its pattern, in the pattern's size order.
+struct SizeRules {
+  std::string garment;
+  std::filesystem::path pattern;
+  std::vector<std::string> sizes;
+  std::vector<learn::Rule> rules;
+};
+
+/// Loads DIR/<garment>-<size>.rule for every size of the pattern (default
+/// pattern_dir()/<garment>.json). Throws InputError naming the file for a missing size, a rule
+/// of another garment or size, a rule without a rest shape (trained by an older vfit), or a rule
+/// trained on another version of the pattern (its recorded hash differs from the file's).
+SizeRules load_size_rules(const std::filesystem::path& dir, const std::string& garment,
+                          const std::filesystem::path& pattern = {});
+
+struct FitSizesOptions {
+  bool refine = true;
+  refine::RefineOptions refine_options;
+  fit::FitOptions fit;
+};
+
+/// Fit reports of one garment's sizes on any number of bodies: holds the rules, one refiner per
+/// size and the measurer (what a server keeps between requests); each report is for a new body.
+class SizeFitter {
+public:
+  SizeFitter(SizeRules rules, fit::FitThresholds thresholds, FitSizesOptions options = {});
+  /// The report for `body` (a vfit body with joints); `measurements` when already known (a body
+  /// fitted to measurements), else it is measured. `garments` (optional) receives each size's
+  /// final garment mesh.
+  fit::FitReport report(const body::Body& body, const body::Measurements* measurements = nullptr,
+                        std::vector<TriMesh>* garments = nullptr);
+  const SizeRules& rules() const { return m_rules; }
+
+private:
+  SizeRules m_rules;
+  fit::FitThresholds m_thresholds;
+  FitSizesOptions m_opt;
+  std::vector<refine::Refiner> m_refiners;
+  fit::FitMeasurer m_measurer;
+};
+
+/// One report: SizeFitter(rules, thresholds, options).report(body, nullptr, garments).
+fit::FitReport fit_sizes(const SizeRules& rules, const body::Body& body, const fit::FitThresholds& thresholds,
+                         const FitSizesOptions& options = {}, std::vector<TriMesh>* garments = nullptr);
+
+}  // namespace vfit::pipeline
