@@ -91,7 +91,6 @@ void add_fit_command(CLI::App& app) {
     const std::filesystem::path out = a->output;
     if (std::filesystem::exists(out) && !std::filesystem::is_directory(out)) throw InputError(out, "-o must be a folder, not a file");
     refuse_overwrite_in("-o", a->output, a->rules);
-    ensure_parent_dir(out / "fit.json");
     const auto rules = pipeline::load_size_rules(a->rules, a->garment, a->pattern);
     const auto thresholds = fit::load_thresholds(a->thresholds);
 
@@ -141,6 +140,7 @@ void add_fit_command(CLI::App& app) {
         for (size_t k = 0; k < rgb.size(); ++k) c.row(k) << rgb[k].r / 255.0, rgb[k].g / 255.0, rgb[k].b / 255.0;
         colours.push_back(std::move(c));
       }
+    ensure_parent_dir(out / "fit.json");  // created only now: a refused request leaves no folder behind
     write_text_atomic(out / "fit.json", j.dump(1) + "\n");
     side["map"] = a->map;
     side["refine"] = !a->no_refine;

@@ -9,8 +9,10 @@
 # and rules are kept.
 #
 #   bench/table1.sh            reduced default (the README's main job): 33 bodies (8 training +
-#                              3 test per class), XL T-shirt and M dress on 5 cm meshes; about
-#                              1.5 minutes on 2 cores after the build.
+#                              3 test per class) on 5 cm meshes; Table 1 for the XL T-shirt and
+#                              the M dress, and the rules of all 8 sizes for `vfit fit` (with an
+#                              example report in fit-example/ and, with build/bench/bench_fit
+#                              built, the learned fit checked against the PBS fit: fit_check_*.json).
 #   bench/table1.sh --full     81 bodies (72 + 9), all 8 garment sizes at the patterns' own
 #                              resolution (~35k-vertex XL T-shirt, ~19k-vertex M dress; drapes
 #                              coarse to fine), into out/table1-full.
@@ -24,6 +26,7 @@ EDGE=5
 PER_CLASS=11
 TEST_PER_CLASS=3
 SIZES=main
+FIT_SIZES=
 JOBS=()
 MAIN_ONLY=
 FULL=
@@ -53,6 +56,8 @@ while [ $# -gt 0 ]; do
 done
 # --full sets the defaults of the full reproduction; explicit options win whatever their order.
 if [ -n "$FULL" ]; then PER_CLASS=27; EDGE=; SIZES=all; OUT=out/table1-full; fi
+# The reduced run also trains the six other sizes (for vfit fit), without Table 1 rows for them.
+[ -z "$FULL" ] && [ -z "$MAIN_ONLY" ] && [ "$SIZES" = main ] && FIT_SIZES=1
 [ -n "$EDGE_GIVEN" ] && EDGE=$EDGE_GIVEN
 [ -n "$PER_CLASS_GIVEN" ] && PER_CLASS=$PER_CLASS_GIVEN
 [ -n "$OUT_GIVEN" ] && OUT=$OUT_GIVEN
@@ -67,7 +72,7 @@ if [ ! -f "$OUT/bodies/manifest.json" ]; then
   "$VFIT" bodies --per-class "$PER_CLASS" --test-per-class "$TEST_PER_CLASS" -o "$OUT/bodies" --no-sheet -q
 fi
 
-if [ "$SIZES" = main ]; then
+if [ "$SIZES" = main ] && [ -z "$FIT_SIZES" ]; then
   GARMENTS=("tshirt XL" "dress M")
 else
   GARMENTS=("tshirt XL" "dress M" "tshirt S" "tshirt M" "tshirt L" "dress S" "dress L" "dress XL")
@@ -85,7 +90,9 @@ for gs in "${GARMENTS[@]}"; do
      [ "$(command -v "$VFIT" || echo "$VFIT")" -nt "$OUT/rules/$g-$s.rule" ]; then
     "$VFIT" train --drapes "$OUT/drapes/$g-$s" -o "$OUT/rules/$g-$s.rule"
   fi
-  RULE_ARGS+=(--rule "$OUT/rules/$g-$s.rule" --drapes "$OUT/drapes/$g-$s")
+  if [ "$SIZES" = all ] || [ "$gs" = "tshirt XL" ] || [ "$gs" = "dress M" ]; then
+    RULE_ARGS+=(--rule "$OUT/rules/$g-$s.rule" --drapes "$OUT/drapes/$g-$s")
+  fi
 done
 # The PBS noise floor of the two main rules (their drapes again on the test bodies nudged).
 NOISE_ARGS=()
@@ -104,5 +111,18 @@ if [ -x "$SENS" ]; then
 fi
 echo "== Table 1 =="
 "$VFIT" table1 "${RULE_ARGS[@]}" "${NOISE_ARGS[@]}" -o "$OUT"
+if [ -n "$FIT_SIZES" ] || [ "$SIZES" = all ]; then
+  echo "== fit report: an example shopper (160 cm, bust 84, waist 66, hips 92) =="
+  for g in tshirt dress; do
+    "$VFIT" fit --rules "$OUT/rules" --garment "$g" --height 1.60 --bust 84 --waist 66 --hips 92 -o "$OUT/fit-example/$g" -q
+  done
+  FITB=${FITB:-build/bench/bench_fit}
+  if [ -x "$FITB" ]; then
+    echo "== fit check: learned fit vs the PBS drapes' fit on the test bodies =="
+    for g in tshirt dress; do
+      "$FITB" --rules "$OUT/rules" --drapes "$OUT/drapes" --garment "$g" --json "$OUT/fit_check_$g.json" | tail -4
+    done
+  fi
+fi
 end=$(date +%s)
 echo "table1.sh: finished in $((end - start)) s; table in $OUT/table1.md, pictures $OUT/figure3.png and $OUT/error_map_*.png"

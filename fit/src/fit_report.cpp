@@ -47,6 +47,8 @@ nlohmann::json region_json(const RegionFit& f, const RegionLabel& l) {
           {"vertices", f.vertices},
           {"ease_mean_mm", f.ease_mean_mm},
           {"ease_min_mm", f.ease_min_mm},
+          {"girth_stretch_pct", f.weft_mean_pct},
+          {"stretch_mean_pct", f.stretch_mean_pct},
           {"stretch_p95_pct", f.stretch_p95_pct},
           {"stretch_max_pct", f.stretch_max_pct},
           {"warp_p95_pct", f.warp_p95_pct},
@@ -75,7 +77,7 @@ nlohmann::json to_json(const FitReport& r) {
   j["size_chart_basis"] = r.chart_basis;
   j["model"] = {
       {"ease", "signed distance garment vertex → skin, mm; a vertex belongs to the region of its nearest skin vertex"},
-      {"strain", "engineering strain of the warp and weft images of the deformation gradient against the flat pattern, %; stretch = max(warp, weft)"},
+      {"strain", "engineering strain of the warp and weft images of the deformation gradient against the flat pattern, %; stretch = max(warp, weft); girth stretch = area-weighted mean weft strain (the labels use it); measured on the prediction before the interpenetration removal"},
       {"pressure", "Laplace: p = S : C (S the membrane tension tensor from the fabric's stiffness × strain, C the skin's curvature tensor by jet fitting), where the garment is within the contact gap, kPa"}};
   for (const SizeFit& s : r.sizes) {
     nlohmann::json sz;
@@ -123,21 +125,26 @@ std::string to_markdown(const FitReport& r) {
       }
       const RegionFit& f = *s.fit.regions[k];
       o << " **" << to_string(s.labels.regions[k]->label) << "**: ease " << num(f.ease_mean_mm, 0) << " mm (min "
-        << num(f.ease_min_mm, 0) << "), stretch p95 " << num(f.stretch_p95_pct, 1) << " %, pressure p95 "
-        << num(f.pressure_p95_kpa, 2) << " kPa |";
+        << num(f.ease_min_mm, 0) << "), girth stretch " << num(f.weft_mean_pct, 1) << " % (p95 stretch "
+        << num(f.stretch_p95_pct, 1) << " %), pressure p95 " << num(f.pressure_p95_kpa, 2) << " kPa |";
     }
     o << "\n";
   }
   o << "| Length |";
   for (const SizeFit& s : r.sizes) {
     const LengthFit& L = s.fit.length;
-    o << " hem " << num(L.hem_below_hips_cm, 0) << " cm below the hips, " << num(L.hem_below_knee_cm, 0) << " cm below the knees";
-    if (L.sleeve_above_elbow_cm[0]) o << "; sleeve end " << num(*L.sleeve_above_elbow_cm[0], 0) << " cm above the elbow";
+    auto side = [](double cm, const char* below, const char* above) {
+      return num(std::abs(cm), 0) + " cm " + (cm >= 0 ? below : above);
+    };
+    o << " hem " << side(L.hem_below_hips_cm, "below", "above") << " the hips, " << side(L.hem_below_knee_cm, "below", "above")
+      << " the knees";
+    if (L.sleeve_above_elbow_cm[0]) o << "; sleeve end " << side(*L.sleeve_above_elbow_cm[0], "above", "below") << " the elbow";
     o << " |";
   }
-  o << "\n\nEase: mean (minimum) gap between cloth and skin. Stretch: the larger of warp and weft strain against the "
-       "flat pattern, 95th percentile. Pressure: Laplace's law from the fabric's tension and the skin's curvature. "
-       "Thresholds and their sources: data/fit/thresholds.json.\n";
+  o << "\n\nEase: mean (minimum) gap between cloth and skin. Girth stretch: mean weft strain against the flat "
+       "pattern (the labels use it); p95 stretch: 95th percentile of the larger of warp and weft strain. Pressure: "
+       "Laplace's law from the fabric's tension and the skin's curvature. Thresholds and their sources: "
+       "data/fit/thresholds.json.\n";
   return o.str();
 }
 

@@ -111,6 +111,12 @@ echo "$holder $(hostname) 0 vfit dataset" >"$T/locked/.vfit-lock"
 expect locked-dataset-folder "in use by vfit dataset (process $holder" "$T/locked/garment.json" -- "$VFIT" dataset --pattern "$T/dress.json" --bodies "$T/bodies3" --edge-cm 5 -o "$T/locked"
 kill "$holder" 2>/dev/null
 
+# --- fit reports (issue 14): a rules folder without every size, an unknown garment ---
+mkdir -p "$T/rules_empty"
+expect fit-missing-size "tshirt-S.rule: missing" "$T/fit1" -- "$VFIT" fit --rules "$T/rules_empty" --garment tshirt --bust 84 -o "$T/fit1"
+expect fit-unknown-garment "no pattern for garment 'skirt'" "$T/fit2" -- "$VFIT" fit --rules "$T/rules_empty" --garment skirt --bust 84 -o "$T/fit2"
+expect fit-output-is-a-file "must be a folder" "" -- "$VFIT" fit --rules "$T/rules_empty" --garment tshirt --bust 84 -o "$T/body.obj"
+
 # --- unclear messages ---
 scene "$T/dt_text.json" '{"type": "rectangle", "size": [0.3, 0.3]}' ', "dt": "fast"'
 expect unclear-type-error 'dt = "fast": not a number' "$T/o14.ply" -- "$VFIT" sim "$T/dt_text.json" -o "$T/o14.ply"
