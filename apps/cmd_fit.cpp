@@ -157,7 +157,7 @@ void add_fit_command(CLI::App& app) {
                   rep.sizes.size(), 1000 * report_s, 1000 * body_fit_s, a->output.c_str(),
                   a->no_render ? "" : ", fit_<size>.png, fit_<size>.glb");
     } else {
-      std::printf("%s: %s\n", rep.recommended.size.c_str(), rep.recommended.reason.c_str());
+      std::printf("%s, recommended %s (%s)\n", a->garment.c_str(), rep.recommended.size.c_str(), rep.recommended.reason.c_str());
     }
   });
 }

@@ -116,8 +116,9 @@ int main(int argc, char** argv) {
       learned_chart += learned.chart_size == learned.recommended.size;
       ++pbs_sizes[pbs_rec.size];
       ++learned_sizes[learned.recommended.size];
-      std::printf("%-10s %-6s %-8s %-8s %-6s %s\n", ids[b].c_str(), data[0].rows[row[b][0]].size_class.c_str(), pbs_rec.size.c_str(),
+      std::printf("%-10s %-6s %-8s %-8s %-6s PBS: %s\n", ids[b].c_str(), data[0].rows[row[b][0]].size_class.c_str(), pbs_rec.size.c_str(),
                   learned.recommended.size.c_str(), learned.chart_size.c_str(), pbs_rec.reason.c_str());
+      if (learned.recommended.size != pbs_rec.size) std::printf("%38s learned: %s\n", "", learned.recommended.reason.c_str());
       per_body.push_back({{"id", ids[b]}, {"pbs_size", pbs_rec.size}, {"learned_size", learned.recommended.size},
                           {"chart_size", learned.chart_size}, {"report_s", t_known.back()}, {"json_bytes", json_text.size()}});
     }

@@ -16,7 +16,7 @@ void GarmentRest::validate(int faces, int vertices, const std::string& what) con
   if (!rest.allFinite()) fail("non-finite rest edges");
   for (Eigen::Index f = 0; f < rest.rows(); ++f)
     if (rest(f, 0) * rest(f, 3) - rest(f, 1) * rest(f, 2) <= 0) fail("rest triangle " + std::to_string(f) + " is degenerate or flipped");
-  if (feature.size() && (feature.minCoeff() < 0 || feature.maxCoeff() > 3)) fail("unknown vertex feature");
+  if (feature.size() && (feature.minCoeff() < 0 || feature.maxCoeff() > 4)) fail("unknown vertex feature");
   for (double k : {stretch_warp, stretch_weft, shear})
     if (!(k > 0) || !std::isfinite(k)) fail("fabric stiffness must be positive");
   if (!(stretch_limit > 0) || !std::isfinite(stretch_limit)) fail("stretch limit must be positive");

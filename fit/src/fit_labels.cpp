@@ -53,12 +53,12 @@ std::string fmt(const char* f, double a, double b) {
 RegionLabel label_region(FitRegion region, const RegionFit& f, double limit_pct, const FitThresholds& t) {
   const EaseBand& e = t.ease[static_cast<int>(region)];
   if (f.weft_mean_pct >= limit_pct) return {Label::TooTight, fmt("girth stretch %.1f %% ≥ %.1f %%", f.weft_mean_pct, limit_pct)};
-  if (f.pressure_p95_kpa >= t.pressure_too_tight_kpa)
-    return {Label::TooTight, fmt("pressure p95 %.2f kPa ≥ %.1f kPa", f.pressure_p95_kpa, t.pressure_too_tight_kpa)};
+  if (f.pressure_mean_kpa >= t.pressure_too_tight_kpa)
+    return {Label::TooTight, fmt("contact pressure %.2f kPa ≥ %.1f kPa", f.pressure_mean_kpa, t.pressure_too_tight_kpa)};
   if (f.weft_mean_pct >= t.stretch_snug_pct)
     return {Label::Snug, fmt("girth stretch %.1f %% ≥ %.1f %%", f.weft_mean_pct, t.stretch_snug_pct)};
-  if (f.pressure_p95_kpa >= t.pressure_snug_kpa)
-    return {Label::Snug, fmt("pressure p95 %.2f kPa ≥ %.1f kPa", f.pressure_p95_kpa, t.pressure_snug_kpa)};
+  if (f.pressure_mean_kpa >= t.pressure_snug_kpa)
+    return {Label::Snug, fmt("contact pressure %.2f kPa ≥ %.1f kPa", f.pressure_mean_kpa, t.pressure_snug_kpa)};
   if (f.ease_mean_mm < e.snug_below) return {Label::Snug, fmt("ease %.0f mm < %.0f mm", f.ease_mean_mm, e.snug_below)};
   if (f.ease_mean_mm > e.too_loose_above)
     return {Label::TooLoose, fmt("ease %.0f mm > %.0f mm", f.ease_mean_mm, e.too_loose_above)};

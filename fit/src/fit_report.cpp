@@ -55,6 +55,7 @@ nlohmann::json region_json(const RegionFit& f, const RegionLabel& l) {
           {"weft_p95_pct", f.weft_p95_pct},
           {"shear_p95_pct", f.shear_p95_pct},
           {"contact_fraction", f.contact_fraction},
+          {"pressure_mean_kpa", f.pressure_mean_kpa},
           {"pressure_p95_kpa", f.pressure_p95_kpa},
           {"pressure_max_kpa", f.pressure_max_kpa}};
 }
@@ -126,7 +127,7 @@ std::string to_markdown(const FitReport& r) {
       const RegionFit& f = *s.fit.regions[k];
       o << " **" << to_string(s.labels.regions[k]->label) << "**: ease " << num(f.ease_mean_mm, 0) << " mm (min "
         << num(f.ease_min_mm, 0) << "), girth stretch " << num(f.weft_mean_pct, 1) << " % (p95 stretch "
-        << num(f.stretch_p95_pct, 1) << " %), pressure p95 " << num(f.pressure_p95_kpa, 2) << " kPa |";
+        << num(f.stretch_p95_pct, 1) << " %), contact pressure " << num(f.pressure_mean_kpa, 2) << " kPa |";
     }
     o << "\n";
   }
@@ -143,7 +144,7 @@ std::string to_markdown(const FitReport& r) {
   }
   o << "\n\nEase: mean (minimum) gap between cloth and skin. Girth stretch: mean weft strain against the flat "
        "pattern (the labels use it); p95 stretch: 95th percentile of the larger of warp and weft strain. Pressure: "
-       "Laplace's law from the fabric's tension and the skin's curvature. Thresholds and their sources: "
+       "Laplace's law from the fabric's tension and the skin's curvature, mean over the region's contact. Thresholds and their sources: "
        "data/fit/thresholds.json.\n";
   return o.str();
 }

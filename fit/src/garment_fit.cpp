@@ -58,8 +58,58 @@ void FitMeasurer::set_body(FitBody body) {
   if (static_cast<int>(body.region.size()) != body.skin.num_vertices())
     throw InputError("fit body: " + std::to_string(body.region.size()) + " region labels for " +
                      std::to_string(body.skin.num_vertices()) + " vertices");
+  if (!body.arm.empty() && static_cast<int>(body.arm.size()) != body.skin.num_vertices())
+    throw InputError("fit body: " + std::to_string(body.arm.size()) + " arm flags for " + std::to_string(body.skin.num_vertices()) +
+                     " vertices");
   m_body = std::move(body);
   m_prox.set_body(m_body.skin.V);
+  // The skin split into the arms and the rest, each its own surface (built once per split).
+  if (m_body.arm != m_arm || !m_torso.prox) {
+    m_arm = m_body.arm;
+    auto build = [&](bool arms) {
+      Part part;
+      std::vector<int> to_part(m_body.skin.num_vertices(), -1);
+      std::vector<Eigen::RowVector3i> faces;
+      for (Eigen::Index f = 0; f < m_body.skin.F.rows(); ++f) {
+        bool in = true;
+        for (int k = 0; k < 3; ++k) {
+          const bool is_arm = !m_arm.empty() && m_arm[m_body.skin.F(f, k)];
+          in = in && is_arm == arms;
+        }
+        if (!in) continue;
+        Eigen::RowVector3i t;
+        for (int k = 0; k < 3; ++k) {
+          int& v = to_part[m_body.skin.F(f, k)];
+          if (v < 0) {
+            v = static_cast<int>(part.to_body.size());
+            part.to_body.push_back(m_body.skin.F(f, k));
+          }
+          t[k] = v;
+        }
+        faces.push_back(t);
+      }
+      if (faces.empty()) return part;
+      RowMatrixX3i F(faces.size(), 3);
+      for (size_t k = 0; k < faces.size(); ++k) F.row(k) = faces[k];
+      // The cut: part vertices that have skin neighbours outside the part.
+      part.cut.assign(part.to_body.size(), 0);
+      const auto& adj = m_prox.vertex_neighbours();
+      for (size_t k = 0; k < part.to_body.size(); ++k)
+        for (int w : adj[part.to_body[k]])
+          if (to_part[w] < 0) part.cut[k] = 1;
+      part.prox = std::make_unique<refine::BodyProximity>(F);
+      return part;
+    };
+    m_torso = build(false);
+    m_arms = build(true);
+    if (!m_torso.prox) throw InputError("fit body: no skin outside the arms");
+  }
+  for (Part* part : {&m_torso, &m_arms}) {
+    if (!part->prox) continue;
+    RowMatrixX3d V(part->to_body.size(), 3);
+    for (size_t k = 0; k < part->to_body.size(); ++k) V.row(k) = m_body.skin.V.row(part->to_body[k]);
+    part->prox->set_body(V);
+  }
   m_curvature.resize(m_body.skin.num_vertices());
   m_has_curvature.assign(m_body.skin.num_vertices(), 0);  // a new body: its curvature is estimated afresh
 }
@@ -78,14 +128,43 @@ GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, c
   check_finite(Xs, "garment positions for the strain");
 
   GarmentFit out;
-  m_prox.reset();
-  const refine::Proximity prox = m_prox.query(X, std::numeric_limits<double>::infinity());
-  out.ease_mm = 1000 * prox.distance;
-  std::vector<int> region(nv, -1);
-  for (int i = 0; i < nv; ++i) {
-    region[i] = rest.feature[i] == static_cast<int>(GarmentFeature::Hem) ? static_cast<int>(FitRegion::Hem)
-                                                                          : m_body.region[m_prox.nearest_vertex(i)];
+  // Ease: sleeve vertices against the arms, the others against the rest of the skin.
+  Eigen::VectorXd distance(nv);
+  std::vector<int> nearest(nv, -1);
+  for (bool sleeves : {false, true}) {
+    Part& part = sleeves && m_arms.prox ? m_arms : m_torso;
+    std::vector<int> rows;
+    for (int i = 0; i < nv; ++i)
+      if (on_sleeve(rest.feature[i]) == sleeves) rows.push_back(i);
+    if (rows.empty()) continue;
+    RowMatrixX3d Y(rows.size(), 3);
+    for (size_t k = 0; k < rows.size(); ++k) Y.row(k) = X.row(rows[k]);
+    part.prox->reset();
+    const refine::Proximity p = part.prox->query(Y, std::numeric_limits<double>::infinity());
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const int v = part.prox->nearest_vertex(static_cast<int>(k));
+      distance[rows[k]] = p.distance[k];
+      nearest[rows[k]] = part.to_body[v];
+      if (part.cut[v]) nearest[rows[k]] = -1;  // measured against the whole skin below
+    }
   }
+  std::vector<int> whole;
+  for (int i = 0; i < nv; ++i)
+    if (nearest[i] < 0) whole.push_back(i);
+  if (!whole.empty()) {
+    RowMatrixX3d Y(whole.size(), 3);
+    for (size_t k = 0; k < whole.size(); ++k) Y.row(k) = X.row(whole[k]);
+    m_prox.reset();
+    const refine::Proximity p = m_prox.query(Y, std::numeric_limits<double>::infinity());
+    for (size_t k = 0; k < whole.size(); ++k) {
+      distance[whole[k]] = p.distance[k];
+      nearest[whole[k]] = m_prox.nearest_vertex(static_cast<int>(k));
+    }
+  }
+  out.ease_mm = 1000 * distance;
+  std::vector<int> region(nv, -1);
+  for (int i = 0; i < nv; ++i)
+    region[i] = rest.feature[i] == static_cast<int>(GarmentFeature::Hem) ? static_cast<int>(FitRegion::Hem) : m_body.region[nearest[i]];
 
   const FaceStrain s = face_strain(Xs, F, rest);
   out.stretch_pct = 100 * to_vertices(F, nv, s.stretch(), s.area);
@@ -101,8 +180,8 @@ GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, c
   out.pressure_kpa = Eigen::VectorXd::Zero(nv);
   const RowMatrixX3d& N = m_prox.body_normals();
   for (int i = 0; i < nv; ++i) {
-    if (!(prox.distance[i] < m_opt.contact_gap) || w[i] <= 0) continue;
-    const int b = m_prox.nearest_vertex(i);
+    if (!(distance[i] < m_opt.contact_gap) || w[i] <= 0) continue;
+    const int b = nearest[i];
     if (!m_has_curvature[b]) {
       m_curvature[b] = curvature_tensor(m_body.skin.V, N, m_prox.vertex_neighbours(), b);
       m_has_curvature[b] = 1;
@@ -119,7 +198,7 @@ GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, c
     for (int i = 0; i < nv; ++i) {
       if (region[i] != r) continue;
       ease.push_back(out.ease_mm[i]);
-      if (prox.distance[i] < m_opt.contact_gap) {
+      if (distance[i] < m_opt.contact_gap) {
         ++contact;
         pressure.push_back(out.pressure_kpa[i]);
       }
@@ -150,6 +229,9 @@ GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, c
     rf.weft_p95_pct = percentile(weft, 0.95);
     rf.shear_p95_pct = percentile(shear, 0.95);
     rf.contact_fraction = double(contact) / ease.size();
+    double psum = 0;
+    for (double p : pressure) psum += p;
+    rf.pressure_mean_kpa = pressure.empty() ? 0.0 : psum / pressure.size();
     rf.pressure_p95_kpa = percentile(pressure, 0.95);
     rf.pressure_max_kpa = maximum(pressure);
     out.regions[r] = rf;

@@ -68,6 +68,12 @@ GarmentRest rest_shape(const Garment& g, const std::filesystem::path& pattern_fi
   const auto offsets = g.meshed.vertex_offsets();
   for (size_t p = 0; p < g.meshed.panels.size(); ++p) {
     const auto& panel = g.pattern.panels[p];
+    if (panel.placement.region == "arm_left" || panel.placement.region == "arm_right")
+      for (Eigen::Index v = 0; v < g.meshed.panels[p].X.rows(); ++v)
+        r.feature(g.welding.of[offsets[p] + v]) = static_cast<int>(GarmentFeature::SleevePanel);
+  }
+  for (size_t p = 0; p < g.meshed.panels.size(); ++p) {
+    const auto& panel = g.pattern.panels[p];
     const int e = panel.edge_index("hem");
     if (e < 0) continue;
     const std::string& region = panel.placement.region;

@@ -211,6 +211,7 @@ TEST(GarmentFit, CylinderGarmentHasItsGapAsEaseAndLaplacePressure) {
     EXPECT_EQ(r.contact_fraction, 1.0);
     const double expected_kpa = 90 * 0.04 / R / 1000;
     EXPECT_NEAR(r.pressure_p95_kpa, expected_kpa, 0.03 * expected_kpa);
+    EXPECT_NEAR(r.pressure_mean_kpa, expected_kpa, 0.03 * expected_kpa);
     EXPECT_NEAR(f.pressure_kpa.mean(), expected_kpa, 0.03 * expected_kpa);
   }
   // Stretched along the axis instead: the tension runs along a straight line of the body, no pressure.
@@ -271,7 +272,7 @@ TEST(FitLabels, ThresholdsDecideTheLabelAndTheSmallestUntightSizeIsRecommended) 
   r.weft_mean_pct = 0;
   r.stretch_p95_pct = 9;  // a few stretched faces do not make a region tight: the labels read the mean girth stretch
   EXPECT_EQ(fit::label_region(fit::FitRegion::Bust, r, 5, t).label, fit::Label::Good);
-  r.pressure_p95_kpa = t.pressure_too_tight_kpa + 0.1;
+  r.pressure_mean_kpa = t.pressure_too_tight_kpa + 0.1;
   EXPECT_EQ(fit::label_region(fit::FitRegion::Bust, r, 5, t).label, fit::Label::TooTight);
 
   auto size = [](const char* name, fit::Label bust) {

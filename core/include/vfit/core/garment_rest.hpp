@@ -19,7 +19,10 @@ namespace vfit {
 using RowMatrixX4d = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
 
 /// Vertex features of a garment (GarmentRest::feature).
-enum class GarmentFeature : int { None = 0, Hem = 1, SleeveEndLeft = 2, SleeveEndRight = 3 };
+/// SleevePanel: any other vertex of an arm panel (a sleeve), measured against the arms.
+enum class GarmentFeature : int { None = 0, Hem = 1, SleeveEndLeft = 2, SleeveEndRight = 3, SleevePanel = 4 };
+/// True for the vertices of arm panels (sleeves and their ends).
+inline bool on_sleeve(int feature) { return feature >= 2; }
 
 struct GarmentRest {
   RowMatrixX4d rest;          ///< #F×4, per (welded) face: rest edges e1, e2 in the grain frame, m

@@ -15,6 +15,7 @@ namespace vfit::fit {
 struct FitBody {
   TriMesh skin;                 ///< m, outward-facing triangles
   std::vector<int> region;      ///< per skin vertex: a body::Region as int, or -1
+  std::vector<char> arm;        ///< per skin vertex: 1 on the arms (sleeves are measured against these), or empty: no arms
   double hips_level = 0;        ///< m above the floor (the hip girth level)
   double knee_level = 0;        ///< m above the floor (mean of the knee joints)
   std::array<Eigen::Vector3d, 2> shoulder{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< left, right joint, m

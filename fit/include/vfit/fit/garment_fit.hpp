@@ -3,8 +3,12 @@
 /// How one draped garment fits one body: ease, strain and pressure per region, and lengths.
 ///
 /// - Ease: the signed distance from each garment vertex to the body surface (negative inside),
-///   mm; a vertex is in the body region of its nearest skin vertex (fit_body.hpp), the hem region
-///   is the garment's hem (GarmentRest::feature). Per region: mean and minimum.
+///   mm: sleeve vertices (GarmentRest::feature) to the arms, the others to the rest of the body
+///   (so that the cloth at the sides of a loose top measures its gap to the torso, not to the
+///   arm hanging beside it); where the nearest point of that part is on its cut (at the armpit or
+///   the shoulder, where a part's surface is open), the whole skin is used. A vertex is in the
+///   body region of its nearest skin vertex (fit_body.hpp), the hem region is the garment's hem.
+///   Per region: mean and minimum.
 /// - Strain (strain.hpp): per region, over the faces with at least two vertices in it: the
 ///   area-weighted mean, the 95th percentile and the maximum of the stretch (the larger of warp
 ///   and weft), the area-weighted mean weft strain, and the 95th percentiles of warp, weft and
@@ -15,7 +19,8 @@
 ///   membrane on a curved support, p = S : C = Σ T_i κ_i (the garment's tension tensor S of
 ///   strain.hpp, averaged over the vertex's faces, contracted with the body's curvature tensor C
 ///   at the nearest skin vertex, body_curvature.hpp), clamped at 0 (cloth cannot pull the skin);
-///   kPa. Per region: p95 and maximum over its contact vertices, and the share in contact.
+///   kPa. Per region: the mean (what the labels use: comfort studies measure a band's pressure
+///   over its contact), p95 and maximum over its contact vertices, and the share in contact.
 /// - Length: the hem's mean height relative to the hip level and the knees, cm (negative:
 ///   below); each sleeve end's mean distance above its elbow along the shoulder–elbow line, cm.
 #include "vfit/core/garment_rest.hpp"
@@ -23,6 +28,7 @@
 #include "vfit/refine/body_proximity.hpp"
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -43,7 +49,7 @@ struct RegionFit {
   double stretch_p95_pct = 0, stretch_max_pct = 0;
   double warp_p95_pct = 0, weft_p95_pct = 0, shear_p95_pct = 0;
   double contact_fraction = 0;               ///< share of the region's vertices in contact
-  double pressure_p95_kpa = 0, pressure_max_kpa = 0;
+  double pressure_mean_kpa = 0, pressure_p95_kpa = 0, pressure_max_kpa = 0;
 };
 
 struct LengthFit {
@@ -83,9 +89,17 @@ public:
   const FitBody& body() const { return m_body; }
 
 private:
+  /// A part of the skin (the arms, or the rest) as its own surface, for the ease.
+  struct Part {
+    std::vector<int> to_body;                  ///< part vertex → skin vertex
+    std::vector<char> cut;                     ///< part vertex on the cut between the parts (armpit, shoulder)
+    std::unique_ptr<refine::BodyProximity> prox;
+  };
   FitBody m_body;
   FitOptions m_opt;
-  refine::BodyProximity m_prox;
+  refine::BodyProximity m_prox;  ///< the whole skin: normals and adjacency for the curvature
+  std::vector<char> m_arm;       ///< the split the parts were built for
+  Part m_torso, m_arms;
   std::vector<Eigen::Matrix3d> m_curvature;  ///< lazily computed per skin vertex
   std::vector<char> m_has_curvature;
 };

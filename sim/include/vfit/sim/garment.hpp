@@ -35,7 +35,8 @@ struct Garment {
 
 /// The garment's flat shape on its welded faces in each panel's grain frame, its fabric's
 /// membrane stiffness and its features (the torso panels' edges named "hem" are the hem, the
-/// arm panels' "hem" edges the sleeve ends), for fit reports. `pattern_file` (may be empty) gives
+/// arm panels' "hem" edges the sleeve ends, the arm panels' other vertices sleeve vertices), for
+/// fit reports. `pattern_file` (may be empty) gives
 /// the pattern's identity hash and size chart row.
 GarmentRest rest_shape(const Garment& garment, const std::filesystem::path& pattern_file = {});
 /// Loads, meshes (`edge_length` m, 0 = the pattern's default) and assembles a garment.
