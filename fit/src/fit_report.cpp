@@ -78,7 +78,7 @@ nlohmann::json to_json(const FitReport& r) {
   j["size_chart_basis"] = r.chart_basis;
   j["model"] = {
       {"ease", "signed distance garment vertex → skin, mm; a vertex belongs to the region of its nearest skin vertex"},
-      {"strain", "engineering strain of the warp and weft images of the deformation gradient against the flat pattern, %; stretch = max(warp, weft); girth stretch = area-weighted mean weft strain (the labels use it); measured on the prediction before the interpenetration removal"},
+      {"strain", "engineering strain of the warp and weft images of the deformation gradient against the flat pattern, %; stretch = max(warp, weft); girth stretch = area-weighted mean of max(weft, 0) (the labels use it); measured on the prediction before the interpenetration removal"},
       {"pressure", "Laplace: p = S : C (S the membrane tension tensor from the fabric's stiffness × strain, C the skin's curvature tensor by jet fitting), where the garment is within the contact gap, kPa"}};
   for (const SizeFit& s : r.sizes) {
     nlohmann::json sz;
@@ -142,8 +142,8 @@ std::string to_markdown(const FitReport& r) {
     if (L.sleeve_above_elbow_cm[0]) o << "; sleeve end " << side(*L.sleeve_above_elbow_cm[0], "above", "below") << " the elbow";
     o << " |";
   }
-  o << "\n\nEase: mean (minimum) gap between cloth and skin. Girth stretch: mean weft strain against the flat "
-       "pattern (the labels use it); p95 stretch: 95th percentile of the larger of warp and weft strain. Pressure: "
+  o << "\n\nEase: mean (minimum) gap between cloth and skin. Girth stretch: mean weft stretch (compression as 0) "
+       "against the flat pattern (the labels use it); p95 stretch: 95th percentile of the larger of warp and weft strain. Pressure: "
        "Laplace's law from the fabric's tension and the skin's curvature, mean over the region's contact. Thresholds and their sources: "
        "data/fit/thresholds.json.\n";
   return o.str();

@@ -209,7 +209,7 @@ GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, c
       if (in < 2) continue;
       stretch.push_back(100 * std::max(s.warp[f], s.weft[f]));
       stretch_area += s.area[f] * stretch.back();
-      weft_area += s.area[f] * 100 * s.weft[f];
+      weft_area += s.area[f] * 100 * std::max(s.weft[f], 0.0);  // compressed cloth buckles: no girth stretch
       area += s.area[f];
       warp.push_back(100 * s.warp[f]);
       weft.push_back(100 * s.weft[f]);

@@ -208,11 +208,20 @@ TEST(GarmentFit, CylinderGarmentHasItsGapAsEaseAndLaplacePressure) {
     EXPECT_NEAR(r.weft_p95_pct, 4.0, 1e-6);
     EXPECT_NEAR(r.warp_p95_pct, 0.0, 1e-6);
     EXPECT_NEAR(r.stretch_p95_pct, 4.0, 1e-6);
+    EXPECT_NEAR(r.weft_mean_pct, 4.0, 1e-6);  // the girth stretch
     EXPECT_EQ(r.contact_fraction, 1.0);
     const double expected_kpa = 90 * 0.04 / R / 1000;
     EXPECT_NEAR(r.pressure_p95_kpa, expected_kpa, 0.03 * expected_kpa);
     EXPECT_NEAR(r.pressure_mean_kpa, expected_kpa, 0.03 * expected_kpa);
     EXPECT_NEAR(f.pressure_kpa.mean(), expected_kpa, 0.03 * expected_kpa);
+  }
+  // Compressed around by 3 % (a pattern wider than the cylinder): no girth stretch, no tension, no pressure.
+  {
+    const Sheet g = cylinder_garment(R + 0.001, -0.03, 0);
+    const fit::GarmentFit f = m.measure(g.X, g.F, g.rest);
+    EXPECT_NEAR(f.regions[0]->weft_p95_pct, -3.0, 1e-6);
+    EXPECT_NEAR(f.regions[0]->weft_mean_pct, 0.0, 1e-12);
+    EXPECT_NEAR(f.regions[0]->pressure_max_kpa, 0.0, 1e-12);
   }
   // Stretched along the axis instead: the tension runs along a straight line of the body, no pressure.
   {

@@ -11,10 +11,14 @@
 ///   Per region: mean and minimum.
 /// - Strain (strain.hpp): per region, over the faces with at least two vertices in it: the
 ///   area-weighted mean, the 95th percentile and the maximum of the stretch (the larger of warp
-///   and weft), the area-weighted mean weft strain, and the 95th percentiles of warp, weft and
-///   |shear|, %. Every panel of the shipped patterns has its grain along the body's length, so
-///   the weft runs around the body: its mean is the region's girth stretch, which the labels use
-///   (the warp carries the garment's own weight from the shoulders in every size).
+///   and weft), the area-weighted mean of the weft stretch max(weft, 0), and the 95th percentiles
+///   of warp, weft and |shear|, %. Every panel of the shipped patterns has its grain along the
+///   body's length, so the weft runs around the body: that mean is the region's girth stretch,
+///   which the labels use (the warp carries the garment's own weight from the shoulders in every
+///   size). Compressed cloth counts as 0: it buckles into folds rather than shortening (tension-
+///   field theory, as for the tension), and a smooth learned garment shows as compression the
+///   folds that the simulator resolves (with the signed mean the learned girth stretch was off by
+///   1.1–1.7 points, with the stretch-only mean 0.3–0.7).
 /// - Pressure, where the garment touches the body (ease below `contact_gap`): Laplace's law for a
 ///   membrane on a curved support, p = S : C = Σ T_i κ_i (the garment's tension tensor S of
 ///   strain.hpp, averaged over the vertex's faces, contracted with the body's curvature tensor C
@@ -45,7 +49,7 @@ struct RegionFit {
   int vertices = 0;                          ///< garment vertices in the region
   double ease_mean_mm = 0, ease_min_mm = 0;
   double stretch_mean_pct = 0;               ///< area-weighted mean of the stretch over the region's faces
-  double weft_mean_pct = 0;                  ///< area-weighted mean weft strain: the girth stretch the labels use
+  double weft_mean_pct = 0;                  ///< area-weighted mean of the weft stretch (max(weft, 0)): the girth stretch the labels use
   double stretch_p95_pct = 0, stretch_max_pct = 0;
   double warp_p95_pct = 0, weft_p95_pct = 0, shear_p95_pct = 0;
   double contact_fraction = 0;               ///< share of the region's vertices in contact
