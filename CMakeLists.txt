@@ -44,6 +44,7 @@ add_subdirectory(refine)
 add_subdirectory(fit)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
+include(VfitInstall)
 
 if(VFIT_BUILD_TESTS)
   enable_testing()

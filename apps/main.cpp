@@ -13,7 +13,9 @@ int main(int argc, char** argv) {
                "Bodies, sewing patterns, cloth simulation, learned deformation rules and refinement."};
   vfit::limit_openmp_threads(argv);  // CHOLMOD's OpenMP teams (see blas_threads.hpp)
   vfit::set_blas_threads(1);  // parallel across jobs, not inside BLAS calls (see blas_threads.hpp)
-  app.set_version_flag("--version", vfit::version_string());
+  app.set_version_flag("--version", [] {
+    return "vfit " + vfit::version_string() + "\ndata: " + vfit::data_dir().string() + "\npatterns: " + vfit::pattern_dir().string();
+  });
   app.require_subcommand(1);
   vfit::app::add_body_command(app);
   vfit::app::add_bodies_command(app);

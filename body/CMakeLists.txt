@@ -12,5 +12,6 @@ add_library(vfit_body
   src/size_chart.cpp
   src/target.cpp)
 add_library(vfit::body ALIAS vfit_body)
-target_include_directories(vfit_body PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vfit_body PUBLIC vfit::core PRIVATE CGAL::CGAL tinyobjloader::tinyobjloader TBB::tbb vfit_warnings)
+target_include_directories(vfit_body PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+set_target_properties(vfit_body PROPERTIES EXPORT_NAME body)
+target_link_libraries(vfit_body PUBLIC vfit::core PRIVATE CGAL::CGAL tinyobjloader::tinyobjloader TBB::tbb $<BUILD_INTERFACE:vfit_warnings>)

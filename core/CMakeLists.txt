@@ -18,10 +18,12 @@ add_library(vfit_core
   src/progress.cpp
   src/sidecar.cpp)
 add_library(vfit::core ALIAS vfit_core)
-target_include_directories(vfit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vfit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} PRIVATE assimp::assimp xtensor vfit_warnings)
+target_include_directories(vfit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+set_target_properties(vfit_core PROPERTIES EXPORT_NAME core)
+target_link_libraries(vfit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} PRIVATE assimp::assimp xtensor $<BUILD_INTERFACE:vfit_warnings>)
 target_compile_definitions(vfit_core PRIVATE
   VFIT_DEFAULT_DATA_DIR="${VFIT_DATA_DIR}"
   VFIT_DEFAULT_PATTERN_DIR="${VFIT_PATTERN_DIR}"
+  VFIT_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
   VFIT_VERSION="${PROJECT_VERSION}"
   VFIT_GIT_REVISION="${VFIT_GIT_REVISION}")

@@ -22,5 +22,6 @@ add_library(vfit_sim
   src/static_equilibrium.cpp
   src/welding.cpp)
 add_library(vfit::sim ALIAS vfit_sim)
-target_include_directories(vfit_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vfit_sim PUBLIC vfit::core vfit::patterns vfit::body PRIVATE CHOLMOD::CHOLMOD CGAL::CGAL TBB::tbb vfit_warnings)
+target_include_directories(vfit_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+set_target_properties(vfit_sim PROPERTIES EXPORT_NAME sim)
+target_link_libraries(vfit_sim PUBLIC vfit::core vfit::patterns vfit::body PRIVATE CHOLMOD::CHOLMOD CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:vfit_warnings>)

@@ -26,3 +26,8 @@ target_compile_definitions(test_pipeline PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE
 # The CLI on bad inputs (issue 17): exit code 1, a clear message, nothing written.
 add_test(NAME Cli.BadInputsFailCleanly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_bad_input.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Cli.BadInputsFailCleanly PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1")
+# Install and export (issue 16): cmake --install into a temporary prefix, a consumer project built
+# against it with find_package(vfit).
+add_test(NAME Install.ConsumerBuildsAgainstAnInstalledPrefix
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(Install.ConsumerBuildsAgainstAnInstalledPrefix PROPERTIES TIMEOUT 600)
