@@ -1,10 +1,12 @@
 # vfit::core — mesh value type, geometry helpers, mesh I/O (assimp), atomic files, sidecars,
 # progress bars. Depends on nothing else in vfit.
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE VFIT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT VFIT_GIT_REVISION)
-  set(VFIT_GIT_REVISION unknown)
-endif()
+# The git revision (with "-dirty") is written at every build, not at configure time.
+set(VFIT_REVISION_HEADER ${CMAKE_BINARY_DIR}/generated/vfit_revision.h)
+add_custom_target(vfit_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${VFIT_REVISION_HEADER} -P ${CMAKE_SOURCE_DIR}/cmake/VfitRevision.cmake
+  BYPRODUCTS ${VFIT_REVISION_HEADER}
+  COMMENT "git revision"
+  VERBATIM)
 
 add_library(vfit_core
   src/atomic_file.cpp
@@ -16,7 +18,10 @@ add_library(vfit_core
   src/npy.cpp
   src/paths.cpp
   src/progress.cpp
+  src/revision.cpp
   src/sidecar.cpp)
+add_dependencies(vfit_core vfit_revision)
+set_source_files_properties(src/revision.cpp PROPERTIES OBJECT_DEPENDS ${VFIT_REVISION_HEADER})
 add_library(vfit::core ALIAS vfit_core)
 target_include_directories(vfit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(vfit_core PROPERTIES EXPORT_NAME core)
@@ -25,5 +30,5 @@ target_compile_definitions(vfit_core PRIVATE
   VFIT_DEFAULT_DATA_DIR="${VFIT_DATA_DIR}"
   VFIT_DEFAULT_PATTERN_DIR="${VFIT_PATTERN_DIR}"
   VFIT_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
-  VFIT_VERSION="${PROJECT_VERSION}"
-  VFIT_GIT_REVISION="${VFIT_GIT_REVISION}")
+  VFIT_VERSION="${PROJECT_VERSION}")
+target_include_directories(vfit_core PRIVATE ${CMAKE_BINARY_DIR}/generated)

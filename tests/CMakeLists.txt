@@ -1,33 +1,45 @@
-# One test executable per module, mirroring the source tree. Tests labelled "slow" may be
-# excluded with `ctest -LE slow`.
+# One test executable per module, mirroring the source tree. Every test is labelled "fast" or
+# "slow" (2 s or more on this 2-core machine): `ctest -L fast` (or `-LE slow`) runs the quick ones.
 include(GoogleTest)
 
+# vfit_add_test(NAME SOURCES … LIBS … [SLOW gtest-pattern…]): the SLOW patterns (e.g.
+# "Cusick.*") are labelled slow, the rest fast.
 function(vfit_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;SLOW" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main vfit_warnings)
-  target_compile_definitions(${name} PRIVATE VFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   # OMP_THREAD_LIMIT: see core/blas_threads.hpp (CHOLMOD's OpenMP teams on 2 cores).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1")
+  set(props TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1")
+  if(T_SLOW)
+    list(JOIN T_SLOW ":" slow)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${slow}" PROPERTIES ${props} LABELS slow)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${slow}" PROPERTIES ${props} LABELS fast)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props} LABELS fast)
+  endif()
 endfunction()
 
 vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp core/test_folder_lock.cpp core/test_npy.cpp LIBS vfit::core)
 vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp body/test_measurements.cpp
-              body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render)
+              body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render
+              SLOW BodyFit.RefusesRequestsOutsideTheModel BodyDataset.DeterministicFromTheSeed)
 vfit_add_test(test_patterns SOURCES patterns/test_pattern.cpp patterns/test_panel_mesh.cpp LIBS vfit::patterns)
 vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/test_drape.cpp sim/test_cusick.cpp sim/test_static_equilibrium.cpp sim/test_welding.cpp sim/test_self_intersections.cpp
-              LIBS vfit::sim vfit::body)
+              LIBS vfit::sim vfit::body SLOW Cusick.* CoarseToFineDrape.* SmallAndLarge/CoarseDrape.*)
 target_compile_definitions(test_sim PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 vfit_add_test(test_learn SOURCES learn/test_learn.cpp LIBS vfit::learn)
 vfit_add_test(test_refine SOURCES refine/test_refine.cpp LIBS vfit::refine vfit::sim vfit::body)
 vfit_add_test(test_fit SOURCES fit/test_fit.cpp LIBS vfit::fit vfit::sim vfit::learn vfit::pipeline)
-vfit_add_test(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS vfit::pipeline)
+vfit_add_test(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS vfit::pipeline
+              SLOW Continuation.* DrapeDataset.AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically)
 target_compile_definitions(test_pipeline PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The CLI on bad inputs (issue 17): exit code 1, a clear message, nothing written.
 add_test(NAME Cli.BadInputsFailCleanly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_bad_input.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})
-set_tests_properties(Cli.BadInputsFailCleanly PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1")
+set_tests_properties(Cli.BadInputsFailCleanly PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1" LABELS slow)
+add_test(NAME Cli.VersionNamesTheBuiltRevision COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/version_revision.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Cli.VersionNamesTheBuiltRevision PROPERTIES LABELS fast)
 # Install and export (issue 16): cmake --install into a temporary prefix, a consumer project built
 # against it with find_package(vfit).
 add_test(NAME Install.ConsumerBuildsAgainstAnInstalledPrefix
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-set_tests_properties(Install.ConsumerBuildsAgainstAnInstalledPrefix PROPERTIES TIMEOUT 600)
+set_tests_properties(Install.ConsumerBuildsAgainstAnInstalledPrefix PROPERTIES TIMEOUT 600 LABELS slow)

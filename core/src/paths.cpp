@@ -53,6 +53,4 @@ void set_pattern_dir(const fs::path& dir) {
   g_patterns = dir;
 }
 
-std::string version_string() { return std::string(VFIT_VERSION) + " (git " + VFIT_GIT_REVISION + ")"; }
-
 }  // namespace vfit
