@@ -11,6 +11,9 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(VFIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VFIT_BUILD_BENCH "Build the benchmark programs" ON)
+option(VFIT_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+# Static libraries that the Python module links into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # ---- Dependencies: Debian packages only, no downloads ---------------------------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -45,6 +48,19 @@ add_subdirectory(fit)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
 include(VfitInstall)
+if(VFIT_BUILD_PYTHON)
+  # Debian's interpreter (a pyenv or venv python3 earlier on PATH has no python3-numpy).
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "vfit: no pybind11 / Python 3 development files: the Python module is not built")
+  endif()
+endif()
 
 if(VFIT_BUILD_TESTS)
   enable_testing()

@@ -8,7 +8,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libtbb-dev libnanoflann-dev libstb-dev libxtensor-dev
   libosmesa6-dev libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3
+  python3 python3-dev python3-numpy python3-pytest pybind11-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -43,3 +43,9 @@ set_tests_properties(Cli.VersionNamesTheBuiltRevision PROPERTIES LABELS fast)
 add_test(NAME Install.ConsumerBuildsAgainstAnInstalledPrefix
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(Install.ConsumerBuildsAgainstAnInstalledPrefix PROPERTIES TIMEOUT 600 LABELS slow)
+# The Python module (issue 16), with pytest, when it is built.
+if(TARGET vfit_python)
+  add_test(NAME Python.Module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 LABELS slow
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;VFIT=$<TARGET_FILE:vfit>;VFIT_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_THREAD_LIMIT=1")
+endif()

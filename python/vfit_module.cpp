@@ -1,0 +1,164 @@
+// The `vfit` Python module (pybind11): bodies, rules, prediction, refinement, fit reports, drapes
+// and drape datasets, with numpy arrays in and out. Inputs are read in place when they are
+// C-contiguous float64 (else converted once); outputs are moved into numpy arrays, not copied.
+#include "vfit/body/body_fit.hpp"
+#include "vfit/body/body_model.hpp"
+#include "vfit/body/measurements.hpp"
+#include "vfit/core/error.hpp"
+#include "vfit/core/paths.hpp"
+#include "vfit/learn/rule.hpp"
+#include "vfit/pipeline/drape_dataset.hpp"
+#include "vfit/pipeline/fit_sizes.hpp"
+#include "vfit/refine/refiner.hpp"
+#include "vfit/sim/drape.hpp"
+#include "vfit/sim/garment.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <optional>
+
+namespace py = pybind11;
+using namespace vfit;
+
+namespace {
+
+using CRef3d = Eigen::Ref<const RowMatrixX3d>;
+
+py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+body::Body body_from_arrays(const CRef3d& vertices, const std::map<std::string, Eigen::Vector3d>& joints) {
+  body::Body b;
+  b.skin.V = vertices;
+  b.skin.F = body::BodyModel::shipped().faces();
+  b.joints = joints;
+  if (b.skin.num_vertices() != body::BodyModel::shipped().num_vertices())
+    throw InputError("a vfit body has " + std::to_string(body::BodyModel::shipped().num_vertices()) + " vertices, not " +
+                     std::to_string(b.skin.num_vertices()));
+  check_mesh(b.skin, "body");
+  return b;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(vfit, m) {
+  m.doc() = "vfit: learned garment simulation for virtual fitting (bodies, rules, prediction, refinement, fit reports, drapes).";
+  // Registered base first: pybind11 tries the latest registration first, so InputError (bad input,
+  // a ValueError) is matched before its base Error (a RuntimeError).
+  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  m.def("version", &version_string, "The vfit version and git revision.");
+  m.def("data_dir", [] { return data_dir(); }, "Where the shipped data is read from.");
+  m.def("pattern_dir", [] { return pattern_dir(); }, "Where the shipped patterns are read from.");
+
+  py::class_<body::Body>(m, "Body", "A vfit body: skin (13,380 vertices, metres) and joints.")
+      .def_property_readonly(
+          "vertices", [](const body::Body& b) -> const RowMatrixX3d& { return b.skin.V; }, py::return_value_policy::reference_internal,
+          "#V×3 float64 positions, m (a view, no copy)")
+      .def_property_readonly(
+          "faces", [](const body::Body& b) -> const RowMatrixX3i& { return b.skin.F; }, py::return_value_policy::reference_internal,
+          "#F×3 int32 faces (a view)")
+      .def_readonly("joints", &body::Body::joints, "joint name → (3,) position, m")
+      .def("measurements", [](const body::Body& b) { return json_to_python(body::to_json_cm(body::measure(b))); },
+           "Tape measurements in cm (height, bust, underbust, waist, hips, …).");
+  m.def(
+      "body",
+      [](const py::kwargs& sliders) {
+        nlohmann::json j = nlohmann::json::object();
+        for (const auto& [k, v] : sliders) j[py::cast<std::string>(k)] = py::cast<double>(v);
+        return body::BodyModel::shipped().build(body::body_params_from_json(j));
+      },
+      "A body from the model's sliders (age, weight, height, …, each in [0, 1]; measurement sliders by name).");
+  m.def(
+      "body_from_measurements",
+      [](std::optional<double> height, std::optional<double> bust, std::optional<double> waist, std::optional<double> hips) {
+        body::FitTargets t{height, bust, waist, hips};
+        return body::fit_body(t).body;
+      },
+      py::arg("height") = py::none(), py::arg("bust") = py::none(), py::arg("waist") = py::none(), py::arg("hips") = py::none(),
+      "A body fitted to tape measurements in metres (raises ValueError outside the model's range).");
+  m.def("read_body", [](const std::filesystem::path& file) { return body::read_body(file); },
+        "A body from a file written by `vfit body` / `vfit bodies` (with its sidecar's joints).");
+  m.def("make_body", &body_from_arrays, py::arg("vertices"), py::arg("joints"),
+        "A body from positions (#V×3, vfit topology) and joints.");
+
+  py::class_<learn::Rule>(m, "Rule", "A garment size's learned deformation rule (vfit train).")
+      .def(py::init([](const std::filesystem::path& f) { return learn::read_rule(f); }), py::arg("file"))
+      .def_readonly("garment", &learn::Rule::garment)
+      .def_readonly("size", &learn::Rule::size)
+      .def_property_readonly(
+          "faces", [](const learn::Rule& r) -> const RowMatrixX3i& { return r.garment_faces; }, py::return_value_policy::reference_internal)
+      .def_property_readonly("garment_vertices", &learn::Rule::garment_vertices)
+      .def_property_readonly("body_vertices", &learn::Rule::body_vertices)
+      .def(
+          "predict", [](const learn::Rule& r, const CRef3d& body) { return r.predict(RowMatrixX3d(body)); }, py::arg("body_vertices"),
+          "Garment positions (#Vg×3, m) for body positions (#Vb×3, m).");
+
+  py::class_<refine::Refiner>(m, "Refiner", "DRAPE-style interpenetration removal for one garment topology.")
+      .def(py::init([](const RowMatrixX3i& faces, double clearance) {
+             refine::RefineOptions o;
+             o.clearance = clearance;
+             return refine::Refiner(faces, body::BodyModel::shipped().faces(), o);
+           }),
+           py::arg("garment_faces"), py::arg("clearance") = refine::RefineOptions{}.clearance)
+      .def(
+          "refine",
+          [](refine::Refiner& r, const CRef3d& body, const CRef3d& garment) {
+            auto res = r.refine(RowMatrixX3d(body), RowMatrixX3d(garment));
+            return py::make_tuple(std::move(res.garment), res.inside_before, res.inside_after);
+          },
+          py::arg("body_vertices"), py::arg("garment_vertices"),
+          "(refined positions, vertices inside the body before, after).");
+
+  py::class_<pipeline::SizeFitter>(m, "SizeFitter", "Fit reports of every size of a garment, from a rules folder.")
+      .def(py::init([](const std::filesystem::path& rules, const std::string& garment) {
+             return std::make_unique<pipeline::SizeFitter>(pipeline::load_size_rules(rules, garment), fit::load_thresholds());
+           }),
+           py::arg("rules_dir"), py::arg("garment"))
+      .def(
+          "report", [](pipeline::SizeFitter& f, const body::Body& b) { return json_to_python(fit::to_json(f.report(b))); }, py::arg("body"),
+          "The fit report as a dict (what fit.json holds).");
+
+  m.def(
+      "drape",
+      [](const std::filesystem::path& pattern, const std::string& size, const body::Body& b, double edge_cm) {
+        py::gil_scoped_release release;
+        const sim::Garment g = sim::make_garment(pattern, size, edge_cm / 100);
+        sim::DrapeResult r = sim::drape(g, b);
+        py::gil_scoped_acquire acquire;
+        py::dict d;
+        d["vertices"] = std::move(r.garment.V);
+        d["faces"] = std::move(r.garment.F);
+        d["converged"] = r.converged;
+        d["penetrations"] = r.penetrations;
+        d["wall_time_s"] = r.wall_time;
+        return d;
+      },
+      py::arg("pattern"), py::arg("size"), py::arg("body"), py::arg("edge_cm") = 5.0,
+      "PBS drape of one garment size on a body from scratch (sewing, then draping to rest).");
+
+  m.def(
+      "read_dataset",
+      [](const std::filesystem::path& dir) {
+        pipeline::DrapeDataset d = pipeline::read_drape_dataset(dir);
+        py::dict out;
+        py::list ids, splits, classes;
+        for (const auto& r : d.rows) {
+          ids.append(r.id);
+          splits.append(r.split);
+          classes.append(r.size_class);
+        }
+        out["ids"] = ids;
+        out["splits"] = splits;
+        out["classes"] = classes;
+        out["garments"] = std::move(d.garments);
+        out["bodies"] = std::move(d.bodies);
+        out["faces"] = std::move(d.faces);
+        out["garment"] = json_to_python(d.garment);
+        return out;
+      },
+      py::arg("dir"),
+      "A drape dataset (vfit dataset): ids, splits, classes, garments (N×3#V), bodies (N×3#Vb), faces, garment.json.");
+}
