@@ -9,6 +9,7 @@ PACKAGES=(
   libosmesa6-dev libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-dev python3-numpy python3-pytest pybind11-dev
+  slurm-wlm munge
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -49,3 +49,9 @@ if(TARGET vfit_python)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 LABELS slow
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;VFIT=$<TARGET_FILE:vfit>;VFIT_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_THREAD_LIMIT=1")
 endif()
+# A real single-node Slurm (issue 16): the drape array, merge, train, scancel and resume.
+# Skipped (exit 77) where Slurm or munge is missing or cannot start.
+add_test(NAME Slurm.ArrayMergesToTheSerialDatasetAndResumesAfterScancel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Slurm.ArrayMergesToTheSerialDatasetAndResumesAfterScancel PROPERTIES TIMEOUT 900 LABELS slow SKIP_RETURN_CODE 77
+                     ENVIRONMENT "OMP_THREAD_LIMIT=1")
