@@ -5,6 +5,7 @@
 #include "vfit/body/body_model.hpp"
 #include "vfit/body/measurements.hpp"
 #include "vfit/core/error.hpp"
+#include "vfit/core/garment_rest.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/learn/rule.hpp"
 #include "vfit/pipeline/drape_dataset.hpp"
@@ -28,6 +29,26 @@ namespace {
 using CRef3d = Eigen::Ref<const RowMatrixX3d>;
 
 py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+/// The arrays a rule is made of, named as in docs/rule-npz.md (copies: a rule is small).
+py::dict rule_arrays(const learn::Rule& r) {
+  py::dict d;
+  d["body_mean"] = r.body_pca.mean;
+  d["body_basis"] = r.body_pca.basis;
+  d["garment_mean"] = r.garment_pca.mean;
+  d["garment_basis"] = r.garment_pca.basis;
+  d["body_scale_mean"] = r.body_scale.mean;
+  d["body_scale_scale"] = r.body_scale.scale;
+  d["garment_scale_mean"] = r.garment_scale.mean;
+  d["garment_scale_scale"] = r.garment_scale.scale;
+  d["W1"] = r.net.W1;
+  d["b1"] = r.net.b1;
+  d["W2"] = r.net.W2;
+  d["b2"] = r.net.b2;
+  d["W0"] = r.net.W0.size() ? Eigen::MatrixXd(r.net.W0) : Eigen::MatrixXd(r.net.outputs(), 0);
+  d["faces"] = r.garment_faces;
+  return d;
+}
 
 body::Body body_from_arrays(const CRef3d& vertices, const std::map<std::string, Eigen::Vector3d>& joints) {
   body::Body b;
@@ -94,7 +115,24 @@ PYBIND11_MODULE(vfit, m) {
       .def_property_readonly("body_vertices", &learn::Rule::body_vertices)
       .def(
           "predict", [](const learn::Rule& r, const CRef3d& body) { return r.predict(RowMatrixX3d(body)); }, py::arg("body_vertices"),
-          "Garment positions (#Vg×3, m) for body positions (#Vb×3, m).");
+          "Garment positions (#Vg×3, m) for body positions (#Vb×3, m).")
+      .def("arrays", &rule_arrays, "The rule's arrays (PCA bases and means, scalers, MLP weights, faces) as a dict of numpy arrays.");
+  m.def(
+      "export_rule_npz",
+      [](const std::filesystem::path& rule_file, const std::filesystem::path& npz) {
+        const learn::Rule r = learn::read_rule(rule_file);
+        py::dict arrays = rule_arrays(r);
+        const nlohmann::json header = {{"format", "vfit-rule-npz"}, {"version", 1}, {"garment", r.garment}, {"size", r.size},
+                                       {"source", rule_file.filename().string()}, {"source_fnv1a64", file_hash(rule_file)},
+                                       {"body_vertices", r.body_vertices()}, {"garment_vertices", r.garment_vertices()}};
+        arrays["header"] = py::str(header.dump());
+        // Written beside the target, then renamed: no partial file.
+        const std::filesystem::path tmp = npz.string() + ".tmp.npz";
+        py::module_::import("numpy").attr("savez")(py::str(tmp.string()), **arrays);
+        std::filesystem::rename(tmp, npz);
+      },
+      py::arg("rule_file"), py::arg("npz_file"),
+      "Writes the rule as an .npz readable by numpy alone (docs/rule-npz.md has a reference predictor).");
 
   py::class_<refine::Refiner>(m, "Refiner", "DRAPE-style interpenetration removal for one garment topology.")
       .def(py::init([](const RowMatrixX3i& faces, double clearance) {

@@ -116,8 +116,6 @@ void Rule::prepare() {
   auto f = std::make_shared<Fast>();
   f->body_basis = body_pca.basis.cast<float>();
   f->garment_basis = garment_pca.basis.cast<float>();
-  f->body_offset = (body_pca.basis.transpose() * body_pca.mean).cast<float>();
-  f->garment_mean = garment_pca.mean.cast<float>();
   fast = std::move(f);
 }
 
@@ -127,12 +125,15 @@ RowMatrixX3d Rule::predict(const RowMatrixX3d& body) const {
                      " expects " + std::to_string(body_vertices()));
   check_finite(body, "body positions");
   if (fast && fast->body_basis.rows() == body.size() && fast->garment_basis.rows() == garment_pca.dimension()) {
-    const Eigen::VectorXf x = Eigen::Map<const Eigen::VectorXd>(body.data(), body.size()).cast<float>();
-    const Eigen::RowVectorXd c = (fast->body_basis.transpose() * x - fast->body_offset).cast<double>().transpose();
+    // Centred in double before the single-precision products, and the garment mean added in
+    // double after them: the floats then carry only the (centimetre-scale) deviations, and the
+    // result is within about 1e-7 m of the double-precision path.
+    const Eigen::Map<const Eigen::VectorXd> x(body.data(), body.size());
+    const Eigen::VectorXf xc = (x - body_pca.mean).cast<float>();
+    const Eigen::RowVectorXd c = (fast->body_basis.transpose() * xc).cast<double>().transpose();
     const Eigen::VectorXf g = garment_scale.invert(net.evaluate(body_scale.apply(c))).row(0).transpose().cast<float>();
-    const Eigen::VectorXf y = fast->garment_mean + fast->garment_basis * g;
     RowMatrixX3d out(garment_vertices(), 3);
-    Eigen::Map<Eigen::VectorXd>(out.data(), out.size()) = y.cast<double>();
+    Eigen::Map<Eigen::VectorXd>(out.data(), out.size()) = garment_pca.mean + (fast->garment_basis * g).cast<double>();
     return out;
   }
   const Eigen::Map<const Eigen::VectorXd> x(body.data(), body.size());

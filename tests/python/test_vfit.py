@@ -101,3 +101,23 @@ def test_drape_from_scratch_hangs_outside_the_body():
     # The dress hangs from the shoulders: its top is near the shoulders, below the head.
     top = v[:, 1].max()
     assert body.joints["l-shoulder"][1] - 0.05 < top < body.joints["head"][1]
+
+
+def test_npz_rule_and_the_documented_numpy_predictor_match_vfit_predict(trained, tmp_path):
+    import re
+
+    rule_file = trained / "rules" / "dress-M.rule"
+    npz = tmp_path / "dress-M.npz"
+    vfit.export_rule_npz(rule_file, npz)
+    doc = open(os.path.join(SRC, "docs/rule-npz.md")).read()
+    code = re.search(r"```python\n(.*?)```", doc, re.S).group(1)
+    assert len(code.strip().splitlines()) <= 25
+    ns = {}
+    exec(code, ns)
+    header, arrays = ns["load_rule"](npz)
+    assert (header["garment"], header["size"]) == ("dress", "M")
+    rule = vfit.Rule(rule_file)
+    for i in range(3):
+        body = vfit.read_body(trained / "bodies" / f"body_00{i}.obj")
+        np.testing.assert_allclose(ns["predict"](arrays, body.vertices), rule.predict(body.vertices), rtol=0, atol=1e-6)
+    np.testing.assert_array_equal(arrays["faces"], rule.faces)

@@ -32,14 +32,13 @@ struct Rule {
   /// version 1 and 2).
   GarmentRest garment_rest;
 
-  /// Single-precision copies of the PCA bases and means that predict() reads: prediction is
-  /// memory-bound (the two bases are ~11 MB at the study's resolutions), and floats halve the
-  /// traffic at ~1e-7 m of rounding. Built by prepare() (read_rule and training call it);
+  /// Single-precision copies of the PCA bases that predict() reads: prediction is memory-bound
+  /// (the two bases are ~11 MB at the study's resolutions), and floats halve the traffic; the
+  /// body is centred and the garment mean added in double, so the result stays within about
+  /// 1e-7 m of the double-precision path. Built by prepare() (read_rule and training call it);
   /// without them predict() computes in double. Shared, immutable: copies of a rule share them.
   struct Fast {
     Eigen::MatrixXf body_basis, garment_basis;
-    Eigen::VectorXf body_offset;  ///< body_basisᵀ · body mean
-    Eigen::VectorXf garment_mean;
   };
   std::shared_ptr<const Fast> fast;
   /// (Re)builds `fast`; call after changing the PCAs.
