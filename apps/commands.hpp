@@ -23,6 +23,7 @@ void add_predict_command(CLI::App& app);
 void add_refine_command(CLI::App& app);
 void add_table1_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
 /// The refinement options shared by `vfit refine` and `vfit predict`.
 void add_refine_options(CLI::App& cmd, refine::RefineOptions& options);
 

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   vfit::app::add_refine_command(app);
   vfit::app::add_table1_command(app);
   vfit::app::add_fit_command(app);
+  vfit::app::add_serve_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,7 @@ add_library(vfit_body
   src/body_model.cpp
   src/body_params.cpp
   src/body_regions.cpp
+  src/measurement_regression.cpp
   src/measurements.cpp
   src/section.cpp
   src/size_chart.cpp

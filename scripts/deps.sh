@@ -9,18 +9,27 @@ PACKAGES=(
   libosmesa6-dev libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-dev python3-numpy python3-pytest pybind11-dev
-  slurm-wlm munge
+  slurm-wlm munge libcpp-httplib-dev chromium
 )
+# Node.js and npm for the fitting page's JavaScript (three.js, puppeteer-core): Debian's, unless
+# a node and npm are already on PATH.
+command -v npm >/dev/null || PACKAGES+=(nodejs npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "deps: all ${#PACKAGES[@]} Debian packages present"
-  exit 0
+else
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  echo "deps: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO="sudo"
-echo "deps: installing ${missing[*]}"
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The page's npm packages, pinned by web/package-lock.json (three.js; puppeteer-core for its test).
+web=$(cd "$(dirname "$0")/../web" && pwd)
+if [ ! -d "$web/node_modules/three" ] || [ "$web/package-lock.json" -nt "$web/node_modules" ]; then
+  echo "deps: npm ci in web/"
+  npm ci --prefix "$web" --no-audit --no-fund --loglevel=error
+fi

@@ -55,3 +55,16 @@ add_test(NAME Slurm.ArrayMergesToTheSerialDatasetAndResumesAfterScancel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Slurm.ArrayMergesToTheSerialDatasetAndResumesAfterScancel PROPERTIES TIMEOUT 900 LABELS slow SKIP_RETURN_CODE 77
                      ENVIRONMENT "OMP_THREAD_LIMIT=1")
+# The fitting page (issue 15): a fixture that trains the dress's four sizes on 6 bodies, the API
+# tests (pytest), and a real browser (headless Chromium + puppeteer-core; skipped without them).
+set(VFIT_WEB_TEST_DIR ${CMAKE_BINARY_DIR}/test-web)
+add_test(NAME Web.Rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/make_rules.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR} ${VFIT_WEB_TEST_DIR})
+set_tests_properties(Web.Rules PROPERTIES FIXTURES_SETUP web_rules TIMEOUT 900 LABELS slow ENVIRONMENT "OMP_THREAD_LIMIT=1")
+if(Python3_EXECUTABLE)
+  add_test(NAME Web.Api COMMAND ${Python3_EXECUTABLE} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/web/test_serve.py)
+  set_tests_properties(Web.Api PROPERTIES FIXTURES_REQUIRED web_rules TIMEOUT 600 LABELS slow
+    ENVIRONMENT "VFIT=$<TARGET_FILE:vfit>;VFIT_WEB_RULES=${VFIT_WEB_TEST_DIR}/rules;VFIT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
+add_test(NAME Web.Browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/test_browser.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR}
+                                   ${VFIT_WEB_TEST_DIR}/rules ${VFIT_WEB_TEST_DIR}/page.png)
+set_tests_properties(Web.Browser PROPERTIES FIXTURES_REQUIRED web_rules TIMEOUT 600 LABELS slow SKIP_RETURN_CODE 77)

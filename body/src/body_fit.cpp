@@ -38,12 +38,19 @@ constexpr Plausible kHeight{"height", 1.35, 2.05}, kBust{"bust", 0.65, 1.30}, kW
 
 }  // namespace
 
-FitResult fit_body(const FitTargets& t, const FitOptions& opt, const BodyModel& model) {
+namespace {
+std::vector<std::pair<Plausible, double>> requested(const FitTargets& t) {
   std::vector<std::pair<Plausible, double>> req;
   if (t.height) req.push_back({kHeight, *t.height});
   if (t.bust) req.push_back({kBust, *t.bust});
   if (t.waist) req.push_back({kWaist, *t.waist});
   if (t.hips) req.push_back({kHips, *t.hips});
+  return req;
+}
+}  // namespace
+
+void check_plausible(const FitTargets& t) {
+  const auto req = requested(t);
   if (req.empty()) throw InputError("body fit: give at least one measurement (height, bust, waist, hips)");
   for (const auto& [range, v] : req)
     if (!std::isfinite(v) || v < range.lo || v > range.hi) {
@@ -52,6 +59,11 @@ FitResult fit_body(const FitTargets& t, const FitOptions& opt, const BodyModel& 
           << range.lo * 100 << ", " << range.hi * 100 << "] cm";
       throw InputError(msg.str());
     }
+}
+
+FitResult fit_body(const FitTargets& t, const FitOptions& opt, const BodyModel& model) {
+  check_plausible(t);
+  const auto req = requested(t);
   auto value = [&](const Measurements& m, const Plausible& r) {
     return r.name == kHeight.name ? m.height : r.name == kBust.name ? m.bust : r.name == kWaist.name ? m.waist : m.hips;
   };

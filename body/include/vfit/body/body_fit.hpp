@@ -34,6 +34,10 @@ struct FitResult {
   int iterations = 0;
 };
 
+/// Throws InputError naming the measurement when a request is not finite or outside the
+/// documented plausible ranges (height 135–205, bust 65–130, waist 50–120, hips 72–140 cm), or empty.
+void check_plausible(const FitTargets& targets);
+
 /// Throws InputError when a request is outside the model's range (checked first against the
 /// documented plausible ranges, then by the residual after fitting), naming the measurement.
 FitResult fit_body(const FitTargets& targets, const FitOptions& options = {},
