@@ -214,6 +214,11 @@ void add_serve_command(CLI::App& app) {
                           {"unit", map == "pressure" ? "kPa" : map == "ease" ? "mm" : "%"}};
         }
         nlohmann::json head = {{"report", fit::to_json(rep)}, {"map", map}, {"maps", maps}};
+        // The report's body_cm are the requested values: the regression's body meets them only
+        // within its error (fit_body, 0.3 s, would meet them within 5 mm).
+        head["body"] = {{"requested_cm", {{"height", 100 * height}, {"bust", 100 * bust}, {"waist", 100 * waist}, {"hips", 100 * hips}}},
+                        {"method", "measurement regression (body/measurement_regression.hpp)"},
+                        {"error_p95_cm", 100 * regression.error_p95()}};
         head["server_ms"] = {{"body", body_ms}, {"report", report_ms}, {"total", ms_since(t_start)}};
         res.set_content(p.finish(head), "application/octet-stream");
       } catch (const InputError& e) {

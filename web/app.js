@@ -147,7 +147,8 @@ async function update(full = true) {
     const total = performance.now() - t0;
     state.responses += 1;
     state.lastRoundTripMs = total;
-    $("status").textContent = "server " + r.head.server_ms.total.toFixed(1) + " ms, on screen " + total.toFixed(0) + " ms after the change";
+    $("status").textContent = "server " + r.head.server_ms.total.toFixed(1) + " ms, on screen " + total.toFixed(0) +
+      " ms after the change; the body meets the measurements within " + r.head.body.error_p95_cm.toFixed(1) + " cm (p95)";
     $("error").textContent = "";
   } catch (e) {
     $("error").textContent = String(e.message || e);
