@@ -68,3 +68,8 @@ endif()
 add_test(NAME Web.Browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/test_browser.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR}
                                    ${VFIT_WEB_TEST_DIR}/rules ${VFIT_WEB_TEST_DIR}/page.png)
 set_tests_properties(Web.Browser PROPERTIES FIXTURES_REQUIRED web_rules TIMEOUT 600 LABELS slow SKIP_RETURN_CODE 77)
+# Mutation fuzzing of the readers (issue 17): a few seconds per reader here; bench/fuzz.sh runs longer.
+add_executable(fuzz_readers fuzz/fuzz_readers.cpp)
+target_link_libraries(fuzz_readers PRIVATE vfit::learn vfit::patterns vfit::sim vfit_warnings)
+add_test(NAME Fuzz.Readers COMMAND fuzz_readers --runs 4000 --seed 1 --regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
+set_tests_properties(Fuzz.Readers PROPERTIES TIMEOUT 600 LABELS slow)

@@ -9,6 +9,8 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <fstream>
+#include <set>
 #include <cctype>
 #include <memory>
 #include <sstream>
@@ -32,21 +34,58 @@ void require_known_extension(const fs::path& file) {
 
 }  // namespace
 
+/// assimp 5.2 reads past the buffer (and crashes or hangs) on a PLY whose header is not
+/// terminated or whose element counts are absurd: checked here before it sees the file.
+void check_ply_header(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) throw InputError(file, "not a PLY file (no 'ply' magic)");
+  const auto size = fs::file_size(file);
+  for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "end_header") return;
+    std::istringstream tok(line);
+    std::string word, name;
+    long long count = -1;
+    if (!(tok >> word)) continue;
+    if (word == "element") {
+      if (!(tok >> name >> count) || count < 0 || static_cast<unsigned long long>(count) > size)
+        throw InputError(file, "PLY header: '" + line + "': the element count must be a number no larger than the file");
+    } else if (word == "property") {
+      // The PLY scalar types, and "list <count type> <item type>" (a typo here hangs assimp).
+      static const std::set<std::string> types = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                                  "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+      std::string t1, t2;
+      tok >> t1;
+      const bool ok = t1 == "list" ? (tok >> t1 >> t2 && types.count(t1) && types.count(t2)) : types.count(t1) > 0;
+      if (!ok) throw InputError(file, "PLY header: '" + line + "': not a PLY property type");
+    } else if (word != "format" && word != "comment" && word != "obj_info") {
+      throw InputError(file, "PLY header: unknown line '" + line + "'");
+    }
+  }
+  throw InputError(file, "PLY header has no end_header line");
+}
+
 TriMesh read_mesh(const fs::path& file) {
   require_known_extension(file);
   if (!fs::exists(file)) throw InputError(file, "no such file");
+  if (lower_extension(file) == ".ply") check_ply_header(file);
   Assimp::Importer importer;
   // Drop normals/UVs before joining so that vertices are joined by position alone.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS |
                                                           aiComponent_COLORS | aiComponent_TANGENTS_AND_BITANGENTS);
   const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+      file.string(), aiProcess_ValidateDataStructure | aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices);
+  // Validated first: a malformed file is refused, not post-processed. Polygons are split into
+  // fans below rather than by aiProcess_Triangulate, whose assertion aborts the process on some
+  // malformed PLY files (found by the reader fuzzing, tests/fuzz).
   if (!scene) throw InputError(file, std::string("cannot read mesh: ") + importer.GetErrorString());
   TriMesh mesh;
   Eigen::Index nv = 0, nf = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     nv += scene->mMeshes[m]->mNumVertices;
-    nf += scene->mMeshes[m]->mNumFaces;
+    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f)
+      nf += std::max<Eigen::Index>(0, static_cast<Eigen::Index>(scene->mMeshes[m]->mFaces[f].mNumIndices) - 2);
   }
   if (nv == 0 || nf == 0) throw InputError(file, "the file holds no triangles");
   mesh.V.resize(nv, 3);
@@ -59,9 +98,15 @@ TriMesh read_mesh(const fs::path& file) {
     Eigen::Index kept = 0;
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      for (int k = 0; k < 3; ++k) mesh.F(f0 + kept, k) = static_cast<int>(v0 + face.mIndices[k]);
-      ++kept;
+      // Points and lines carry no surface; a polygon becomes the fan (0, k, k+1), as assimp would.
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+        const unsigned c[3] = {face.mIndices[0], face.mIndices[k], face.mIndices[k + 1]};
+        for (int j = 0; j < 3; ++j) {
+          if (c[j] >= am->mNumVertices) throw InputError(file, "a face refers to a vertex that does not exist");
+          mesh.F(f0 + kept, j) = static_cast<int>(v0 + c[j]);
+        }
+        ++kept;
+      }
     }
     v0 += am->mNumVertices;
     f0 += kept;

@@ -31,6 +31,11 @@ nlohmann::json read_json(const fs::path& file) {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(file, std::string("malformed JSON: ") + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // e.g. "number overflow parsing '1e999'": a number beyond double range.
+    const std::string what = e.what();
+    const auto q = what.find("parsing '");
+    throw InputError(file, "a number out of double range" + (q == std::string::npos ? std::string() : " (" + what.substr(q) + ")"));
   }
 }
 

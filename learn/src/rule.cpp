@@ -47,7 +47,7 @@ class Reader {
 public:
   Reader(const fs::path& f, std::string data) : file(f), buf(std::move(data)) {}
   void need(size_t n) {
-    if (pos + n > end) throw InputError(file, "truncated rule file");
+    if (pos > end || n > end - pos) throw InputError(file, "truncated rule file");  // no overflow for huge n
   }
   template <typename T>
   T pod() {
@@ -68,11 +68,22 @@ public:
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> mat() {
     const auto r = pod<std::uint64_t>(), c = pod<std::uint64_t>();
     if (r > (1ull << 31) || c > (1ull << 31)) throw InputError(file, "corrupted rule file (absurd array size)");
+    // r·c·sizeof may overflow 64 bits: compare by division with what the file still holds.
+    if (c != 0 && r > (end - pos) / sizeof(Scalar) / c) throw InputError(file, "truncated rule file (an array larger than the file)");
     need(r * c * sizeof(Scalar));
     Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> m(r, c);
     for (Eigen::Index j = 0; j < m.cols(); ++j)
       for (Eigen::Index i = 0; i < m.rows(); ++i) m(i, j) = pod<Scalar>();
     return m;
+  }
+  /// A column vector (an n×1 array; n×0 reads as empty): assigning another shape to a vector
+  /// would be undefined.
+  Eigen::VectorXd vec() {
+    const Eigen::MatrixXd m = mat<double>();
+    if (m.cols() > 1)
+      throw InputError(file, "corrupted rule file (a vector stored as a " + std::to_string(m.rows()) + "×" +
+                                 std::to_string(m.cols()) + " array)");
+    return m.cols() == 1 ? Eigen::VectorXd(m.col(0)) : Eigen::VectorXd();
   }
   fs::path file;
   std::string buf;
@@ -88,9 +99,9 @@ void write_pca(Writer& w, const Pca& p) {
 
 Pca read_pca(Reader& r) {
   Pca p;
-  p.mean = r.mat<double>();
+  p.mean = r.vec();
   p.basis = r.mat<double>();
-  p.variance = r.mat<double>();
+  p.variance = r.vec();
   p.total_variance = r.pod<double>();
   return p;
 }
@@ -106,6 +117,17 @@ void Rule::validate(const std::string& what) const {
     fail("network is " + std::to_string(net.inputs()) + " → " + std::to_string(net.outputs()) + ", PCAs are " +
          std::to_string(body_pca.components()) + " → " + std::to_string(garment_pca.components()));
   if (body_scale.mean.size() != net.inputs() || garment_scale.mean.size() != net.outputs()) fail("standardisation size");
+  if (body_scale.scale.size() != body_scale.mean.size() || garment_scale.scale.size() != garment_scale.mean.size())
+    fail("standardisation scale size");
+  if ((body_scale.scale.array() <= 0).any() || (garment_scale.scale.array() <= 0).any()) fail("a standardisation scale is not positive");
+  if (body_pca.variance.size() != body_pca.components() || garment_pca.variance.size() != garment_pca.components())
+    fail("PCA variance size");
+  if (net.b1.size() != net.hidden() || net.W2.cols() != net.hidden() || net.b2.size() != net.outputs()) fail("network layer sizes");
+  for (const Eigen::MatrixXd* m : {&body_pca.basis, &garment_pca.basis, &net.W1, &net.W2, &net.W0})
+    if (!m->allFinite()) fail("non-finite weights");
+  for (const Eigen::VectorXd* v : {&body_pca.mean, &garment_pca.mean, &body_scale.mean, &body_scale.scale, &garment_scale.mean,
+                                   &garment_scale.scale, &net.b1, &net.b2})
+    if (!v->allFinite()) fail("non-finite values");
   if (net.W0.size() && (net.W0.rows() != net.outputs() || net.W0.cols() != net.inputs())) fail("skip-layer weights size");
   if (garment_faces.size() > 0 && (garment_faces.maxCoeff() >= garment_vertices() || garment_faces.minCoeff() < 0))
     fail("garment face index out of range 0.." + std::to_string(garment_vertices() - 1));
@@ -191,15 +213,19 @@ Rule read_rule(const fs::path& file) {
   rule.body_pca = read_pca(r);
   rule.garment_pca = read_pca(r);
   for (Standardizer* s : {&rule.body_scale, &rule.garment_scale}) {
-    s->mean = r.mat<double>();
-    s->scale = r.mat<double>();
+    s->mean = r.vec();
+    s->scale = r.vec();
   }
   rule.net.W1 = r.mat<double>();
-  rule.net.b1 = r.mat<double>();
+  rule.net.b1 = r.vec();
   rule.net.W2 = r.mat<double>();
-  rule.net.b2 = r.mat<double>();
+  rule.net.b2 = r.vec();
   if (version >= 2) rule.net.W0 = r.mat<double>();
-  rule.garment_faces = r.mat<int>();
+  {
+    const Eigen::MatrixXi faces = r.mat<int>();
+    if (faces.size() && faces.cols() != 3) throw InputError(file, "corrupted rule file (faces are not #F×3)");
+    rule.garment_faces = faces.size() ? RowMatrixX3i(faces) : RowMatrixX3i();
+  }
   if (version >= 3) {
     GarmentRest& g = rule.garment_rest;
     nlohmann::json meta;
