@@ -136,6 +136,6 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   }
   // A reference of another garment or body topology is refused.
   sim::DrapeReference bad = ref;
-  bad.garment = bad.garment.topRows(10);
+  bad.garment = ref.garment.topRows(10);  // from ref: assigning a block of itself would read freed memory (ASan)
   EXPECT_THROW(sim::drape_from(g, bad, body::BodyModel::shipped().build({}), opt), Error);
 }
