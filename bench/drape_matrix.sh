@@ -10,7 +10,12 @@ VFIT=${VFIT:-build/apps/vfit}
 [ -f "$BODIES/manifest.json" ] || $VFIT bodies -o "$BODIES" -q
 mkdir -p "$OUT"
 # The first test body of each class.
-pick() { python3 -c "import json,sys; b=json.load(open('$BODIES/manifest.json'))['bodies']; print([x['id'] for x in b if x['size']=='$1' and x['split']=='test'][0])"; }
+# (Paths and values go in as arguments, never pasted into Python or shell source.)
+pick() {
+  python3 -c 'import json, sys
+b = json.load(open(sys.argv[1]))["bodies"]
+print([x["id"] for x in b if x["size"] == sys.argv[2] and x["split"] == "test"][0])' "$BODIES/manifest.json" "$1"
+}
 jobs=()
 for cls in S M L; do
   body=$(pick $cls)
@@ -26,7 +31,7 @@ run() {
   [ -f "$out.json" ] && return 0  # resume: finished drapes are kept
   local edge=(--edge-cm "$EDGE")
   [ "$EDGE" = 0 ] && edge=()
-  if ! "$VFIT" drape --pattern patterns/$3.json --size $4 --body "$BODIES/$2.obj" "${edge[@]}" \
+  if ! "$VFIT" drape --pattern "patterns/$3.json" --size "$4" --body "$BODIES/$2.obj" "${edge[@]}" \
       -o "$out" -q > /dev/null 2> "$out.err"; then
     echo "FAILED $3 $4 on $2 ($1): $(tail -1 "$out.err")"
   fi
@@ -34,7 +39,7 @@ run() {
   return 0
 }
 export -f run; export OUT BODIES EDGE VFIT
-printf '%s\n' "${jobs[@]}" | xargs -P "${VFIT_JOBS:-2}" -I{} bash -c 'run "{}"'
+printf '%s\0' "${jobs[@]}" | xargs -0 -n 1 -P "${VFIT_JOBS:-2}" bash -c 'run "$1"' run
 python3 - "$OUT" <<'PY'
 import json, glob, os, sys
 rows = []
