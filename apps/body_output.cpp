@@ -1,10 +1,27 @@
 #include "body_output.hpp"
 
+#include "validators.hpp"
 #include "vfit/render/renderer.hpp"
 
 #include <cstdio>
 
 namespace vfit::app {
+
+body::FitTargets MeasurementOptions::targets() const {
+  body::FitTargets t;
+  t.height = height;
+  if (bust) t.bust = *bust / 100;
+  if (waist) t.waist = *waist / 100;
+  if (hips) t.hips = *hips / 100;
+  return t;
+}
+
+void add_measurement_options(CLI::App& cmd, MeasurementOptions& m, const std::string& height_help) {
+  cmd.add_option("--height", m.height, height_help)->check(in_range(0.5, 2.5));
+  cmd.add_option("--bust", m.bust, "bust girth in cm")->check(in_range(30.0, 200.0));
+  cmd.add_option("--waist", m.waist, "waist girth in cm")->check(in_range(30.0, 200.0));
+  cmd.add_option("--hips", m.hips, "hip girth in cm")->check(in_range(30.0, 200.0));
+}
 
 std::string format_measurements(const body::Measurements& m) {
   char buf[256];

@@ -19,7 +19,7 @@ namespace vfit::app {
 
 namespace {
 struct BodyArgs {
-  std::optional<double> height, bust, waist, hips;
+  MeasurementOptions m;
   std::string sliders, output, png;
 };
 }  // namespace
@@ -34,17 +34,14 @@ void add_body_command(CLI::App& app) {
       "Measurements are fitted within 0.5 cm; requests the model cannot reach are refused.\n"
       "The mesh is the hm08 skin (13,380 vertices, metres, +Y up, feet on y = 0); a sidecar\n"
       "<output>.json holds the sliders, the measurements and the joint positions.");
-  cmd->add_option("--height", args->height, "body height in metres (e.g. 1.60)")->check(in_range(0.5, 2.5));
-  cmd->add_option("--bust", args->bust, "bust girth in cm")->check(in_range(30.0, 200.0));
-  cmd->add_option("--waist", args->waist, "waist girth in cm")->check(in_range(30.0, 200.0));
-  cmd->add_option("--hips", args->hips, "hip girth in cm")->check(in_range(30.0, 200.0));
+  add_measurement_options(*cmd, args->m, "body height in metres (e.g. 1.60)");
   cmd->add_option("--sliders", args->sliders, "JSON file of MakeHuman slider values instead of measurements")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "output mesh (.obj, .ply or .glb)")->required();
   cmd->add_option("--png", args->png, "also write a front/side render (PNG)");
   cmd->callback([args] {
     const auto& model = body::BodyModel::shipped();
-    const bool by_measure = args->height || args->bust || args->waist || args->hips;
+    const bool by_measure = args->m.given();
     if (by_measure && !args->sliders.empty()) throw InputError("give either measurements or --sliders, not both");
     body::Body b;
     body::BodyParams params;
@@ -52,11 +49,7 @@ void add_body_command(CLI::App& app) {
     nlohmann::json side;
     const auto t0 = std::chrono::steady_clock::now();
     if (by_measure) {
-      body::FitTargets t;
-      t.height = args->height;
-      if (args->bust) t.bust = *args->bust / 100;
-      if (args->waist) t.waist = *args->waist / 100;
-      if (args->hips) t.hips = *args->hips / 100;
+      const body::FitTargets t = args->m.targets();
       const body::FitResult r = body::fit_body(t, {}, model);
       b = r.body;
       params = r.params;

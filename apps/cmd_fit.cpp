@@ -1,11 +1,14 @@
 // `vfit fit`: how every size of a garment fits a body, from the learned rules, and which size to buy.
 #include "commands.hpp"
 
+#include "body_output.hpp"
+
 #include "vfit/body/body_fit.hpp"
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/mesh_io.hpp"
 #include "vfit/core/sidecar.hpp"
+#include "vfit/core/timer.hpp"
 #include "vfit/pipeline/fit_sizes.hpp"
 #include "vfit/render/renderer.hpp"
 
@@ -18,29 +21,17 @@ namespace vfit::app {
 
 namespace {
 
-/// The map shown on the garment: per-vertex values and the colour scale's top.
-struct MapChoice {
-  const char* caption;
-  double vmax;
-  const Eigen::VectorXd* values;
-};
-
-MapChoice choose_map(const std::string& map, const fit::SizeFit& s) {
-  if (map == "pressure") return {"pressure kPa", 2.3, &s.fit.pressure_kpa};
-  if (map == "ease") return {"ease mm", 50, &s.fit.ease_mm};
-  return {"stretch %", s.stretch_limit_pct, &s.fit.stretch_pct};
-}
-
-render::Image fit_image(const TriMesh& body, const TriMesh& garment, const MapChoice& m, const std::string& title) {
+render::Image fit_image(const TriMesh& body, const TriMesh& garment, const fit::FitMap& m, const std::vector<render::Rgb>& rgb,
+                        const std::string& title) {
   render::RenderOptions ro;
   ro.width = 360;
   ro.height = 640;
   render::RenderItem b{&body, {222, 190, 170}, {}};
-  render::RenderItem g{&garment, {0, 0, 0}, render::colormap(m.values->cwiseMax(0.0), m.vmax)};
+  render::RenderItem g{&garment, {0, 0, 0}, rgb};
   const auto [lo, hi] = bounding_box(body.V);
   ro.box_min = lo;
   ro.box_max = hi;
-  const render::Image bar = render::colour_bar(ro.height - 40, m.vmax, m.caption);
+  const render::Image bar = render::colour_bar(ro.height - 40, m.vmax, std::string(m.name) + " " + m.unit);
   render::Image img(2 * ro.width + bar.width + 10, ro.height + 30);
   render::draw_text(img, 8, 6, title, {0, 0, 0}, 2);
   ro.view = render::View::Front;
@@ -56,7 +47,7 @@ render::Image fit_image(const TriMesh& body, const TriMesh& garment, const MapCh
 void add_fit_command(CLI::App& app) {
   struct Args {
     std::string rules, garment, pattern, body, output, map = "stretch", thresholds;
-    std::optional<double> height, bust, waist, hips;
+    MeasurementOptions m;
     bool no_refine = false, no_render = false, quiet = false;
     refine::RefineOptions refine;
   };
@@ -74,10 +65,7 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--pattern", a->pattern, "the pattern file the rules were trained on (default: the shipped one)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--body", a->body, "body mesh from vfit body / vfit bodies (with its sidecar)")->check(CLI::ExistingFile);
-  cmd->add_option("--height", a->height, "body height in metres, instead of --body")->check(in_range(0.5, 2.5));
-  cmd->add_option("--bust", a->bust, "bust girth in cm")->check(in_range(30.0, 200.0));
-  cmd->add_option("--waist", a->waist, "waist girth in cm")->check(in_range(30.0, 200.0));
-  cmd->add_option("--hips", a->hips, "hip girth in cm")->check(in_range(30.0, 200.0));
+  add_measurement_options(*cmd, a->m, "body height in metres, instead of --body");
   cmd->add_option("-o,--output", a->output, "output folder")->required();
   cmd->add_option("--map", a->map, "map drawn on the garment")->capture_default_str()->check(CLI::IsMember({"stretch", "pressure", "ease"}));
   cmd->add_option("--thresholds", a->thresholds, "label thresholds (default data/fit/thresholds.json)")->check(CLI::ExistingFile);
@@ -86,7 +74,7 @@ void add_fit_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", a->quiet, "print only the recommendation");
   add_refine_options(*cmd, a->refine);
   cmd->callback([a] {
-    const bool by_measure = a->height || a->bust || a->waist || a->hips;
+    const bool by_measure = a->m.given();
     if (by_measure == !a->body.empty()) throw CLI::ValidationError("body", "give either --body or measurements (--height --bust …)");
     const std::filesystem::path out = a->output;
     if (std::filesystem::exists(out) && !std::filesystem::is_directory(out)) throw InputError(out, "-o must be a folder, not a file");
@@ -99,18 +87,14 @@ void add_fit_command(CLI::App& app) {
     nlohmann::json side = {{"rules", a->rules}, {"garment", a->garment}, {"seed", nullptr}};
     double body_fit_s = 0;
     if (by_measure) {
-      body::FitTargets t;
-      t.height = a->height;
-      if (a->bust) t.bust = *a->bust / 100;
-      if (a->waist) t.waist = *a->waist / 100;
-      if (a->hips) t.hips = *a->hips / 100;
+      const body::FitTargets t = a->m.targets();
       const auto t0 = std::chrono::steady_clock::now();
       auto f = body::fit_body(t);
       body = std::move(f.body);
       achieved = f.achieved;
-      body_fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      side["requested_cm"] = {{"height", a->height ? *a->height * 100 : -1}, {"bust", a->bust.value_or(-1)},
-                              {"waist", a->waist.value_or(-1)}, {"hips", a->hips.value_or(-1)}};
+      body_fit_s = seconds_since(t0);
+      side["requested_cm"] = {{"height", a->m.height ? *a->m.height * 100 : -1}, {"bust", a->m.bust.value_or(-1)},
+                              {"waist", a->m.waist.value_or(-1)}, {"hips", a->m.hips.value_or(-1)}};
     } else {
       body = body::read_body(a->body);
       side["body"] = a->body;
@@ -122,7 +106,7 @@ void add_fit_command(CLI::App& app) {
     pipeline::SizeFitter fitter(rules, thresholds, fo);
     const auto t0 = std::chrono::steady_clock::now();
     const fit::FitReport rep = fitter.report(body, achieved ? &*achieved : nullptr, &garments);
-    const double report_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double report_s = seconds_since(t0);
 
     // Everything is computed before the first file is written.
     nlohmann::json j = fit::to_json(rep);
@@ -132,10 +116,10 @@ void add_fit_command(CLI::App& app) {
     std::vector<RowMatrixX3d> colours;
     if (!a->no_render)
       for (size_t i = 0; i < rep.sizes.size(); ++i) {
-        const MapChoice m = choose_map(a->map, rep.sizes[i]);
-        images.push_back(fit_image(body.skin, garments[i], m,
-                                   a->garment + " " + rep.sizes[i].size + (rep.sizes[i].size == rep.recommended.size ? " (recommended)" : "")));
+        const fit::FitMap m = fit::fit_map(rep.sizes[i], a->map);
         const auto rgb = render::colormap(m.values->cwiseMax(0.0), m.vmax);
+        images.push_back(fit_image(body.skin, garments[i], m, rgb,
+                                   a->garment + " " + rep.sizes[i].size + (rep.sizes[i].size == rep.recommended.size ? " (recommended)" : "")));
         RowMatrixX3d c(rgb.size(), 3);
         for (size_t k = 0; k < rgb.size(); ++k) c.row(k) << rgb[k].r / 255.0, rgb[k].g / 255.0, rgb[k].b / 255.0;
         colours.push_back(std::move(c));

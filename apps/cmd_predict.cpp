@@ -23,7 +23,7 @@ namespace vfit::app {
 void add_predict_command(CLI::App& app) {
   struct Args {
     std::string rule, body, output, png;
-    std::optional<double> height, bust, waist, hips;
+    MeasurementOptions m;
     bool no_refine = false;
     refine::RefineOptions refine;
   };
@@ -36,16 +36,13 @@ void add_predict_command(CLI::App& app) {
       "The body must have the vfit body topology (from vfit body / vfit bodies).");
   cmd->add_option("--rule", a->rule, "rule file (from vfit train)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--body", a->body, "body mesh (vfit topology)");
-  cmd->add_option("--height", a->height, "body height in metres, instead of --body")->check(in_range(0.5, 2.5));
-  cmd->add_option("--bust", a->bust, "bust girth in cm")->check(in_range(30.0, 200.0));
-  cmd->add_option("--waist", a->waist, "waist girth in cm")->check(in_range(30.0, 200.0));
-  cmd->add_option("--hips", a->hips, "hip girth in cm")->check(in_range(30.0, 200.0));
+  add_measurement_options(*cmd, a->m, "body height in metres, instead of --body");
   cmd->add_option("-o,--output", a->output, "predicted garment (.ply, .obj, .glb)")->required();
   cmd->add_option("--png", a->png, "also render garment on body, front and side");
   cmd->add_flag("--no-refine", a->no_refine, "skip the interpenetration removal");
   add_refine_options(*cmd, a->refine);
   cmd->callback([a] {
-    const bool by_measure = a->height || a->bust || a->waist || a->hips;
+    const bool by_measure = a->m.given();
     if (by_measure == !a->body.empty()) throw CLI::ValidationError("body", "give either --body or measurements (--height --bust …)");
     refuse_overwrite("-o", a->output, {a->rule, a->body});
     ensure_parent_dir(a->output);
@@ -55,15 +52,11 @@ void add_predict_command(CLI::App& app) {
     TriMesh body;
     nlohmann::json side = {{"rule", a->rule}, {"garment", rule.garment}, {"size", rule.size}};
     if (by_measure) {
-      body::FitTargets t;
-      t.height = a->height;
-      if (a->bust) t.bust = *a->bust / 100;
-      if (a->waist) t.waist = *a->waist / 100;
-      if (a->hips) t.hips = *a->hips / 100;
+      const body::FitTargets t = a->m.targets();
       const auto f = body::fit_body(t);
       body = f.body.skin;
-      side["measurements_cm"] = {{"height", a->height ? *a->height * 100 : -1}, {"bust", a->bust.value_or(-1)},
-                                 {"waist", a->waist.value_or(-1)}, {"hips", a->hips.value_or(-1)}};
+      side["measurements_cm"] = {{"height", a->m.height ? *a->m.height * 100 : -1}, {"bust", a->m.bust.value_or(-1)},
+                                 {"waist", a->m.waist.value_or(-1)}, {"hips", a->m.hips.value_or(-1)}};
       side["fit_residual_cm"] = 100 * f.max_residual;
     } else {
       body = body::read_body_mesh(a->body);

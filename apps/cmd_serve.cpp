@@ -4,10 +4,12 @@
 #include "vfit/body/measurement_regression.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/paths.hpp"
+#include "vfit/core/timer.hpp"
 #include "vfit/pipeline/fit_sizes.hpp"
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -25,7 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return 1000 * std::chrono::duration<double>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) { return 1000 * seconds_since(t0); }
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
@@ -72,9 +74,8 @@ private:
 
 struct Garment {
   std::vector<std::string> sizes;
-  std::unique_ptr<pipeline::SizeFitter> all;                        // every size: the report and recommendation
-  std::map<std::string, std::unique_ptr<pipeline::SizeFitter>> one;  // one size: its garment and fit only
-  std::mutex mutex;                                                 // fitters hold per-body state
+  std::unique_ptr<pipeline::SizeFitter> fitter;  // every size, or one (SizeFitter::report's only_size)
+  std::mutex mutex;                               // the fitter holds per-body state
 };
 
 Eigen::MatrixXf positions_f32(const RowMatrixX3d& V) {
@@ -123,13 +124,7 @@ void add_serve_command(CLI::App& app) {
       auto g = std::make_unique<Garment>();
       auto rules = pipeline::load_size_rules(a->rules, name);
       g->sizes = rules.sizes;
-      for (size_t i = 0; i < rules.rules.size(); ++i) {
-        pipeline::SizeRules one = rules;
-        one.sizes = {rules.sizes[i]};
-        one.rules = {rules.rules[i]};
-        g->one[rules.sizes[i]] = std::make_unique<pipeline::SizeFitter>(std::move(one), thresholds);
-      }
-      g->all = std::make_unique<pipeline::SizeFitter>(std::move(rules), thresholds);
+      g->fitter = std::make_unique<pipeline::SizeFitter>(std::move(rules), thresholds);
       garments[name] = std::move(g);
     }
     if (garments.empty()) throw InputError(a->rules, "no rules of the tshirt or the dress (tshirt-M.rule, dress-M.rule, …)");
@@ -158,7 +153,7 @@ void add_serve_command(CLI::App& app) {
       if (it == garments.end()) return reply_error(res, 404, "unknown garment '" + name + "'");
       Packet p;
       p.add("body.faces", faces_u32(body::BodyModel::shipped().faces()));
-      for (const auto& r : it->second->all->rules().rules) p.add(r.size + ".faces", faces_u32(r.garment_faces));
+      for (const auto& r : it->second->fitter->rules().rules) p.add(r.size + ".faces", faces_u32(r.garment_faces));
       res.set_content(p.finish({{"garment", name}, {"sizes", it->second->sizes}}), "application/octet-stream");
     });
     svr.Post("/api/fit", [&](const httplib::Request& req, httplib::Response& res) {
@@ -182,13 +177,13 @@ void add_serve_command(CLI::App& app) {
         const std::string map = in.value("map", "stretch");
         if (map != "stretch" && map != "pressure" && map != "ease") return reply_error(res, 400, "map: stretch, pressure or ease");
         Garment& g = *it->second;
-        pipeline::SizeFitter* fitter = g.all.get();
+        std::string only;
         if (in.contains("sizes")) {
           if (!in["sizes"].is_array() || in["sizes"].size() != 1 || !in["sizes"][0].is_string())
             return reply_error(res, 400, "sizes: a list of one size, or leave it out for every size");
-          auto s = g.one.find(in["sizes"][0].get<std::string>());
-          if (s == g.one.end()) return reply_error(res, 400, "unknown size '" + in["sizes"][0].get<std::string>() + "'");
-          fitter = s->second.get();
+          only = in["sizes"][0].get<std::string>();
+          if (std::find(g.sizes.begin(), g.sizes.end(), only) == g.sizes.end())
+            return reply_error(res, 400, "unknown size '" + only + "'");
         }
         auto t0 = Clock::now();
         const body::Body body = body::BodyModel::shipped().build(regression.params(height, bust, waist, hips));
@@ -199,7 +194,7 @@ void add_serve_command(CLI::App& app) {
         {
           std::lock_guard<std::mutex> lock(g.mutex);
           t0 = Clock::now();
-          rep = fitter->report(body, &approx, &meshes);
+          rep = g.fitter->report(body, &approx, &meshes, only);
         }
         const double report_ms = ms_since(t0);
         Packet p;
@@ -208,10 +203,9 @@ void add_serve_command(CLI::App& app) {
         for (size_t i = 0; i < rep.sizes.size(); ++i) {
           const auto& s = rep.sizes[i];
           p.add(s.size + ".positions", positions_f32(meshes[i].V));
-          const Eigen::VectorXd& v = map == "pressure" ? s.fit.pressure_kpa : map == "ease" ? s.fit.ease_mm : s.fit.stretch_pct;
-          p.add(s.size + ".values", Eigen::MatrixXf(v.cast<float>().transpose()));
-          maps[s.size] = {{"vmax", map == "pressure" ? 2.3 : map == "ease" ? 50.0 : s.stretch_limit_pct},
-                          {"unit", map == "pressure" ? "kPa" : map == "ease" ? "mm" : "%"}};
+          const fit::FitMap m = fit::fit_map(s, map);
+          p.add(s.size + ".values", Eigen::MatrixXf(m.values->cast<float>().transpose()));
+          maps[s.size] = {{"vmax", m.vmax}, {"unit", m.unit}};
         }
         nlohmann::json head = {{"report", fit::to_json(rep)}, {"map", map}, {"maps", maps}};
         // The report's body_cm are the requested values: the regression's body meets them only

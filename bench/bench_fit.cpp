@@ -17,7 +17,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <map>
 
@@ -88,19 +87,7 @@ int main(int argc, char** argv) {
         pbs[s].stretch_limit_pct = 100 * rules.rules[s].garment_rest.stretch_limit;
         pbs[s].fit = m.measure(data[s].drape(row[b][s]), rules.rules[s].garment_faces, rules.rules[s].garment_rest);
       }
-      fit::label_sizes(pbs, thresholds);
-      if (std::getenv("VFIT_FIT_DEBUG"))
-        for (size_t s = 0; s < pbs.size(); ++s) {
-          std::printf("  %s %s:", ids[b].c_str(), pbs[s].size.c_str());
-          for (int r = 0; r < nr; ++r)
-            if (pbs[s].fit.regions[r])
-              std::printf(" %s e%.0f s%.1f p%.2f %s |", fit::to_string(static_cast<fit::FitRegion>(r)), pbs[s].fit.regions[r]->ease_mean_mm,
-                          pbs[s].fit.regions[r]->weft_mean_pct, pbs[s].fit.regions[r]->pressure_p95_kpa, fit::to_string(pbs[s].labels.regions[r]->label));
-          std::printf("\n");
-        }
-      std::vector<fit::SizeLabels> labels;
-      for (const auto& s : pbs) labels.push_back(s.labels);
-      const fit::Recommendation pbs_rec = fit::recommend(labels);
+      const fit::Recommendation pbs_rec = fit::label_sizes(pbs, thresholds);
       for (size_t s = 0; s < rules.sizes.size(); ++s)
         for (int r = 0; r < nr; ++r) {
           const auto& a = learned.sizes[s].fit.regions[r];

@@ -13,6 +13,7 @@ add_library(vfit_core
   src/blas_threads.cpp
   src/folder_lock.cpp
   src/garment_rest.cpp
+  src/hash.cpp
   src/mesh.cpp
   src/mesh_io.cpp
   src/npy.cpp

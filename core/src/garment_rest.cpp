@@ -1,10 +1,8 @@
 #include "vfit/core/garment_rest.hpp"
 
-#include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 namespace vfit {
 
@@ -20,18 +18,6 @@ void GarmentRest::validate(int faces, int vertices, const std::string& what) con
   for (double k : {stretch_warp, stretch_weft, shear})
     if (!(k > 0) || !std::isfinite(k)) fail("fabric stiffness must be positive");
   if (!(stretch_limit > 0) || !std::isfinite(stretch_limit)) fail("stretch limit must be positive");
-}
-
-std::string file_hash(const std::filesystem::path& file) {
-  const std::string bytes = read_text(file);
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
 }
 
 }  // namespace vfit

@@ -8,12 +8,22 @@
 
 namespace vfit::fit {
 
-void label_sizes(std::vector<SizeFit>& sizes, const FitThresholds& t) {
+Recommendation label_sizes(std::vector<SizeFit>& sizes, const FitThresholds& t) {
+  std::vector<SizeLabels> labels;
   for (SizeFit& s : sizes) {
     s.labels.size = s.size;
     for (int r = 0; r < kFitRegions; ++r)
       if (s.fit.regions[r]) s.labels.regions[r] = label_region(static_cast<FitRegion>(r), *s.fit.regions[r], s.stretch_limit_pct, t);
+    labels.push_back(s.labels);
   }
+  return recommend(labels);
+}
+
+FitMap fit_map(const SizeFit& s, const std::string& map) {
+  if (map == "stretch") return {"stretch", "%", s.stretch_limit_pct, &s.fit.stretch_pct};
+  if (map == "pressure") return {"pressure", "kPa", 2.3, &s.fit.pressure_kpa};
+  if (map == "ease") return {"ease", "mm", 50, &s.fit.ease_mm};
+  throw InputError("map '" + map + "': stretch, pressure or ease");
 }
 
 std::string chart_size(const std::vector<std::string>& sizes, const std::vector<nlohmann::json>& charts,

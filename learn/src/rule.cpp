@@ -2,6 +2,7 @@
 
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
+#include "vfit/core/hash.hpp"
 
 #include <cstring>
 
@@ -13,14 +14,6 @@ namespace {
 constexpr char kMagic[8] = {'V', 'F', 'I', 'T', 'R', 'U', 'L', 'E'};
 constexpr std::uint32_t kVersion = 3;  // 3: the garment rest shape after the faces; 2: the skip-layer weights after b2
 
-std::uint64_t fnv1a(const char* data, size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 class Writer {
 public:
@@ -191,7 +184,7 @@ void write_rule(const fs::path& file, const Rule& r) {
             .dump());
   w.mat(Eigen::MatrixXd(g.rest));
   w.mat(Eigen::MatrixXi(g.feature));
-  w.pod(fnv1a(w.buf.data(), w.buf.size()));
+  w.pod(fnv1a64(w.buf.data(), w.buf.size()));
   write_bytes_atomic(file, w.buf.data(), w.buf.size());
 }
 
@@ -206,7 +199,7 @@ Rule read_rule(const fs::path& file) {
   const auto version = r.pod<std::uint32_t>();
   if (version < 1 || version > kVersion)
     throw InputError(file, "rule file version " + std::to_string(version) + " (this vfit reads 1 to 3)");
-  if (stored != fnv1a(r.buf.data(), r.end)) throw InputError(file, "corrupted rule file (checksum mismatch)");
+  if (stored != fnv1a64(r.buf.data(), r.end)) throw InputError(file, "corrupted rule file (checksum mismatch)");
   Rule rule;
   rule.garment = r.str();
   rule.size = r.str();

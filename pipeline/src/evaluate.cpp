@@ -1,5 +1,7 @@
 #include "vfit/pipeline/evaluate.hpp"
 
+#include "vfit/core/timer.hpp"
+
 #include "vfit/body/body_model.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/pipeline/metrics.hpp"
@@ -13,9 +15,6 @@
 namespace vfit::pipeline {
 
 namespace {
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());

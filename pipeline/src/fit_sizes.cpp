@@ -1,20 +1,17 @@
 #include "vfit/pipeline/fit_sizes.hpp"
 
+#include "vfit/core/timer.hpp"
+
 #include "vfit/core/error.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/patterns/pattern.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace vfit::pipeline {
 
 namespace fs = std::filesystem;
-
-namespace {
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-}  // namespace
 
 SizeRules load_size_rules(const fs::path& dir, const std::string& garment, const fs::path& pattern_in) {
   SizeRules out;
@@ -52,45 +49,43 @@ SizeFitter::SizeFitter(SizeRules rules, fit::FitThresholds thresholds, FitSizesO
       m_refiners.emplace_back(rule.garment_faces, body::BodyModel::shipped().faces(), m_opt.refine_options);
 }
 
-fit::FitReport SizeFitter::report(const body::Body& body, const body::Measurements* measurements, std::vector<TriMesh>* garments) {
+fit::FitReport SizeFitter::report(const body::Body& body, const body::Measurements* measurements, std::vector<TriMesh>* garments,
+                                  const std::string& only_size) {
+  if (!only_size.empty() && std::find(m_rules.sizes.begin(), m_rules.sizes.end(), only_size) == m_rules.sizes.end())
+    throw InputError("unknown size '" + only_size + "' of the " + m_rules.garment);
   fit::FitReport rep;
   rep.garment = m_rules.garment;
   m_measurer.set_body(measurements ? fit::make_fit_body(body, *measurements) : fit::make_fit_body(body));
   rep.body = m_measurer.body().measurements;
+  std::vector<std::string> sizes;
   std::vector<nlohmann::json> charts;
   if (garments) garments->clear();
   for (size_t i = 0; i < m_rules.rules.size(); ++i) {
     const learn::Rule& rule = m_rules.rules[i];
+    if (!only_size.empty() && rule.size != only_size) continue;
     fit::SizeFit s;
     s.size = rule.size;
     s.stretch_limit_pct = 100 * rule.garment_rest.stretch_limit;
     auto t0 = std::chrono::steady_clock::now();
     TriMesh g{rule.predict(body.skin.V), rule.garment_faces};
     const RowMatrixX3d predicted = g.V;
-    s.predict_s = since(t0);
+    s.predict_s = seconds_since(t0);
     if (m_opt.refine) {
       t0 = std::chrono::steady_clock::now();
       g.V = m_refiners[i].refine(body.skin.V, g.V).garment;
-      s.refine_s = since(t0);
+      s.refine_s = seconds_since(t0);
     }
     t0 = std::chrono::steady_clock::now();
     s.fit = m_measurer.measure(g.V, predicted, g.F, rule.garment_rest);
-    s.measure_s = since(t0);
+    s.measure_s = seconds_since(t0);
+    sizes.push_back(rule.size);
     charts.push_back(rule.garment_rest.size_chart);
     rep.sizes.push_back(std::move(s));
     if (garments) garments->push_back(std::move(g));
   }
-  fit::label_sizes(rep.sizes, m_thresholds);
-  std::vector<fit::SizeLabels> labels;
-  for (const auto& s : rep.sizes) labels.push_back(s.labels);
-  rep.recommended = fit::recommend(labels);
-  rep.chart_size = fit::chart_size(m_rules.sizes, charts, rep.body, &rep.chart_basis);
+  rep.recommended = fit::label_sizes(rep.sizes, m_thresholds);
+  rep.chart_size = fit::chart_size(sizes, charts, rep.body, &rep.chart_basis);
   return rep;
-}
-
-fit::FitReport fit_sizes(const SizeRules& rules, const body::Body& body, const fit::FitThresholds& thresholds,
-                         const FitSizesOptions& o, std::vector<TriMesh>* garments) {
-  return SizeFitter(rules, thresholds, o).report(body, nullptr, garments);
 }
 
 }  // namespace vfit::pipeline

@@ -1,5 +1,7 @@
 #include "vfit/refine/refiner.hpp"
 
+#include "vfit/core/timer.hpp"
+
 #include "vfit/core/error.hpp"
 
 #include <Eigen/CholmodSupport>
@@ -13,7 +15,6 @@ namespace vfit::refine {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 /// A sparse SPD matrix (lower triangle stored) whose values change between solves but whose
 /// pattern does not: analysed once, factorised per solve. Supernodal CHOLMOD for the fine
@@ -196,7 +197,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     std::iota(all.begin(), all.end(), 0);
     query_points(all);
   }
-  r.time_proximity += since(tq);
+  r.time_proximity += seconds_since(tq);
   // Re-queries after a solve only visit points that may now be within reach: those that were
   // inside or close, and those that moved by more than their margin (a lower bound of their
   // distance beyond reach) since their last query.
@@ -212,7 +213,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
   for (int q = 0; q < nq; ++q) close_points += px.distance[q] < o.clearance;
   r.close_points_before = close_points;
   if (close_points == 0) {
-    r.time = since(t0);
+    r.time = seconds_since(t0);
     return r;
   }
   auto requery = [&](const std::vector<int>& rows) {
@@ -220,7 +221,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     query_points(rows);
     for (int q : rows) margin[q] = margin_of(q);
     for (int q : rows) last.row(q) = Q.row(q);
-    r.time_proximity += since(tq);
+    r.time_proximity += seconds_since(tq);
   };
   std::vector<char> active(nq, 0);
   RowMatrixX3d T = Qhat;  // targets of the active points
@@ -251,7 +252,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       load(m->coarse);
     else
       load(m->fine);
-    r.time_factor += since(tf);
+    r.time_factor += seconds_since(tf);
     const auto ts = Clock::now();
     // Σ_{q∈A} s_qᵀ w_p (T_q − q̂): the pull of the active points, on the vertices.
     RowMatrixX3d f = RowMatrixX3d::Zero(nq, 3);
@@ -266,7 +267,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       // Displacement u: (M0 + w_p Σ s_qᵀ s_q) u = pull (the prediction is M0's rest: u = 0).
       r.garment = Yhat + RowMatrixX3d(m->fine.llt.solve(pull));
     }
-    r.time_solve += since(ts);
+    r.time_solve += seconds_since(ts);
     ++r.solves;
     Q = m->S * r.garment;
     std::vector<int> rows;
@@ -328,7 +329,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     r.active += active[q];
     r.close_points_after += px.distance[q] < o.clearance;
   }
-  r.time = since(t0);
+  r.time = seconds_since(t0);
   return r;
 }
 

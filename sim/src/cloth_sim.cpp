@@ -1,5 +1,7 @@
 #include "vfit/sim/cloth_sim.hpp"
 
+#include "vfit/core/timer.hpp"
+
 #include "vfit/core/error.hpp"
 #include "vfit/sim/block_sparsity.hpp"
 #include "vfit/sim/energies.hpp"
@@ -14,7 +16,6 @@ namespace vfit::sim {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
 
 struct ClothSimulator::Assembly {
@@ -125,7 +126,7 @@ void ClothSimulator::gather_contacts(double h) {
       A.edge_contact.push_back(best);
     }
   }
-  m_timers.collision += since(t0);
+  m_timers.collision += seconds_since(t0);
 }
 
 bool ClothSimulator::try_step(double h) {
@@ -271,16 +272,16 @@ bool ClothSimulator::try_step(double h) {
     }
   }
   std::copy(values.begin(), values.end(), A.A.valuePtr());
-  m_timers.assembly += since(t_asm);
+  m_timers.assembly += seconds_since(t_asm);
   const auto t_fac = Clock::now();
   const bool ok = A.solver.factorize(A.A);
-  m_timers.factorization += since(t_fac);
+  m_timers.factorization += seconds_since(t_fac);
   if (!ok) return false;
   const auto t_sol = Clock::now();
   Eigen::VectorXd dv = A.solver.solve(b, A.last_y);
   A.last_y = dv;
   if (any_pinned) dv += z;
-  m_timers.solve += since(t_sol);
+  m_timers.solve += seconds_since(t_sol);
   if (!dv.allFinite()) return false;
   const RowMatrixX3d x_before = m_x, v_before = m_v;
   const double strain_before = strain().first;
@@ -319,7 +320,7 @@ void ClothSimulator::resolve_contacts(const RowMatrixX3d& x_before) {
       if (vn < 0) m_v.row(i) -= vn * ct.normal.transpose();
     }
   }
-  m_timers.collision += since(t0);
+  m_timers.collision += seconds_since(t0);
 }
 
 double ClothSimulator::step() {

@@ -1,5 +1,7 @@
 #include "vfit/sim/projective_sim.hpp"
 
+#include "vfit/core/timer.hpp"
+
 #include "vfit/core/error.hpp"
 
 #include <Eigen/CholmodSupport>
@@ -12,7 +14,6 @@ namespace vfit::sim {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 using SpMat = Eigen::SparseMatrix<double>;
 }  // namespace
 
@@ -100,7 +101,7 @@ void ProjectiveClothSimulator::refactor() {
   if (I.llt.info() != Eigen::Success) throw Error("projective simulator: the system matrix is not positive definite");
   m_factored_scale = m_stitch_scale;
   ++m_factorizations;
-  m_timers.factorization += since(t0);
+  m_timers.factorization += seconds_since(t0);
 }
 
 double ProjectiveClothSimulator::step() {
@@ -128,7 +129,7 @@ double ProjectiveClothSimulator::step() {
     if (found && best.distance < m_opt.thickness + travel)
       planes.push_back({i, best.normal, best.point, std::min(m_opt.thickness, best.distance + m_opt.max_push_speed * h)});
   }
-  m_timers.collision += since(t_col);
+  m_timers.collision += seconds_since(t_col);
 
   const auto t_asm = Clock::now();
   const RowMatrixX3d x0 = m_x;
@@ -144,7 +145,7 @@ double ProjectiveClothSimulator::step() {
     if (m_pinned[i]) x.row(i) = m_pin_target.row(i);
   const int ns = static_cast<int>(m_model.springs.size());
   Eigen::MatrixXd D(ns, 3);
-  m_timers.assembly += since(t_asm);
+  m_timers.assembly += seconds_since(t_asm);
   for (int it = 0; it < m_opt.iterations; ++it) {
     const auto t_local = Clock::now();
     for (int s = 0; s < ns; ++s) {
@@ -154,10 +155,10 @@ double ProjectiveClothSimulator::step() {
       D.row(s) = l > 0 ? Eigen::RowVector3d(sp.rest / l * d) : Eigen::RowVector3d::Zero();
     }
     const Eigen::MatrixXd rhs = inertia + I.J * D;
-    m_timers.assembly += since(t_local);
+    m_timers.assembly += seconds_since(t_local);
     const auto t_sol = Clock::now();
     x = I.llt.solve(rhs);
-    m_timers.solve += since(t_sol);
+    m_timers.solve += seconds_since(t_sol);
     const auto t_c = Clock::now();
     for (const auto& p : planes) {
       const Eigen::Vector3d r = x.row(p.i).transpose() - p.c;
@@ -174,7 +175,7 @@ double ProjectiveClothSimulator::step() {
         if (t > 0) x.row(p.i) -= (dxt * std::min(1.0, m_opt.friction * dn / t)).transpose();
       }
     }
-    m_timers.collision += since(t_c);
+    m_timers.collision += seconds_since(t_c);
   }
   if (!x.allFinite()) throw Error("projective simulator: non-finite positions");
   const auto t_post = Clock::now();
@@ -192,7 +193,7 @@ double ProjectiveClothSimulator::step() {
     I.safe[i] -= (x.row(i) - x0.row(i)).norm();
   }
   m_x = x;
-  m_timers.collision += since(t_post);
+  m_timers.collision += seconds_since(t_post);
   m_time += h;
   ++m_steps;
   return h;

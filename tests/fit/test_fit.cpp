@@ -29,6 +29,15 @@ struct Sheet {
   GarmentRest rest;
 };
 
+/// No features, the cotton jersey's membrane stiffness (N/m) and stretch limit.
+void jersey(Sheet& s) {
+  s.rest.feature = Eigen::VectorXi::Zero(s.X.rows());
+  s.rest.stretch_warp = 140;
+  s.rest.stretch_weft = 90;
+  s.rest.shear = 30;
+  s.rest.stretch_limit = 0.05;
+}
+
 Sheet make_sheet(int n, double h, const Eigen::Matrix2d& deform) {
   Sheet s;
   s.X.resize((n + 1) * (n + 1), 3);
@@ -52,11 +61,7 @@ Sheet make_sheet(int n, double h, const Eigen::Matrix2d& deform) {
     const Eigen::RowVector3d e1 = R.row(s.F(k, 1)) - R.row(s.F(k, 0)), e2 = R.row(s.F(k, 2)) - R.row(s.F(k, 0));
     s.rest.rest.row(k) << e1.x(), e1.y(), e2.x(), e2.y();
   }
-  s.rest.feature = Eigen::VectorXi::Zero(s.X.rows());
-  s.rest.stretch_warp = 140;
-  s.rest.stretch_weft = 90;
-  s.rest.shear = 30;
-  s.rest.stretch_limit = 0.05;
+  jersey(s);
   return s;
 }
 
@@ -117,11 +122,7 @@ Sheet cylinder_garment(double rg, double hoop, double axial, int na = 96, int nh
     const Eigen::Vector2d e1 = p1 - p0, e2 = p2 - p0;
     s.rest.rest.row(f) << e1.x(), -e1.y(), e2.x(), -e2.y();
   }
-  s.rest.feature = Eigen::VectorXi::Zero(s.X.rows());
-  s.rest.stretch_warp = 140;
-  s.rest.stretch_weft = 90;
-  s.rest.shear = 30;
-  s.rest.stretch_limit = 0.05;
+  jersey(s);
   return s;
 }
 

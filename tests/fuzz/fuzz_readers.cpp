@@ -10,6 +10,7 @@
 // The test suite runs a fixed number of inputs per reader (Fuzz.Readers: the same inputs on every
 // machine); bench/fuzz.sh runs for a time per reader.
 #include "vfit/core/error.hpp"
+#include "vfit/core/hash.hpp"
 #include "vfit/core/mesh_io.hpp"
 #include "vfit/core/npy.hpp"
 #include "vfit/core/paths.hpp"
@@ -67,8 +68,7 @@ std::string mutate(std::string s, std::mt19937_64& rng, bool text) {
 /// The rule file's FNV-1a trailer, recomputed (rule.hpp's format).
 void fix_rule_checksum(std::string& s) {
   if (s.size() < 8) return;
-  std::uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i + 8 < s.size(); ++i) h = (h ^ static_cast<unsigned char>(s[i])) * 1099511628211ull;
+  const std::uint64_t h = fnv1a64(s.data(), s.size() - 8);
   std::memcpy(s.data() + s.size() - 8, &h, 8);
 }
 

@@ -8,6 +8,7 @@
 /// The grain frame of a triangle: u along its panel's grain line (the warp), v across it (the
 /// weft), in the panel's plane, metres. A triangle (x0, x1, x2) has the rest edge vectors
 /// e1 = x1 − x0 and e2 = x2 − x0 in that frame: rest row f = (e1u, e1v, e2u, e2v).
+#include "vfit/core/hash.hpp"
 #include "vfit/core/mesh.hpp"
 
 #include <nlohmann/json.hpp>
@@ -38,8 +39,5 @@ struct GarmentRest {
   /// Throws InputError("<what>: …") unless sizes agree with `faces` / `vertices` and values are finite.
   void validate(int faces, int vertices, const std::string& what) const;
 };
-
-/// Hex FNV-1a 64 of a file's bytes (the pattern's identity in a rule). Throws IoError.
-std::string file_hash(const std::filesystem::path& file);
 
 }  // namespace vfit

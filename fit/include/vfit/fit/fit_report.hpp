@@ -29,8 +29,19 @@ struct FitReport {
   std::string chart_basis;      ///< e.g. "bust 88.0 cm"
 };
 
-/// Labels every size (use recommend() on the labels next). `sizes[i].fit` and `stretch_limit_pct` must be set.
-void label_sizes(std::vector<SizeFit>& sizes, const FitThresholds& thresholds);
+/// Labels every size (`sizes[i].fit` and `stretch_limit_pct` must be set) and recommends one.
+Recommendation label_sizes(std::vector<SizeFit>& sizes, const FitThresholds& thresholds);
+
+/// A per-vertex map of a size's fit for pictures: "stretch" (%, up to the fabric's stretch
+/// limit), "pressure" (kPa, up to the 2.3 kPa comfort level) or "ease" (mm, up to 50).
+struct FitMap {
+  const char* name;
+  const char* unit;
+  double vmax;                    ///< top of the colour scale
+  const Eigen::VectorXd* values;  ///< per garment vertex (points into the SizeFit)
+};
+/// Throws InputError for another map name.
+FitMap fit_map(const SizeFit& size, const std::string& map);
 
 /// The size chart's pick: the size whose chart body girth (the pattern's size_chart_cm:
 /// "body_bust", else "body_hips") is nearest to the body's. `charts` parallel to `sizes`.

@@ -43,9 +43,10 @@ public:
   SizeFitter(SizeRules rules, fit::FitThresholds thresholds, FitSizesOptions options = {});
   /// The report for `body` (a vfit body with joints); `measurements` when already known (a body
   /// fitted to measurements), else it is measured. `garments` (optional) receives each size's
-  /// final garment mesh.
+  /// final garment mesh. With `only_size` (a size of the rules), only that size is fitted and
+  /// recommended (a page showing one size while a slider moves).
   fit::FitReport report(const body::Body& body, const body::Measurements* measurements = nullptr,
-                        std::vector<TriMesh>* garments = nullptr);
+                        std::vector<TriMesh>* garments = nullptr, const std::string& only_size = {});
   const SizeRules& rules() const { return m_rules; }
 
 private:
@@ -55,9 +56,5 @@ private:
   std::vector<refine::Refiner> m_refiners;
   fit::FitMeasurer m_measurer;
 };
-
-/// One report: SizeFitter(rules, thresholds, options).report(body, nullptr, garments).
-fit::FitReport fit_sizes(const SizeRules& rules, const body::Body& body, const fit::FitThresholds& thresholds,
-                         const FitSizesOptions& options = {}, std::vector<TriMesh>* garments = nullptr);
 
 }  // namespace vfit::pipeline
