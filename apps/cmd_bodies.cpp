@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include "vfit/body/body_dataset.hpp"
+#include "vfit/core/folder_lock.hpp"
 #include "vfit/core/progress.hpp"
 #include "vfit/render/renderer.hpp"
 
@@ -71,6 +72,7 @@ void add_bodies_command(CLI::App& app) {
     }
     {
       ProgressBar bar("writing meshes ", static_cast<long>(ds.bodies.size()), !args->quiet);
+      const FolderLock lock(args->output, "vfit bodies");
       body::write_body_dataset(ds, args->output, model, [&](int, int) { bar.advance(); });
     }
     print_summary(ds);

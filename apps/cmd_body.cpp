@@ -64,11 +64,8 @@ void add_body_command(CLI::App& app) {
       side["requested_cm"] = req;
       side["max_residual_cm"] = 100 * r.max_residual;
     } else if (!args->sliders.empty()) {
-      try {
-        params = body::body_params_from_json(read_json(args->sliders));
-      } catch (const InputError& e) {
-        throw InputError(args->sliders, e.what());
-      }
+      const nlohmann::json sliders = read_json(args->sliders);
+      params = body::body_params_from_json(JsonFields(sliders, args->sliders));
       b = model.build(params);
       m = body::measure(b, model);
     } else {

@@ -4,6 +4,7 @@
 #include "body_output.hpp"
 
 #include "vfit/body/body_fit.hpp"
+#include "vfit/core/folder_lock.hpp"
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/mesh_io.hpp"
@@ -125,6 +126,7 @@ void add_fit_command(CLI::App& app) {
         colours.push_back(std::move(c));
       }
     ensure_parent_dir(out / "fit.json");  // created only now: a refused request leaves no folder behind
+    const FolderLock lock(out, "vfit fit");
     write_text_atomic(out / "fit.json", j.dump(1) + "\n");
     side["map"] = a->map;
     side["refine"] = !a->no_refine;

@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include "vfit/body/body_model.hpp"
+#include "vfit/core/folder_lock.hpp"
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/paths.hpp"
@@ -164,6 +165,7 @@ void add_table1_command(CLI::App& app) {
   add_refine_options(*cmd, a->refine);
   cmd->callback([a] {
     if (a->rules.size() != a->drapes.size()) throw CLI::ValidationError("--rule/--drapes", "give one --drapes per --rule");
+    const FolderLock lock(a->output, "vfit table1");  // one evaluation per output folder at a time
     std::vector<Entry> entries;
     ProgressBar bar("evaluating", static_cast<long>(a->rules.size()));
     for (size_t i = 0; i < a->rules.size(); ++i) {
@@ -350,7 +352,6 @@ void add_table1_command(CLI::App& app) {
                     {"face_points", a->refine.face_points}};
     js["original"] = {{"tshirt_XL", {{"predict_time_s", 0.015}, {"refine_time_s", 0.327}, {"position_error_mm", 5.6}, {"shape_error_mm", 13.7}}},
                       {"dress_M", {{"predict_time_s", 0.004}, {"refine_time_s", 0.311}, {"position_error_mm", 0.99}, {"shape_error_mm", 2.20}}}};
-    fs::create_directories(a->output);
     std::vector<std::string> written = {(fs::path(a->output) / "table1.md").string(), (fs::path(a->output) / "table1.json").string()};
     if (!a->no_figures) {
       std::vector<Entry> main(entries.begin(), entries.begin() + static_cast<long>(nmain));

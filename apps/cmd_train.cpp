@@ -1,6 +1,7 @@
 // `vfit train`: one garment size's deformation rule from its drape dataset.
 #include "commands.hpp"
 
+#include "vfit/core/folder_lock.hpp"
 #include "vfit/core/sidecar.hpp"
 #include "vfit/learn/rule.hpp"
 #include "vfit/pipeline/train_rule.hpp"
@@ -40,6 +41,9 @@ void add_train_command(CLI::App& app) {
     refuse_overwrite_in("-o", a->output, a->drapes);
     const auto data = pipeline::read_drape_dataset(a->drapes);
     if (data.garment.contains("pattern")) refuse_overwrite("-o", a->output, {data.garment["pattern"].get<std::string>()});
+    // One training per rule file at a time (a lock beside it; a killed run's is taken over).
+    const std::filesystem::path out = std::filesystem::absolute(a->output);
+    const FolderLock lock(out.parent_path(), "vfit train", ".vfit-lock-" + out.filename().string());
     const auto t = pipeline::train_rule(data, a->opt);
     learn::write_rule(a->output, t.rule);
     nlohmann::json side = pipeline::to_json(t.report);

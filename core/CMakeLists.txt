@@ -14,6 +14,7 @@ add_library(vfit_core
   src/folder_lock.cpp
   src/garment_rest.cpp
   src/hash.cpp
+  src/json_fields.cpp
   src/mesh.cpp
   src/mesh_io.cpp
   src/npy.cpp

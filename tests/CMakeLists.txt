@@ -19,7 +19,7 @@ function(vfit_add_test name)
   endif()
 endfunction()
 
-vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp core/test_folder_lock.cpp core/test_npy.cpp LIBS vfit::core)
+vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp core/test_folder_lock.cpp core/test_npy.cpp core/test_json_fields.cpp LIBS vfit::core)
 vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp body/test_measurements.cpp
               body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render
               SLOW BodyFit.RefusesRequestsOutsideTheModel BodyDataset.DeterministicFromTheSeed)
@@ -70,6 +70,6 @@ add_test(NAME Web.Browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/test_brow
 set_tests_properties(Web.Browser PROPERTIES FIXTURES_REQUIRED web_rules TIMEOUT 600 LABELS slow SKIP_RETURN_CODE 77)
 # Mutation fuzzing of the readers (issue 17): a few seconds per reader here; bench/fuzz.sh runs longer.
 add_executable(fuzz_readers fuzz/fuzz_readers.cpp)
-target_link_libraries(fuzz_readers PRIVATE vfit::learn vfit::patterns vfit::sim vfit_warnings)
+target_link_libraries(fuzz_readers PRIVATE vfit::learn vfit::patterns vfit::sim vfit::body vfit_warnings)
 add_test(NAME Fuzz.Readers COMMAND fuzz_readers --runs 4000 --seed 1 --regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
 set_tests_properties(Fuzz.Readers PROPERTIES TIMEOUT 600 LABELS slow)

@@ -1,6 +1,7 @@
 #include "vfit/body/body_dataset.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/json_fields.hpp"
 #include "vfit/core/mesh_io.hpp"
 #include "vfit/core/sidecar.hpp"
 
@@ -8,7 +9,9 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <random>
+#include <set>
 
 namespace vfit::body {
 namespace fs = std::filesystem;
@@ -110,27 +113,31 @@ nlohmann::json to_json(const BodyRecord& r) {
           {"joints_m", joints_json(r.joints)}};
 }
 
-BodyRecord body_record_from_json(const nlohmann::json& j) {
+BodyRecord body_record_from_json(const JsonFields& j) {
   BodyRecord r;
-  r.id = j.at("id").get<std::string>();
-  r.size = size_class_from_string(j.at("size").get<std::string>());
-  r.split = j.at("split").get<std::string>();
-  if (r.split != "train" && r.split != "test") throw InputError("body " + r.id + ": split must be train or test");
+  r.id = j.at("id").string(64);
+  // The id names the body's files in the dataset folder: no path separators, no leading dot.
+  if (r.id.front() == '.' ||
+      r.id.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-.") != std::string::npos)
+    j.at("id").fail("allowed letters, digits, '_', '-' and '.' (not first)");
+  r.size = size_class_from_string(j.at("size").one_of({"S", "M", "L"}));
+  r.split = j.at("split").one_of({"train", "test"});
   r.params = body_params_from_json(j.at("sliders"));
-  const auto& m = j.at("measurements_cm");
-  auto cm = [&](const char* k) { return m.at(k).get<double>() / 100.0; };
-  r.measurements.height = cm("height");
-  r.measurements.bust = cm("bust");
-  r.measurements.underbust = cm("underbust");
-  r.measurements.waist = cm("waist");
-  r.measurements.hips = cm("hips");
-  r.measurements.shoulder_width = cm("shoulder_width");
-  r.measurements.arm_length = cm("arm_length");
-  r.measurements.inseam = cm("inseam");
-  for (const auto& [name, c] : j.at("joints_m").items())
-    r.joints[name] = Eigen::Vector3d(c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>());
+  const JsonFields m = j.at("measurements_cm");
+  auto cm = [&](const char* k, double lo, double hi) { return m.at(k).number(lo, hi, "cm") / 100.0; };
+  r.measurements.height = cm("height", 50, 250);
+  r.measurements.bust = cm("bust", 30, 250);
+  r.measurements.underbust = cm("underbust", 30, 250);
+  r.measurements.waist = cm("waist", 30, 250);
+  r.measurements.hips = cm("hips", 30, 250);
+  r.measurements.shoulder_width = cm("shoulder_width", 10, 100);
+  r.measurements.arm_length = cm("arm_length", 10, 150);
+  r.measurements.inseam = cm("inseam", 10, 150);
+  r.joints = joints_from_json(j.at("joints_m"));
   return r;
 }
+
+BodyRecord body_record_from_json(const nlohmann::json& j) { return body_record_from_json(JsonFields(j, {}, "body")); }
 
 void write_body_dataset(const BodyDataset& ds, const fs::path& dir, const BodyModel& model,
                         const std::function<void(int, int)>& progress) {
@@ -163,19 +170,21 @@ void write_body_dataset(const BodyDataset& ds, const fs::path& dir, const BodyMo
 BodyDataset read_body_manifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
   if (!fs::exists(file)) throw InputError(file, "no body manifest (make one with 'vfit bodies -o " + dir.string() + "')");
-  const nlohmann::json j = read_json(file);
+  const nlohmann::json doc = read_json(file);
+  const JsonFields j(doc, file);
   BodyDataset ds;
-  try {
-    if (j.at("format").get<std::string>() != "vfit-body-dataset") throw InputError(file, "not a vfit body manifest");
-    ds.options.seed = j.at("seed").get<std::uint64_t>();
-    ds.options.per_class = j.at("per_class").get<int>();
-    ds.options.test_per_class = j.at("test_per_class").get<int>();
-    ds.candidates_drawn = j.value("candidates_drawn", 0);
-    for (const auto& b : j.at("bodies")) ds.bodies.push_back(body_record_from_json(b));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file, std::string("malformed body manifest: ") + e.what());
-  } catch (const InputError& e) {
-    throw InputError(file, e.what());
+  if (!doc.is_object() || !j.has("format") || !doc["format"].is_string() || doc["format"] != "vfit-body-dataset")
+    throw InputError(file, "not a vfit body manifest (expected \"format\": \"vfit-body-dataset\")");
+  ds.options.seed = static_cast<std::uint64_t>(j.at("seed").integer(0, std::numeric_limits<std::int64_t>::max()));
+  ds.options.per_class = static_cast<int>(j.at("per_class").integer(1, kMaxBodiesPerClass));
+  ds.options.test_per_class = static_cast<int>(j.at("test_per_class").integer(0, ds.options.per_class));
+  ds.candidates_drawn = static_cast<int>(j.integer("candidates_drawn", 0, std::numeric_limits<int>::max(), 0));
+  const JsonFields bodies = j.at("bodies");
+  const std::size_t n = bodies.array_size(3 * kMaxBodiesPerClass);
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < n; ++i) {
+    ds.bodies.push_back(body_record_from_json(bodies.at(i)));
+    if (!ids.insert(ds.bodies.back().id).second) bodies.at(i).at("id").fail("the id is listed twice");
   }
   return ds;
 }

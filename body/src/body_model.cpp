@@ -1,6 +1,7 @@
 #include "vfit/body/body_model.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/json_fields.hpp"
 #include "vfit/core/mesh_io.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/core/sidecar.hpp"
@@ -207,6 +208,12 @@ TriMesh read_body_mesh(const fs::path& file, const BodyModel& model) {
   return read_mesh_like(file, model.faces(), model.num_vertices(), "the vfit body (hm08 skin)");
 }
 
+std::map<std::string, Eigen::Vector3d> joints_from_json(const JsonFields& j) {
+  std::map<std::string, Eigen::Vector3d> joints;
+  for (const std::string& name : j.keys(256)) joints[name] = j.at(name).vec3(-10, 10, "m");
+  return joints;
+}
+
 Body read_body(const fs::path& file, const BodyModel& model) {
   Body b;
   b.skin = read_body_mesh(file, model);
@@ -215,15 +222,7 @@ Body read_body(const fs::path& file, const BodyModel& model) {
     throw InputError(file, "no sidecar " + side.filename().string() +
                                " with the joint positions (make bodies with 'vfit body' or 'vfit bodies')");
   const auto j = read_json(side);
-  if (!j.contains("joints_m") || !j["joints_m"].is_object()) throw InputError(side, "the sidecar has no joints_m");
-  try {
-    for (const auto& [name, c] : j["joints_m"].items())
-      b.joints[name] = Eigen::Vector3d(c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>());
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(side, "joints_m: every joint must be [x, y, z] in metres");
-  }
-  for (const auto& [name, c] : b.joints)
-    if (!c.allFinite()) throw InputError(side, "joints_m: joint " + name + " is not finite");
+  b.joints = joints_from_json(JsonFields(j, side).at("joints_m"));
   return b;
 }
 

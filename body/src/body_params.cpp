@@ -1,6 +1,7 @@
 #include "vfit/body/body_params.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/json_fields.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -46,12 +47,18 @@ nlohmann::json to_json(const BodyParams& p) {
   return j;
 }
 
-BodyParams body_params_from_json(const nlohmann::json& j) {
+BodyParams body_params_from_json(const JsonFields& j) {
   BodyParams p;
-  if (!j.is_object()) throw InputError("body sliders must be a JSON object");
-  for (const auto& [key, value] : j.items()) {
+  for (const std::string& key : j.keys(64)) {
+    const JsonFields v = j.at(key);
     if (key == "measure") {
-      for (const auto& [name, v] : value.items()) p.measure_slider(name) = v.get<double>();
+      for (const std::string& name : v.keys(kMeasureSliders.size())) {
+        int index = -1;
+        for (size_t i = 0; i < kMeasureSliders.size(); ++i)
+          if (name == kMeasureSliders[i]) index = static_cast<int>(i);
+        if (index < 0) v.at(name).fail("unknown measure slider");
+        p.measure[index] = v.at(name).number(-1, 1);
+      }
       continue;
     }
     double* field = key == "age"               ? &p.age
@@ -65,12 +72,15 @@ BodyParams body_params_from_json(const nlohmann::json& j) {
                     : key == "asian"           ? &p.asian
                     : key == "caucasian"       ? &p.caucasian
                                                : nullptr;
-    if (!field) throw InputError("unknown body slider '" + key + "'");
-    if (!value.is_number()) throw InputError("body slider '" + key + "' must be a number");
-    *field = value.get<double>();
+    if (!field) v.fail("unknown body slider (allowed: age, muscle, weight, height, proportions, breast_size, "
+                       "breast_firmness, african, asian, caucasian, measure)");
+    *field = v.number(key == "age" ? 0.5 : 0.0, 1.0);
   }
+  if (p.african + p.asian + p.caucasian <= 0) j.fail("the ethnic mix (african + asian + caucasian) must not be all zero");
   p.validate();
   return p;
 }
+
+BodyParams body_params_from_json(const nlohmann::json& j) { return body_params_from_json(JsonFields(j, {}, "sliders")); }
 
 }  // namespace vfit::body

@@ -2,6 +2,7 @@
 
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
+#include "vfit/core/json_fields.hpp"
 #include "vfit/core/hash.hpp"
 
 #include <cstring>
@@ -224,16 +225,21 @@ Rule read_rule(const fs::path& file) {
     nlohmann::json meta;
     try {
       meta = nlohmann::json::parse(r.str());
-      g.fabric = meta.at("fabric").get<std::string>();
-      g.stretch_warp = meta.at("stretch_warp_N_per_m").get<double>();
-      g.stretch_weft = meta.at("stretch_weft_N_per_m").get<double>();
-      g.shear = meta.at("shear_N_per_m").get<double>();
-      g.stretch_limit = meta.at("stretch_limit").get<double>();
-      g.pattern_hash = meta.at("pattern_hash").get<std::string>();
-      g.size_chart = meta.at("size_chart_cm");
     } catch (const nlohmann::json::exception&) {
-      throw InputError(file, "corrupted rule file (garment metadata)");
+      throw InputError(file, "corrupted rule file (the garment metadata is not JSON)");
     }
+    const JsonFields m(meta, file, "garment_rest");
+    // A rule trained without its garment's rest shape stores empty names and zeros here.
+    g.fabric = m.at("fabric").string(128, true);
+    g.stretch_warp = m.at("stretch_warp_N_per_m").number(0, 1e9, "N/m");
+    g.stretch_weft = m.at("stretch_weft_N_per_m").number(0, 1e9, "N/m");
+    g.shear = m.at("shear_N_per_m").number(0, 1e9, "N/m");
+    g.stretch_limit = m.at("stretch_limit").number(0, 100);
+    g.pattern_hash = m.at("pattern_hash").string(64, true);
+    const JsonFields chart = m.at("size_chart_cm");
+    if (!chart.json().is_null())  // null: no size-chart row
+      for (const std::string& k : chart.keys(32)) chart.at(k).number(0, 1000, "cm");
+    g.size_chart = chart.json();
     const Eigen::MatrixXd rest = r.mat<double>();
     const Eigen::MatrixXi feature = r.mat<int>();
     if (rest.size() && rest.cols() != 4) throw InputError(file, "corrupted rule file (rest shape is not #F×4)");

@@ -4,6 +4,7 @@
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/folder_lock.hpp"
+#include "vfit/core/json_fields.hpp"
 #include "vfit/core/npy.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/core/sidecar.hpp"
@@ -15,6 +16,7 @@
 #include <tbb/task_arena.h>
 
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 #include <mutex>
@@ -41,23 +43,25 @@ nlohmann::json to_json(const DrapeRecord& r) {
           {"steps", r.steps}};
 }
 
-DrapeRecord drape_record_from_json(const nlohmann::json& j) {
+DrapeRecord drape_record_from_json(const JsonFields& j) {
   DrapeRecord r;
-  r.id = j.at("id").get<std::string>();
-  r.split = j.at("split").get<std::string>();
-  r.size_class = j.at("size_class").get<std::string>();
-  r.status = j.at("status").get<std::string>();
-  r.reason = j.value("reason", std::string());
-  r.wall_time = j.value("wall_time_s", 0.0);
-  r.max_seam_gap = j.value("max_seam_gap_mm", 0.0) / 1000;
-  r.window_speed = j.value("window_speed_mm_s", 0.0) / 1000;
-  r.penetrations = j.value("penetrations", 0);
-  r.edges_through = j.value("edges_through_body", 0);
-  r.self_intersections = j.value("self_intersecting_triangle_pairs", -1);
-  r.static_residual = j.value("static_residual_of_weight", -1.0);
-  r.steps = j.value("steps", 0);
+  r.id = j.at("id").string(64);
+  r.split = j.at("split").one_of({"train", "test"});
+  r.size_class = j.at("size_class").one_of({"S", "M", "L"});
+  r.status = j.at("status").one_of({"ok", "not_at_rest", "seams_open", "penetrating", "failed"});
+  r.reason = j.has("reason") && j.at("reason").json().is_string() ? j.at("reason").json().get<std::string>() : std::string();
+  r.wall_time = j.number("wall_time_s", 0, 1e7, 0.0, "s");
+  r.max_seam_gap = j.number("max_seam_gap_mm", 0, 1e6, 0.0, "mm") / 1000;
+  r.window_speed = j.number("window_speed_mm_s", 0, 1e9, 0.0, "mm/s") / 1000;
+  r.penetrations = static_cast<int>(j.integer("penetrations", 0, kMaxGarmentVertices, 0));
+  r.edges_through = static_cast<int>(j.integer("edges_through_body", 0, 3 * kMaxGarmentVertices, 0));
+  r.self_intersections = static_cast<int>(j.integer("self_intersecting_triangle_pairs", -1, std::numeric_limits<int>::max(), -1));
+  r.static_residual = j.number("static_residual_of_weight", -1, 1e300, -1.0);
+  r.steps = static_cast<int>(j.integer("steps", 0, std::numeric_limits<int>::max(), 0));
   return r;
 }
+
+DrapeRecord drape_record_from_json(const nlohmann::json& j) { return drape_record_from_json(JsonFields(j, {}, "drape")); }
 
 namespace {
 
@@ -256,7 +260,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     const auto& rec = manifest.bodies[mine[k]];
     const fs::path rf = record_file(opt.output, rec.id);
     if (fs::exists(rf)) {
-      DrapeRecord r = drape_record_from_json(read_json(rf));
+      DrapeRecord r = drape_record_from_json(JsonFields(read_json(rf), rf));
       const bool has_positions = fs::exists(drape_file(opt.output, rec.id));
       if ((r.status != "failed" || !opt.retry_failed) && (r.status == "failed" || has_positions)) {
         run.records[k] = r;
@@ -291,8 +295,10 @@ std::vector<DrapeRecord> assemble_drape_dataset(const fs::path& dir) {
   const fs::path gfile = dir / "garment.json";
   if (!fs::exists(gfile)) throw InputError(dir, "not a drape dataset folder (no garment.json)");
   const auto g = read_json(gfile);
-  const int nv = g.at("vertices").get<int>();
-  const body::BodyDataset manifest = body::read_body_manifest(g.at("bodies").get<std::string>());
+  const JsonFields gf(g, gfile);
+  const int nv = static_cast<int>(gf.at("vertices").integer(3, kMaxGarmentVertices));
+  const fs::path body_dir = gf.at("bodies").string(4096);
+  const body::BodyDataset manifest = body::read_body_manifest(body_dir);
   std::vector<DrapeRecord> rows;
   std::vector<std::string> missing;
   for (const auto& b : manifest.bodies) {
@@ -301,7 +307,7 @@ std::vector<DrapeRecord> assemble_drape_dataset(const fs::path& dir) {
       missing.push_back(b.id);
       continue;
     }
-    rows.push_back(drape_record_from_json(read_json(rf)));
+    rows.push_back(drape_record_from_json(JsonFields(read_json(rf), rf)));
   }
   if (!missing.empty()) {
     std::string list;
@@ -314,7 +320,6 @@ std::vector<DrapeRecord> assemble_drape_dataset(const fs::path& dir) {
   std::vector<double> P, B;
   nlohmann::json index = nlohmann::json::array();
   int nb = 0;
-  const fs::path body_dir = g.at("bodies").get<std::string>();
   for (size_t k = 0; k < rows.size(); ++k) {
     if (!rows[k].usable()) continue;
     const auto a = read_npy_f64(drape_file(dir, rows[k].id));
@@ -338,7 +343,7 @@ std::vector<DrapeRecord> assemble_drape_dataset(const fs::path& dir) {
   }
   nlohmann::json counts = count;
   write_json_atomic(dir / "summary.json", {{"bodies", summary}, {"counts", counts}, {"usable", n}});
-  std::string md = "# Drapes: " + g.at("garment").get<std::string>() + " " + g.at("size").get<std::string>() + "\n\n";
+  std::string md = "# Drapes: " + gf.at("garment").string() + " " + gf.at("size").string() + "\n\n";
   md += std::to_string(n) + " of " + std::to_string(rows.size()) + " drapes usable";
   for (const auto& [s, c] : count) md += "; " + s + " " + std::to_string(c);
   md += ".\n\n" + md_table(rows);
@@ -390,30 +395,47 @@ RowMatrixX3d DrapeDataset::drape(int i) const { return row_as_positions(garments
 
 DrapeDataset read_drape_dataset(const fs::path& dir) {
   DrapeDataset d;
-  const fs::path gfile = dir / "garment.json", ifile = dir / "index.json";
+  const fs::path gfile = dir / "garment.json", ifile = dir / "index.json", sfile = dir / "summary.json";
   if (!fs::exists(gfile)) throw InputError(dir, "not a drape dataset folder (no garment.json)");
   if (!fs::exists(ifile)) throw InputError(dir, "not assembled yet (no index.json); run 'vfit dataset merge'");
+  if (!fs::exists(sfile)) throw InputError(dir, "not assembled yet (no summary.json); run 'vfit dataset merge'");
   d.garment = read_json(gfile);
   const auto index = read_json(ifile);
-  const auto summary = read_json(dir / "summary.json");
+  const auto summary = read_json(sfile);
+  const std::size_t nv = static_cast<std::size_t>(JsonFields(d.garment, gfile).at("vertices").integer(3, kMaxGarmentVertices));
   std::map<std::string, DrapeRecord> recs;
-  for (const auto& j : summary.at("bodies")) {
-    auto r = drape_record_from_json(j);
+  const JsonFields sbodies = JsonFields(summary, sfile).at("bodies");
+  for (std::size_t i = 0, n = sbodies.array_size(kMaxDatasetRows); i < n; ++i) {
+    auto r = drape_record_from_json(sbodies.at(i));
     recs[r.id] = r;
   }
-  for (const auto& j : index.at("rows")) d.rows.push_back(recs.at(j.at("id").get<std::string>()));
+  const JsonFields rows = JsonFields(index, ifile).at("rows");
+  for (std::size_t i = 0, n = rows.array_size(kMaxDatasetRows); i < n; ++i) {
+    const JsonFields id = rows.at(i).at("id");
+    const auto it = recs.find(id.string(64));
+    if (it == recs.end()) id.fail("not a body of summary.json");
+    if (!it->second.usable()) id.fail("summary.json lists this drape as " + it->second.status + ", not usable");
+    d.rows.push_back(it->second);
+  }
   const auto P = read_npy_f64(dir / "positions.npy");
   const auto B = read_npy_f64(dir / "bodies.npy");
   const auto F = read_npy_i32(dir / "faces.npy");
   const std::size_t n = d.rows.size();
-  const std::size_t nv = d.garment.at("vertices").get<std::size_t>();
+  auto shape = [](const std::vector<std::size_t>& s) {
+    std::string t;
+    for (auto k : s) t += (t.empty() ? "" : "×") + std::to_string(k);
+    return t;
+  };
   if (P.shape.size() != 3 || P.shape[0] != n || P.shape[1] != nv || P.shape[2] != 3)
-    throw InputError(dir / "positions.npy", "shape does not match index.json / garment.json");
-  if (B.shape.size() != 3 || B.shape[0] != n || B.shape[2] != 3)
-    throw InputError(dir / "bodies.npy", "shape does not match index.json");
-  if (F.shape.size() != 2 || F.shape[1] != 3) throw InputError(dir / "faces.npy", "expected #F×3 faces");
+    throw InputError(dir / "positions.npy", "shape " + shape(P.shape) + "; index.json and garment.json need " + std::to_string(n) +
+                                                "×" + std::to_string(nv) + "×3");
+  if (B.shape.size() != 3 || B.shape[0] != n || B.shape[1] < 3 || B.shape[2] != 3)
+    throw InputError(dir / "bodies.npy", "shape " + shape(B.shape) + "; index.json needs " + std::to_string(n) + "×#body vertices×3");
+  if (F.shape.size() != 2 || F.shape[0] < 1 || F.shape[1] != 3)
+    throw InputError(dir / "faces.npy", "shape " + shape(F.shape) + "; expected #F×3 faces");
   for (int f : F.data)
-    if (f < 0 || f >= static_cast<int>(nv)) throw InputError(dir / "faces.npy", "face index out of range");
+    if (f < 0 || f >= static_cast<int>(nv))
+      throw InputError(dir / "faces.npy", "face index " + std::to_string(f) + ": allowed 0 to " + std::to_string(nv - 1));
   d.garments = Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(P.data.data(), n, 3 * nv);
   d.bodies = Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(B.data.data(), n, 3 * B.shape[1]);
   d.faces = Eigen::Map<const RowMatrixX3i>(F.data.data(), F.shape[0], 3);

@@ -1,6 +1,7 @@
 #include "vfit/sim/fabric.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/json_fields.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/core/sidecar.hpp"
 
@@ -12,26 +13,22 @@ Fabric load_fabric(const std::string& name) {
   std::filesystem::path file = name;
   if (file.extension() != ".json") file = data_dir() / "fabrics" / (name + ".json");
   if (!std::filesystem::exists(file)) throw InputError(file, "no such fabric preset");
-  const auto j = read_json(file);
+  const auto doc = read_json(file);
+  const JsonFields j(doc, file);
   Fabric f;
-  f.name = j.value("name", file.stem().string());
-  auto get = [&](const char* key, double& out, bool positive) {
-    if (!j.contains(key) || !j[key].is_number()) throw InputError(file, std::string("fabric needs a number '") + key + "'");
-    out = j[key].get<double>();
-    if (!std::isfinite(out) || (positive ? out <= 0 : out < 0))
-      throw InputError(file, std::string("fabric value '") + key + "' must be " + (positive ? "positive" : "≥ 0"));
-  };
-  get("density_kg_per_m2", f.density, true);
-  get("stretch_warp_N_per_m", f.stretch_warp, true);
-  get("stretch_weft_N_per_m", f.stretch_weft, true);
-  get("shear_N_per_m", f.shear, true);
-  get("bending_N_m", f.bending, true);
-  get("damping_per_s", f.damping, false);
-  get("friction", f.friction, false);
-  if (j.contains("thickness_m")) get("thickness_m", f.thickness, true);
-  if (j.contains("stretch_limit")) get("stretch_limit", f.stretch_limit, true);
-  if (j.contains("stiffening")) get("stiffening", f.stiffening, false);
-  if (j.contains("compression")) get("compression", f.compression, true);
+  f.name = j.string("name", file.stem().string());
+  // Ranges wide enough for any woven or knit fabric (../shared/REFERENCE.md, fabric parameters).
+  f.density = j.at("density_kg_per_m2").number(1e-3, 10, "kg/m²");
+  f.stretch_warp = j.at("stretch_warp_N_per_m").number(1e-3, 1e7, "N/m");
+  f.stretch_weft = j.at("stretch_weft_N_per_m").number(1e-3, 1e7, "N/m");
+  f.shear = j.at("shear_N_per_m").number(1e-3, 1e7, "N/m");
+  f.bending = j.at("bending_N_m").number(1e-12, 1, "N·m");
+  f.damping = j.at("damping_per_s").number(0, 1e3, "1/s");
+  f.friction = j.at("friction").number(0, 10);
+  f.thickness = j.number("thickness_m", 1e-5, 0.05, f.thickness, "m");
+  f.stretch_limit = j.number("stretch_limit", 1e-4, 10, f.stretch_limit);
+  f.stiffening = j.number("stiffening", 0, 1e4, f.stiffening);
+  f.compression = j.number("compression", 1e-6, 1, f.compression);
   return f;
 }
 

@@ -1,6 +1,7 @@
 #include "vfit/sim/scene.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/json_fields.hpp"
 #include "vfit/core/mesh_io.hpp"
 #include "vfit/core/sidecar.hpp"
 #include "vfit/patterns/panel_mesh.hpp"
@@ -45,16 +46,9 @@ void from_panel(const patterns::PanelMesh& m, RowMatrixX3d& V, RowMatrixX3i& F) 
 }
 
 /// The number j (field `key` of `file`), checked to be finite and in [lo, hi]: an InputError
-/// "FILE: KEY = VALUE: allowed LO to HI" otherwise.
+/// "FILE: KEY = VALUE: allowed LO to HI" otherwise (json_fields.hpp).
 double number(const json& j, const fs::path& file, const std::string& key, double lo, double hi) {
-  if (!j.is_number()) throw InputError(file, key + " = " + j.dump() + ": not a number");
-  const double v = j.get<double>();
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    std::ostringstream m;
-    m << key << " = " << j.dump() << ": allowed " << lo << " to " << hi;
-    throw InputError(file, m.str());
-  }
-  return v;
+  return JsonFields(j, file, key).number(lo, hi);
 }
 /// The same for an optional field, `fallback` when absent.
 double number(const json& parent, const char* key, double fallback, const fs::path& file, const std::string& path,
@@ -62,11 +56,7 @@ double number(const json& parent, const char* key, double fallback, const fs::pa
   return parent.contains(key) ? number(parent[key], file, path + key, lo, hi) : fallback;
 }
 
-Eigen::Vector3d vec3(const json& j, const fs::path& file, const char* key) {
-  if (!j.is_array() || j.size() != 3) throw InputError(file, std::string("'") + key + "' must be [x, y, z]");
-  const std::string k = key;
-  return {number(j[0], file, k + "[0]", -1e3, 1e3), number(j[1], file, k + "[1]", -1e3, 1e3), number(j[2], file, k + "[2]", -1e3, 1e3)};
-}
+Eigen::Vector3d vec3(const json& j, const fs::path& file, const char* key) { return JsonFields(j, file, key).vec3(-1e3, 1e3, "m"); }
 
 /// Generated cloths: refuse a meshing that would need more than this many vertices (a huge
 /// cloth or a tiny edge), before meshing.

@@ -109,7 +109,51 @@ sleep 60 &
 holder=$!
 echo "$holder $(hostname) 0 vfit dataset" >"$T/locked/.vfit-lock"
 expect locked-dataset-folder "in use by vfit dataset (process $holder" "$T/locked/garment.json" -- "$VFIT" dataset --pattern "$T/dress.json" --bodies "$T/bodies3" --edge-cm 5 -o "$T/locked"
+mkdir -p "$T/locked_bodies" "$T/locked_table1"
+echo "$holder $(hostname) 0 vfit bodies" >"$T/locked_bodies/.vfit-lock"
+expect locked-bodies-folder "in use by vfit bodies (process $holder" "$T/locked_bodies/manifest.json" -- "$VFIT" bodies --per-class 1 --test-per-class 0 --no-sheet -q -o "$T/locked_bodies"
+echo "$holder $(hostname) 0 vfit table1" >"$T/locked_table1/.vfit-lock"
+expect locked-table1-folder "in use by vfit table1 (process $holder" "$T/locked_table1/table1.md" -- "$VFIT" table1 --rule "$T/none.rule" --drapes "$T/none" -o "$T/locked_table1"
 kill "$holder" 2>/dev/null
+
+# --- fields of vfit's own files, checked where they are read (FILE: FIELD = VALUE: allowed) ---
+cp -r "$T/bodies3" "$T/bodies_bad"
+python3 - "$T/bodies_bad/manifest.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1])); m["bodies"][0]["sliders"]["weight"] = 3; json.dump(m, open(sys.argv[1], "w"))
+PY
+expect manifest-slider-out-of-range "manifest.json: bodies[0].sliders.weight = 3: allowed 0 to 1" "$T/d5" -- "$VFIT" dataset --pattern "$T/dress.json" --bodies "$T/bodies_bad" --edge-cm 5 -o "$T/d5"
+python3 - "$T/bodies_bad/manifest.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1])); m["bodies"][0]["sliders"]["weight"] = 0.5; m["bodies"][0]["id"] = "../escape"; json.dump(m, open(sys.argv[1], "w"))
+PY
+expect manifest-id-with-a-path 'bodies[0].id = "../escape": allowed letters' "$T/d6" -- "$VFIT" dataset --pattern "$T/dress.json" --bodies "$T/bodies_bad" --edge-cm 5 -o "$T/d6"
+python3 - "$T/bodies_bad/manifest.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1])); m["bodies"][0]["id"] = m["bodies"][1]["id"]; json.dump(m, open(sys.argv[1], "w"))
+PY
+expect manifest-duplicate-id "the id is listed twice" "$T/d7" -- "$VFIT" dataset --pattern "$T/dress.json" --bodies "$T/bodies_bad" --edge-cm 5 -o "$T/d7"
+cp "$T/body.obj" "$T/badjoint.obj"
+python3 - "$T/body.obj.json" "$T/badjoint.obj.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1])); k = next(iter(m["joints_m"])); m["joints_m"][k] = [0, "up", 0]; json.dump(m, open(sys.argv[2], "w"))
+PY
+expect body-sidecar-joint-not-a-number ': not a number' "$T/o16.ply" -- "$VFIT" drape --pattern "$T/dress.json" --body "$T/badjoint.obj" --edge-cm 5 -o "$T/o16.ply"
+mkdir -p "$T/fake_drapes"
+echo '{"garment": "dress", "size": "M", "vertices": -5}' >"$T/fake_drapes/garment.json"
+echo '{"rows": [{"id": "body_000"}]}' >"$T/fake_drapes/index.json"
+echo '{"bodies": []}' >"$T/fake_drapes/summary.json"
+expect dataset-vertex-count "garment.json: vertices = -5: allowed 3 to 2000000" "$T/r2.rule" -- "$VFIT" train --drapes "$T/fake_drapes" -o "$T/r2.rule"
+echo '{"garment": "dress", "size": "M", "vertices": 900}' >"$T/fake_drapes/garment.json"
+expect dataset-index-unknown-row 'index.json: rows[0].id = "body_000": not a body of summary.json' "$T/r3.rule" -- "$VFIT" train --drapes "$T/fake_drapes" -o "$T/r3.rule"
+echo '{"bodies": [{"id": "body_000", "split": "train", "size_class": "S", "status": "great"}]}' >"$T/fake_drapes/summary.json"
+expect dataset-summary-status 'summary.json: bodies[0].status = "great": allowed ok, not_at_rest' "$T/r4.rule" -- "$VFIT" train --drapes "$T/fake_drapes" -o "$T/r4.rule"
+python3 - "$SRC/data/fabrics/cotton_jersey.json" "$T/bad_fabric.json" <<'PY'
+import json, sys
+f = json.load(open(sys.argv[1])); f["density_kg_per_m2"] = -0.2; json.dump(f, open(sys.argv[2], "w"))
+PY
+scene "$T/fabric_scene.json" '{"type": "rectangle", "size": [0.3, 0.3]}' ', "fabric": "'"$T/bad_fabric.json"'"'
+expect fabric-negative-density "bad_fabric.json: density_kg_per_m2 = -0.2: allowed 0.001 to 10 kg/m²" "$T/o17.ply" -- "$VFIT" sim "$T/fabric_scene.json" -o "$T/o17.ply"
 
 # --- fit reports (issue 14): a rules folder without every size, an unknown garment ---
 mkdir -p "$T/rules_empty"

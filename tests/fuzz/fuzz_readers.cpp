@@ -3,12 +3,13 @@
 // reached) and .npy arrays. Each mutated input must be read or refused with a vfit::Error; any
 // other exception is a finding (and a crash or hang fails the run). Deterministic from --seed.
 //
-//   build/tests/fuzz_readers [--runs N | --seconds S] [--seed N] [--reader pattern|scene|mesh|rule|npy]
+//   build/tests/fuzz_readers [--runs N | --seconds S] [--seed N] [--reader pattern|scene|mesh|rule|npy|manifest|fabric]
 //                            [--regressions DIR]
 // --regressions: every file there (the crashers found so far: tests/fuzz/regressions) must first be
 // refused with a vfit::Error, by the reader its name and extension pick.
 // The test suite runs a fixed number of inputs per reader (Fuzz.Readers: the same inputs on every
 // machine); bench/fuzz.sh runs for a time per reader.
+#include "vfit/body/body_dataset.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/hash.hpp"
 #include "vfit/core/mesh_io.hpp"
@@ -16,6 +17,7 @@
 #include "vfit/core/paths.hpp"
 #include "vfit/learn/rule.hpp"
 #include "vfit/patterns/pattern.hpp"
+#include "vfit/sim/fabric.hpp"
 #include "vfit/sim/scene.hpp"
 
 #include <chrono>
@@ -103,6 +105,19 @@ learn::Rule tiny_rule() {
   return r;
 }
 
+/// A one-body manifest as `vfit bodies` writes it.
+std::string seed_manifest() {
+  body::BodyRecord r;
+  r.id = "body_000";
+  r.split = "train";
+  r.size = body::SizeClass::M;
+  r.measurements = {1.62, 0.84, 0.74, 0.66, 0.92, 0.38, 0.55, 0.74};
+  r.joints = {{"pelvis", {0, 0.95, 0}}, {"neck", {0, 1.42, -0.02}}};
+  nlohmann::json m = {{"format", "vfit-body-dataset"}, {"version", 1},   {"seed", 2026},
+                      {"per_class", 1},               {"test_per_class", 0}, {"bodies", {body::to_json(r)}}};
+  return m.dump(1);
+}
+
 struct Reader {
   const char* name;
   std::vector<std::string> seeds;
@@ -146,6 +161,16 @@ int main(int argc, char** argv) {
       {"mesh", {slurp(dir / "seed.obj"), slurp(dir / "seed.ply")}, "", false, [](const fs::path& f) { read_mesh(f); }, {}},
       {"rule", {slurp(dir / "seed.rule")}, ".rule", false, [](const fs::path& f) { learn::read_rule(f); }, fix_rule_checksum},
       {"npy", {slurp(dir / "seed.npy")}, ".npy", false, [](const fs::path& f) { read_npy_f64(f); }, {}},
+      {"manifest", {seed_manifest()}, ".json", true,
+       [](const fs::path& f) {
+         const fs::path d = f.parent_path() / "manifest-dir";
+         fs::create_directories(d);
+         fs::copy_file(f, d / "manifest.json", fs::copy_options::overwrite_existing);
+         body::read_body_manifest(d);
+       },
+       {}},
+      {"fabric", {slurp(src / "data/fabrics/cotton_jersey.json"), slurp(src / "data/fabrics/woven_cotton_poly.json")}, ".json",
+       true, [](const fs::path& f) { sim::load_fabric(f.string()); }, {}},
   };
   int findings = 0;
   if (!regressions.empty()) {
@@ -153,7 +178,8 @@ int main(int argc, char** argv) {
     for (const auto& e : fs::directory_iterator(regressions)) {
       const std::string name = e.path().filename().string(), ext = e.path().extension().string();
       const char* reader = ext == ".rule" ? "rule" : ext == ".ply" || ext == ".obj" ? "mesh" : ext == ".npy" ? "npy"
-                           : name.rfind("pattern", 0) == 0 ? "pattern" : "scene";
+                           : name.rfind("pattern", 0) == 0 ? "pattern" : name.rfind("manifest", 0) == 0 ? "manifest"
+                           : name.rfind("fabric", 0) == 0 ? "fabric" : "scene";
       for (const Reader& r : readers)
         if (!std::strcmp(r.name, reader)) {
           ++n;

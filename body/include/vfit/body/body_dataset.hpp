@@ -74,6 +74,11 @@ void write_body_dataset(const BodyDataset& dataset, const std::filesystem::path&
                         const std::function<void(int, int)>& progress = {});
 
 nlohmann::json to_json(const BodyRecord& r);
+/// The largest per-class count a manifest may hold (bodies are listed three classes deep).
+inline constexpr int kMaxBodiesPerClass = 100000;
+/// One body of a manifest, every field checked (json_fields.hpp): a safe id (it names files),
+/// the size class, the split, the sliders in range, measurements in cm, joints in m.
+BodyRecord body_record_from_json(const JsonFields& j);
 BodyRecord body_record_from_json(const nlohmann::json& j);
 /// Reads `<dir>/manifest.json`; throws InputError naming the file for a malformed manifest.
 BodyDataset read_body_manifest(const std::filesystem::path& dir);

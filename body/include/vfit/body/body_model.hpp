@@ -80,6 +80,10 @@ private:
 /// not in the file and are left empty. Throws InputError for a wrong topology.
 TriMesh read_body_mesh(const std::filesystem::path& file, const BodyModel& model = BodyModel::shipped());
 
+/// Joint positions {"name": [x, y, z]} in metres, each checked (within ±10 m, at most 256
+/// joints; json_fields.hpp), as the body sidecars and manifests write them.
+std::map<std::string, Eigen::Vector3d> joints_from_json(const JsonFields& j);
+
 /// Reads a body file with its joints from the sidecar that `vfit body` / `vfit bodies` write
 /// (FILE.json, "joints_m"). Throws InputError naming the file for a wrong topology or a missing
 /// sidecar or joints.

@@ -1,6 +1,8 @@
 #pragma once
 /// \file body_params.hpp
 /// The slider values of the female MakeHuman macro model, as MakeHuman 1.x defines them.
+#include "vfit/core/json_fields.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -43,7 +45,10 @@ struct BodyParams {
 };
 
 nlohmann::json to_json(const BodyParams& p);
-/// Reads sliders from JSON (missing keys keep their defaults); throws InputError on bad keys.
+/// Reads sliders from JSON (missing keys keep their defaults); throws InputError naming the
+/// file and the field on an unknown key or a value out of its range (json_fields.hpp).
+BodyParams body_params_from_json(const JsonFields& j);
+/// The same for a document that did not come from a file.
 BodyParams body_params_from_json(const nlohmann::json& j);
 
 }  // namespace vfit::body

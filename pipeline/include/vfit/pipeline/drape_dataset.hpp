@@ -20,6 +20,7 @@
 /// Every file is written atomically; a rerun skips bodies whose record exists (so an
 /// interrupted run resumes), and `--shard K/N` runs bodies K, K+N, K+2N … only, so N jobs of a
 /// cluster array can share one output folder (or separate ones, joined by `merge_drape_datasets`).
+#include "vfit/core/json_fields.hpp"
 #include "vfit/sim/continuation.hpp"
 #include "vfit/sim/drape.hpp"
 
@@ -111,6 +112,12 @@ struct DrapeDataset {
 DrapeDataset read_drape_dataset(const std::filesystem::path& dir);
 
 nlohmann::json to_json(const DrapeRecord& r);
+/// Limits a dataset's files are checked against before anything is allocated for them.
+inline constexpr int kMaxGarmentVertices = 2000000;
+inline constexpr std::size_t kMaxDatasetRows = 1000000;
+/// One drape record (drapes/<id>.json, a row of summary.json), every field checked
+/// (json_fields.hpp): "FILE: FIELD = VALUE: allowed ...".
+DrapeRecord drape_record_from_json(const JsonFields& j);
 DrapeRecord drape_record_from_json(const nlohmann::json& j);
 
 }  // namespace vfit::pipeline
