@@ -30,7 +30,14 @@ nlohmann::json read_json(const fs::path& file) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(file, std::string("malformed JSON: ") + e.what());
+    // nlohmann's message is "[json.exception.parse_error.101] parse error at line L, column C:
+    // syntax error while parsing ... - WHY; last read: ..."; keep the position and the reason.
+    std::string what = e.what();
+    const auto at = what.find("at line ");
+    what = at == std::string::npos ? what.substr(what.find(']') == std::string::npos ? 0 : what.find(']') + 2) : what.substr(at);
+    const auto syntax = what.find("syntax error while parsing ");
+    if (syntax != std::string::npos) what.replace(syntax, 27, "in ");
+    throw InputError(file, "malformed JSON " + what);
   } catch (const nlohmann::json::out_of_range& e) {
     // e.g. "number overflow parsing '1e999'": a number beyond double range.
     const std::string what = e.what();

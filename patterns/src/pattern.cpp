@@ -1,5 +1,6 @@
 #include "vfit/patterns/pattern.hpp"
 
+#include "vfit/core/json_fields.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/sidecar.hpp"
 
@@ -37,9 +38,9 @@ Eigen::Vector2d bezier(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, con
 json load_doc(const fs::path& file) {
   if (!fs::exists(file)) throw InputError(file, "no such pattern file");
   json doc = read_json(file);
-  if (!doc.is_object() || doc.value("format", "") != "vfit-pattern")
+  if (!doc.is_object() || !doc.contains("format") || doc["format"] != "vfit-pattern")
     throw InputError(file, "not a vfit pattern (expected \"format\": \"vfit-pattern\")");
-  if (doc.value("version", 0) != 1) throw InputError(file, "unsupported pattern version (this vfit reads version 1)");
+  if (!doc.contains("version") || doc["version"] != 1) throw InputError(file, "unsupported pattern version (this vfit reads version 1)");
   return doc;
 }
 
@@ -88,115 +89,126 @@ std::vector<std::string> pattern_sizes(const fs::path& file) {
   const json doc = load_doc(file);
   if (!doc.contains("sizes") || !doc["sizes"].is_array() || doc["sizes"].empty())
     throw InputError(file, "the pattern lists no sizes");
-  return doc["sizes"].get<std::vector<std::string>>();
+  std::vector<std::string> sizes;
+  const JsonFields js = JsonFields(doc, file).at("sizes");
+  for (std::size_t k = 0, n = js.array_size(64); k < n; ++k) sizes.push_back(js.at(k).string(32));
+  return sizes;
 }
 
 std::string default_size(const fs::path& file) {
   const json doc = load_doc(file);
-  return doc.value("default_size", pattern_sizes(file).front());
+  return JsonFields(doc, file).string("default_size", pattern_sizes(file).front(), 32);
 }
 
 Pattern load_pattern(const fs::path& file, const std::string& size) {
   const json doc = load_doc(file);
+  const JsonFields j(doc, file);
   Pattern pat;
   pat.source = file;
   pat.size = size;
-  try {
-    const auto sizes = doc.at("sizes").get<std::vector<std::string>>();
-    if (std::find(sizes.begin(), sizes.end(), size) == sizes.end()) {
-      std::string list;
-      for (const auto& s : sizes) list += (list.empty() ? "" : ", ") + s;
-      throw InputError(file, "no size '" + size + "' (the pattern has " + list + ")");
+  std::vector<std::string> sizes;
+  {
+    const JsonFields js = j.at("sizes");
+    for (std::size_t k = 0, n = js.array_size(64); k < n; ++k) sizes.push_back(js.at(k).string(32));
+  }
+  if (std::find(sizes.begin(), sizes.end(), size) == sizes.end()) {
+    std::string list;
+    for (const auto& s : sizes) list += (list.empty() ? "" : ", ") + s;
+    throw InputError(file, "no size '" + size + "' (the pattern has " + list + ")");
+  }
+  pat.garment = j.at("garment").string(64);
+  pat.fabric = j.at("fabric").string(4096);
+  if (j.has("mesh")) pat.edge_length = j.at("mesh").number("edge_length_cm", 0.2, 20.0, 1.0) * kCm;
+  pat.seam_tolerance = j.number("seam_tolerance_cm", 0.0, 10.0, 0.3, "cm") * kCm;
+  const JsonFields panels = j.at("panels");
+  for (std::size_t pi = 0, np = panels.array_size(256); pi < np; ++pi) {
+    const JsonFields jp = panels.at(pi);
+    Panel panel;
+    panel.name = jp.at("name").string(64);
+    const std::string where = "panel " + panel.name;
+    if (!jp.has("placement") || !jp.at("placement").json().is_object())
+      fail(file, where, "the panel has no placement (region and wrap)");
+    panel.placement.region = jp.at("placement").string("region", "", 64);
+    panel.placement.wrap = jp.at("placement").string("wrap", "", 64);
+    std::map<std::string, Eigen::Vector2d> pts;
+    const JsonFields points = jp.at("points");
+    for (const std::string& pname : points.keys(10000)) {
+      const JsonFields per_size = points.at(pname);
+      if (!per_size.has(size)) fail(file, where, "point '" + pname + "' has no coordinates for size " + size);
+      const JsonFields xy = per_size.at(size);
+      if (!xy.json().is_array() || xy.json().size() != 2 || !xy.json()[0].is_number() || !xy.json()[1].is_number())
+        fail(file, where, "point '" + pname + "' must be [x, y] in cm");
+      pts[pname] = Eigen::Vector2d(xy.json()[0].get<double>(), xy.json()[1].get<double>()) * kCm;
+      if (!pts[pname].allFinite()) fail(file, where, "point '" + pname + "' is not finite");
+      // A garment panel fits in a 5 m square; far larger coordinates are a typo or garbage.
+      if (pts[pname].cwiseAbs().maxCoeff() > 5.0)
+        fail(file, where, "point '" + pname + "' = " + xy.json().dump() + " cm: allowed -500 to 500 cm");
     }
-    pat.garment = doc.at("garment").get<std::string>();
-    pat.fabric = doc.at("fabric").get<std::string>();
-    if (doc.contains("mesh")) {
-      const auto& e = doc["mesh"].contains("edge_length_cm") ? doc["mesh"]["edge_length_cm"] : nlohmann::json(1.0);
-      if (!e.is_number() || !(e.get<double>() >= 0.2 && e.get<double>() <= 20.0))
-        throw InputError(file, "mesh.edge_length_cm = " + e.dump() + ": allowed 0.2 to 20");
-      pat.edge_length = e.get<double>() * kCm;
-    }
-    pat.seam_tolerance = doc.value("seam_tolerance_cm", 0.3) * kCm;
-    for (const auto& jp : doc.at("panels")) {
-      Panel panel;
-      panel.name = jp.at("name").get<std::string>();
-      const std::string where = "panel " + panel.name;
-      if (!jp.contains("placement") || !jp["placement"].is_object())
-        fail(file, where, "the panel has no placement (region and wrap)");
-      panel.placement.region = jp["placement"].value("region", "");
-      panel.placement.wrap = jp["placement"].value("wrap", "");
-      std::map<std::string, Eigen::Vector2d> pts;
-      for (const auto& [pname, per_size] : jp.at("points").items()) {
-        if (!per_size.contains(size)) fail(file, where, "point '" + pname + "' has no coordinates for size " + size);
-        const auto& xy = per_size[size];
-        if (!xy.is_array() || xy.size() != 2 || !xy[0].is_number() || !xy[1].is_number())
-          fail(file, where, "point '" + pname + "' must be [x, y] in cm");
-        pts[pname] = Eigen::Vector2d(xy[0].get<double>(), xy[1].get<double>()) * kCm;
-        if (!pts[pname].allFinite()) fail(file, where, "point '" + pname + "' is not finite");
-        // A garment panel fits in a 5 m square; far larger coordinates are a typo or garbage.
-        if (pts[pname].cwiseAbs().maxCoeff() > 5.0)
-          fail(file, where, "point '" + pname + "' = [" + xy[0].dump() + ", " + xy[1].dump() + "] cm: allowed -500 to 500 cm");
-      }
-      auto point = [&](const std::string& n, const std::string& edge) -> Eigen::Vector2d {
-        auto it = pts.find(n);
-        if (it == pts.end()) fail(file, where + ", edge " + edge, "unknown point '" + n + "'");
-        return it->second;
-      };
-      for (const auto& je : jp.at("edges")) {
-        Edge e;
-        e.name = je.at("name").get<std::string>();
-        const std::string ewhere = where + ", edge " + e.name;
-        if (panel.edge_index(e.name) >= 0) fail(file, ewhere, "duplicate edge name");
-        e.from = je.at("from").get<std::string>();
-        Eigen::Vector2d cur = point(e.from, e.name);
-        e.dense.push_back(cur);
-        std::string last = e.from;
-        if (!je.contains("path") || je["path"].empty()) fail(file, ewhere, "the edge has no path");
-        for (const auto& piece : je["path"]) {
-          last = piece.at("to").get<std::string>();
-          const Eigen::Vector2d to = point(last, e.name);
-          if (piece.contains("controls")) {
-            const auto c = piece["controls"].get<std::vector<std::string>>();
-            if (c.size() != 2) fail(file, ewhere, "a cubic piece needs exactly 2 control points");
-            const Eigen::Vector2d c1 = point(c[0], e.name), c2 = point(c[1], e.name);
-            for (int k = 1; k <= kSamplesPerCubic; ++k) e.dense.push_back(bezier(cur, c1, c2, to, double(k) / kSamplesPerCubic));
-          } else {
-            e.dense.push_back(to);
-          }
-          if ((to - cur).norm() < 1e-4 && !piece.contains("controls"))
-            fail(file, ewhere, "degenerate segment: '" + last + "' coincides with the previous point");
-          cur = to;
+    auto point = [&](const std::string& n, const std::string& edge) -> Eigen::Vector2d {
+      auto it = pts.find(n);
+      if (it == pts.end()) fail(file, where + ", edge " + edge, "unknown point '" + n + "'");
+      return it->second;
+    };
+    const JsonFields edges = jp.at("edges");
+    for (std::size_t ei = 0, ne = edges.array_size(1000); ei < ne; ++ei) {
+      const JsonFields je = edges.at(ei);
+      Edge e;
+      e.name = je.at("name").string(64);
+      const std::string ewhere = where + ", edge " + e.name;
+      if (panel.edge_index(e.name) >= 0) fail(file, ewhere, "duplicate edge name");
+      e.from = je.at("from").string(64);
+      Eigen::Vector2d cur = point(e.from, e.name);
+      e.dense.push_back(cur);
+      std::string last = e.from;
+      if (!je.has("path") || !je.at("path").json().is_array() || je.at("path").json().empty()) fail(file, ewhere, "the edge has no path");
+      const JsonFields path = je.at("path");
+      for (std::size_t k = 0, n = path.array_size(1000); k < n; ++k) {
+        const JsonFields piece = path.at(k);
+        last = piece.at("to").string(64);
+        const Eigen::Vector2d to = point(last, e.name);
+        if (piece.has("controls")) {
+          const JsonFields c = piece.at("controls");
+          if (c.array_size(2) != 2) fail(file, ewhere, "a cubic piece needs exactly 2 control points");
+          const Eigen::Vector2d c1 = point(c.at(0).string(64), e.name), c2 = point(c.at(1).string(64), e.name);
+          for (int q = 1; q <= kSamplesPerCubic; ++q) e.dense.push_back(bezier(cur, c1, c2, to, double(q) / kSamplesPerCubic));
+        } else {
+          e.dense.push_back(to);
         }
-        e.to = last;
-        e.cumulative.assign(1, 0.0);
-        for (size_t k = 1; k < e.dense.size(); ++k) e.cumulative.push_back(e.cumulative.back() + (e.dense[k] - e.dense[k - 1]).norm());
-        panel.edges.push_back(std::move(e));
+        if ((to - cur).norm() < 1e-4 && !piece.has("controls"))
+          fail(file, ewhere, "degenerate segment: '" + last + "' coincides with the previous point");
+        cur = to;
       }
-      if (jp.contains("grain")) {
-        const auto& g = jp["grain"];
-        if (g.contains(size)) {
-          panel.grain_from = Eigen::Vector2d(g[size][0][0].get<double>(), g[size][0][1].get<double>()) * kCm;
-          panel.grain_to = Eigen::Vector2d(g[size][1][0].get<double>(), g[size][1][1].get<double>()) * kCm;
-        }
-      }
-      pat.panels.push_back(std::move(panel));
+      e.to = last;
+      e.cumulative.assign(1, 0.0);
+      for (size_t k = 1; k < e.dense.size(); ++k) e.cumulative.push_back(e.cumulative.back() + (e.dense[k] - e.dense[k - 1]).norm());
+      panel.edges.push_back(std::move(e));
     }
-    for (const auto& js : doc.at("seams")) {
-      Seam s;
-      auto split = [&](const std::string& ref, std::string& p, std::string& e) {
-        const auto dot = ref.find('.');
-        if (dot == std::string::npos) fail(file, "seam " + ref, "a seam side must be 'panel.edge'");
-        p = ref.substr(0, dot);
-        e = ref.substr(dot + 1);
-      };
-      split(js.at("a").get<std::string>(), s.panel_a, s.edge_a);
-      split(js.at("b").get<std::string>(), s.panel_b, s.edge_b);
-      s.reverse = js.value("reverse", true);
-      s.eased = js.value("eased", false);
-      pat.seams.push_back(s);
+    if (jp.has("grain") && jp.at("grain").has(size)) {
+      // The grain line of this size: [[x0, y0], [x1, y1]] in cm.
+      const JsonFields g = jp.at("grain").at(size);
+      if (g.array_size(2) != 2) g.fail("must be [[x0, y0], [x1, y1]] in cm");
+      for (std::size_t k : {0, 1})
+        if (g.at(k).array_size(2) != 2) g.at(k).fail("must be [x, y] in cm");
+      panel.grain_from = Eigen::Vector2d(g.at(0).at(0).number(-500, 500, "cm"), g.at(0).at(1).number(-500, 500, "cm")) * kCm;
+      panel.grain_to = Eigen::Vector2d(g.at(1).at(0).number(-500, 500, "cm"), g.at(1).at(1).number(-500, 500, "cm")) * kCm;
     }
-  } catch (const json::exception& e) {
-    throw InputError(file, std::string("malformed pattern: ") + e.what());
+    pat.panels.push_back(std::move(panel));
+  }
+  const JsonFields seams = j.at("seams");
+  for (std::size_t k = 0, n = seams.array_size(10000); k < n; ++k) {
+    const JsonFields js = seams.at(k);
+    Seam s;
+    auto split = [&](const std::string& ref, std::string& p, std::string& e) {
+      const auto dot = ref.find('.');
+      if (dot == std::string::npos) fail(file, "seam " + ref, "a seam side must be 'panel.edge'");
+      p = ref.substr(0, dot);
+      e = ref.substr(dot + 1);
+    };
+    split(js.at("a").string(130), s.panel_a, s.edge_a);
+    split(js.at("b").string(130), s.panel_b, s.edge_b);
+    s.reverse = js.boolean("reverse", true);
+    s.eased = js.boolean("eased", false);
+    pat.seams.push_back(s);
   }
   validate(pat);
   return pat;

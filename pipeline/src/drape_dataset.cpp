@@ -402,7 +402,13 @@ DrapeDataset read_drape_dataset(const fs::path& dir) {
   d.garment = read_json(gfile);
   const auto index = read_json(ifile);
   const auto summary = read_json(sfile);
-  const std::size_t nv = static_cast<std::size_t>(JsonFields(d.garment, gfile).at("vertices").integer(3, kMaxGarmentVertices));
+  // The fields that training and evaluation read from garment.json, checked once here.
+  const JsonFields gj(d.garment, gfile);
+  const std::size_t nv = static_cast<std::size_t>(gj.at("vertices").integer(3, kMaxGarmentVertices));
+  gj.at("garment").string(64);
+  gj.at("size").string(32);
+  if (gj.has("pattern")) gj.at("pattern").string(4096);
+  gj.number("edge_length_m", 0, 1, 0, "m");
   std::map<std::string, DrapeRecord> recs;
   const JsonFields sbodies = JsonFields(summary, sfile).at("bodies");
   for (std::size_t i = 0, n = sbodies.array_size(kMaxDatasetRows); i < n; ++i) {

@@ -45,19 +45,6 @@ void from_panel(const patterns::PanelMesh& m, RowMatrixX3d& V, RowMatrixX3i& F) 
   F = m.F;
 }
 
-/// The number j (field `key` of `file`), checked to be finite and in [lo, hi]: an InputError
-/// "FILE: KEY = VALUE: allowed LO to HI" otherwise (json_fields.hpp).
-double number(const json& j, const fs::path& file, const std::string& key, double lo, double hi) {
-  return JsonFields(j, file, key).number(lo, hi);
-}
-/// The same for an optional field, `fallback` when absent.
-double number(const json& parent, const char* key, double fallback, const fs::path& file, const std::string& path,
-              double lo, double hi) {
-  return parent.contains(key) ? number(parent[key], file, path + key, lo, hi) : fallback;
-}
-
-Eigen::Vector3d vec3(const json& j, const fs::path& file, const char* key) { return JsonFields(j, file, key).vec3(-1e3, 1e3, "m"); }
-
 /// Generated cloths: refuse a meshing that would need more than this many vertices (a huge
 /// cloth or a tiny edge), before meshing.
 constexpr double kMaxClothVertices = 2e6;
@@ -110,120 +97,112 @@ TriMesh make_cylinder(const Eigen::Vector3d& c0, double r, double hgt) {
 }
 
 Scene load_scene(const fs::path& file) {
-  const json j = read_json(file);
+  const json doc = read_json(file);
+  const JsonFields j(doc, file);
   Scene s;
+  const JsonFields c = j.at("cloth");
+  const std::string type = c.at("type").one_of({"rectangle", "disc", "obj"});
+  const double edge = c.number("edge_length", 0.001, 1.0, 0.02, "m");
+  if (type == "rectangle") {
+    const JsonFields size = c.at("size");
+    if (!size.json().is_array() || size.json().size() != 2) size.fail("must be [width, depth] in m");
+    const double w = size.at(0).number(0.005, 20.0, "m"), d = size.at(1).number(0.005, 20.0, "m");
+    check_cloth_size(w * d, edge, file);
+    make_rectangle(w, d, edge, s.rest, s.faces);
+  } else if (type == "disc") {
+    const double r = c.at("radius").number(0.005, 10.0, "m");
+    check_cloth_size(3.1416 * r * r, edge, file);
+    make_disc(r, edge, s.rest, s.faces);
+  } else {
+    fs::path mesh = c.at("file").string(4096);
+    if (mesh.is_relative()) mesh = file.parent_path() / mesh;
+    const TriMesh m = read_mesh(mesh);
+    s.rest = m.V;
+    s.faces = m.F;
+  }
+  // Warp direction: generated cloths have their material +y along −z (from_panel).
+  const Eigen::Vector3d grain = c.has("grain") ? c.at("grain").vec3(-1e3, 1e3)
+                                : type == "obj" ? Eigen::Vector3d::UnitZ()
+                                                : Eigen::Vector3d(0, 0, -1);
   try {
-    const json& c = j.at("cloth");
-    const std::string type = c.at("type").get<std::string>();
-    const double edge = number(c, "edge_length", 0.02, file, "cloth.", 0.001, 1.0);
-    if (type == "rectangle") {
-      const auto size = c.at("size");
-      if (!size.is_array() || size.size() != 2) throw InputError(file, "cloth.size = " + size.dump() + ": must be [width, depth] in m");
-      const double w = number(size[0], file, "cloth.size[0]", 0.005, 20.0), d = number(size[1], file, "cloth.size[1]", 0.005, 20.0);
-      check_cloth_size(w * d, edge, file);
-      make_rectangle(w, d, edge, s.rest, s.faces);
-    } else if (type == "disc") {
-      const double r = number(c.at("radius"), file, "cloth.radius", 0.005, 10.0);
-      check_cloth_size(3.1416 * r * r, edge, file);
-      make_disc(r, edge, s.rest, s.faces);
-    } else if (type == "obj") {
-      fs::path mesh = c.at("file").get<std::string>();
-      if (mesh.is_relative()) mesh = file.parent_path() / mesh;
-      const TriMesh m = read_mesh(mesh);
-      s.rest = m.V;
-      s.faces = m.F;
-    } else {
-      throw InputError(file, "cloth type must be rectangle, disc or obj (got '" + type + "')");
-    }
-    // Warp direction: generated cloths have their material +y along −z (from_panel).
-    const Eigen::Vector3d grain = c.contains("grain") ? vec3(c["grain"], file, "grain")
-                                  : type == "obj"     ? Eigen::Vector3d::UnitZ()
-                                                      : Eigen::Vector3d(0, 0, -1);
-    try {
-      s.grain = grain_field(s.rest, s.faces, grain);
-    } catch (const Error& e) {
-      throw InputError(file, std::string("cloth.grain: ") + e.what() + "; give a \"grain\" tangent to the cloth");
-    }
-    s.start = s.rest;
-    if (type != "obj") s.start.col(1).array() += number(c, "height", 1.0, file, "cloth.", -1e3, 1e3);
-    if (j.contains("perturbation")) {
-      // Seeded uniform jitter of the start along y: the imperfections that let a real specimen
-      // buckle (a perfectly flat disc on a perfectly round support has no preferred fold).
-      const json& p = j["perturbation"];
-      const double a = number(p.at("amplitude"), file, "perturbation.amplitude", 0.0, 1.0);
-      std::mt19937 rng(p.value("seed", 1u));
-      std::uniform_real_distribution<double> u(-a, a);
-      for (Eigen::Index i = 0; i < s.start.rows(); ++i) s.start(i, 1) += u(rng);
-    }
-    s.fabric = load_fabric(j.value("fabric", std::string("cotton_jersey")));
-    s.options.damping = s.fabric.damping;
-    s.options.friction = s.fabric.friction;
-    if (j.contains("gravity")) s.options.gravity = vec3(j["gravity"], file, "gravity");
-    s.options.dt = number(j, "dt", s.options.dt, file, "", 1e-5, 1.0);
-    s.options.thickness = number(j, "thickness", s.options.thickness, file, "", 0.0, 0.1);
-    s.options.damping = number(j, "damping", s.options.damping, file, "", 0.0, 1000.0);
-    s.options.friction = number(j, "friction", s.options.friction, file, "", 0.0, 10.0);
-    if (j.contains("solver")) {
-      const std::string solver = j["solver"].get<std::string>();
-      if (solver != "pcg" && solver != "cholmod") throw InputError(file, "solver must be pcg or cholmod");
-      s.options.pcg_above = solver == "pcg" ? 0 : 1 << 30;
-    }
-    s.rule.max_time = number(j, "duration", 3.0, file, "", 0.0, 1e4);
-    s.rule.rest_speed = number(j, "rest_speed", s.rule.rest_speed, file, "", 0.0, 100.0);
-    s.stop_at_rest = j.value("stop_at_rest", true);
-    for (const auto& o : j.value("obstacles", json::array())) {
-      const std::string ot = o.at("type").get<std::string>();
+    s.grain = grain_field(s.rest, s.faces, grain);
+  } catch (const Error& e) {
+    throw InputError(file, std::string("cloth.grain: ") + e.what() + "; give a \"grain\" tangent to the cloth");
+  }
+  s.start = s.rest;
+  if (type != "obj") s.start.col(1).array() += c.number("height", -1e3, 1e3, 1.0, "m");
+  if (j.has("perturbation")) {
+    // Seeded uniform jitter of the start along y: the imperfections that let a real specimen
+    // buckle (a perfectly flat disc on a perfectly round support has no preferred fold).
+    const JsonFields p = j.at("perturbation");
+    const double a = p.at("amplitude").number(0.0, 1.0, "m");
+    std::mt19937 rng(static_cast<std::uint32_t>(p.integer("seed", 0, 4294967295LL, 1)));
+    std::uniform_real_distribution<double> u(-a, a);
+    for (Eigen::Index i = 0; i < s.start.rows(); ++i) s.start(i, 1) += u(rng);
+  }
+  s.fabric = load_fabric(j.string("fabric", "cotton_jersey", 4096));
+  s.options.damping = s.fabric.damping;
+  s.options.friction = s.fabric.friction;
+  if (j.has("gravity")) s.options.gravity = j.at("gravity").vec3(-1e3, 1e3, "m/s²");
+  s.options.dt = j.number("dt", 1e-5, 1.0, s.options.dt, "s");
+  s.options.thickness = j.number("thickness", 0.0, 0.1, s.options.thickness, "m");
+  s.options.damping = j.number("damping", 0.0, 1000.0, s.options.damping, "1/s");
+  s.options.friction = j.number("friction", 0.0, 10.0, s.options.friction);
+  if (j.has("solver")) s.options.pcg_above = j.at("solver").one_of({"pcg", "cholmod"}) == std::string("pcg") ? 0 : 1 << 30;
+  s.rule.max_time = j.number("duration", 0.0, 1e4, 3.0, "s");
+  s.rule.rest_speed = j.number("rest_speed", 0.0, 100.0, s.rule.rest_speed, "m/s");
+  s.stop_at_rest = j.boolean("stop_at_rest", true);
+  if (j.has("obstacles")) {
+    const JsonFields obstacles = j.at("obstacles");
+    for (std::size_t k = 0, n = obstacles.array_size(1000); k < n; ++k) {
+      const JsonFields o = obstacles.at(k);
+      const std::string ot = o.at("type").one_of({"sphere", "box", "cylinder", "mesh"});
       if (ot == "sphere") {
-        s.obstacles.push_back(std::make_unique<SphereCollider>(vec3(o.at("centre"), file, "centre"),
-                                                               number(o.at("radius"), file, "obstacle radius", 1e-4, 1e3)));
+        s.obstacles.push_back(std::make_unique<SphereCollider>(o.at("centre").vec3(-1e3, 1e3, "m"), o.at("radius").number(1e-4, 1e3, "m")));
       } else if (ot == "box") {
-        const Eigen::Vector3d lo = vec3(o.at("min"), file, "min"), hi = vec3(o.at("max"), file, "max");
+        const Eigen::Vector3d lo = o.at("min").vec3(-1e3, 1e3, "m"), hi = o.at("max").vec3(-1e3, 1e3, "m");
         if (!(lo.array() < hi.array()).all())
-          throw InputError(file, "box obstacle: min = " + o.at("min").dump() + " must be below max = " + o.at("max").dump() + " in x, y and z");
+          o.at("min").fail("must be below max = " + o.at("max").json().dump() + " in x, y and z");
         s.obstacles.push_back(std::make_unique<BoxCollider>(lo, hi));
       } else if (ot == "cylinder") {
-        s.obstacles.push_back(std::make_unique<MeshCollider>(
-            make_cylinder(vec3(o.at("centre"), file, "centre"), number(o.at("radius"), file, "cylinder radius", 1e-3, 100.0),
-                          number(o.at("height"), file, "cylinder height", 1e-3, 100.0))));
-      } else if (ot == "mesh") {
-        fs::path mesh = o.at("file").get<std::string>();
+        s.obstacles.push_back(std::make_unique<MeshCollider>(make_cylinder(
+            o.at("centre").vec3(-1e3, 1e3, "m"), o.at("radius").number(1e-3, 100.0, "m"), o.at("height").number(1e-3, 100.0, "m"))));
+      } else {
+        fs::path mesh = o.at("file").string(4096);
         if (mesh.is_relative()) mesh = file.parent_path() / mesh;
         s.obstacles.push_back(std::make_unique<MeshCollider>(read_mesh(mesh)));
-      } else
-        throw InputError(file, "obstacle type must be sphere, box, cylinder or mesh (got '" + ot + "')");
-    }
-    if (j.contains("clamp_radius")) {
-      // The clamping top disc of ISO 9073-9: every cloth vertex within this horizontal distance
-      // of the cloth's centre is held (the specimen is pressed flat between the two discs).
-      const double r = number(j["clamp_radius"], file, "clamp_radius", 1e-4, 100.0);
-      const Eigen::RowVector3d c = s.rest.colwise().mean();
-      for (int i = 0; i < s.rest.rows(); ++i)
-        if (std::hypot(s.rest(i, 0) - c.x(), s.rest(i, 2) - c.z()) <= r) s.pinned.push_back(i);
-    }
-    if (j.contains("pin")) {
-      if (j["pin"].is_string() && j["pin"] == "corners") {
-        // The vertices nearest to the four corners of the cloth's bounding box (x–z).
-        const auto [lo, hi] = bounding_box(s.rest);
-        int corners_done = 0;
-        for (const Eigen::Vector2d& corner : {Eigen::Vector2d(lo.x(), lo.z()), Eigen::Vector2d(hi.x(), lo.z()),
-                                             Eigen::Vector2d(hi.x(), hi.z()), Eigen::Vector2d(lo.x(), hi.z())}) {
-          // A small clamp: the vertices within `pin_radius` (default 1.5 cm) of the corner, as a
-          // clip holds cloth (a single pinned vertex concentrates the load on one triangle).
-          const double radius = number(j, "pin_radius", 0.015, file, "", 1e-4, 10.0);
-          for (int i = 0; i < s.rest.rows(); ++i)
-            if ((Eigen::Vector2d(s.rest(i, 0), s.rest(i, 2)) - corner).norm() <= radius) s.pinned.push_back(i);
-          if (++corners_done == static_cast<int>(number(j, "pin_count", 4, file, "", 1, 4))) break;
-        }
-      } else {
-        for (const auto& v : j["pin"]) {
-          const int i = v.get<int>();
-          if (i < 0 || i >= s.rest.rows()) throw InputError(file, "pinned vertex " + std::to_string(i) + " out of range");
-          s.pinned.push_back(i);
-        }
       }
     }
-  } catch (const json::exception& e) {
-    throw InputError(file, std::string("malformed scene: ") + e.what());
+  }
+  if (j.has("clamp_radius")) {
+    // The clamping top disc of ISO 9073-9: every cloth vertex within this horizontal distance
+    // of the cloth's centre is held (the specimen is pressed flat between the two discs).
+    const double r = j.at("clamp_radius").number(1e-4, 100.0, "m");
+    const Eigen::RowVector3d centre = s.rest.colwise().mean();
+    for (int i = 0; i < s.rest.rows(); ++i)
+      if (std::hypot(s.rest(i, 0) - centre.x(), s.rest(i, 2) - centre.z()) <= r) s.pinned.push_back(i);
+  }
+  if (j.has("pin")) {
+    const JsonFields pin = j.at("pin");
+    if (pin.json().is_string()) {
+      pin.one_of({"corners"});
+      // The vertices nearest to the four corners of the cloth's bounding box (x–z).
+      const auto [lo, hi] = bounding_box(s.rest);
+      // A small clamp: the vertices within `pin_radius` (default 1.5 cm) of the corner, as a
+      // clip holds cloth (a single pinned vertex concentrates the load on one triangle).
+      const double radius = j.number("pin_radius", 1e-4, 10.0, 0.015, "m");
+      const int count = static_cast<int>(j.integer("pin_count", 1, 4, 4));
+      int corners_done = 0;
+      for (const Eigen::Vector2d& corner : {Eigen::Vector2d(lo.x(), lo.z()), Eigen::Vector2d(hi.x(), lo.z()),
+                                           Eigen::Vector2d(hi.x(), hi.z()), Eigen::Vector2d(lo.x(), hi.z())}) {
+        for (int i = 0; i < s.rest.rows(); ++i)
+          if ((Eigen::Vector2d(s.rest(i, 0), s.rest(i, 2)) - corner).norm() <= radius) s.pinned.push_back(i);
+        if (++corners_done == count) break;
+      }
+    } else {
+      for (std::size_t k = 0, n = pin.array_size(static_cast<std::size_t>(s.rest.rows())); k < n; ++k)
+        s.pinned.push_back(static_cast<int>(pin.at(k).integer(0, s.rest.rows() - 1)));
+    }
   }
   return s;
 }

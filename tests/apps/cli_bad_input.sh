@@ -81,7 +81,7 @@ expect accepted-negative-duration "duration = -1: allowed" "$T/o8.ply" -- "$VFIT
 scene "$T/neg_friction.json" '{"type": "rectangle", "size": [0.3, 0.3]}' ', "friction": -0.5'
 expect accepted-negative-friction "friction = -0.5: allowed" "$T/o9.ply" -- "$VFIT" sim "$T/neg_friction.json" -o "$T/o9.ply"
 scene "$T/neg_sphere.json" '{"type": "rectangle", "size": [0.3, 0.3]}' ', "obstacles": [{"type": "sphere", "centre": [0, 0, 0], "radius": -1}]'
-expect accepted-negative-sphere "obstacle radius = -1: allowed" "$T/o10.ply" -- "$VFIT" sim "$T/neg_sphere.json" -o "$T/o10.ply"
+expect accepted-negative-sphere "obstacles[0].radius = -1: allowed" "$T/o10.ply" -- "$VFIT" sim "$T/neg_sphere.json" -o "$T/o10.ply"
 scene "$T/box.json" '{"type": "rectangle", "size": [0.3, 0.3]}' ', "obstacles": [{"type": "box", "min": [1, 0, 0], "max": [0, 1, 1]}]'
 expect accepted-box-min-above-max "must be below max" "$T/o11.ply" -- "$VFIT" sim "$T/box.json" -o "$T/o11.ply"
 expect accepted-negative-decay "--decay: -1: allowed" "$T/r.rule" -- "$VFIT" train --drapes "$T" -o "$T/r.rule" --decay -1

@@ -1,7 +1,9 @@
 // In-process mutation fuzzing of vfit's readers (issue 17): pattern JSON, scene JSON, OBJ / PLY
 // meshes, rule files (checksum recomputed after each mutation, so that the parser behind it is
-// reached) and .npy arrays. Each mutated input must be read or refused with a vfit::Error; any
-// other exception is a finding (and a crash or hang fails the run). Deterministic from --seed.
+// reached), .npy arrays, body manifests and fabrics. Each mutated input must be read or refused
+// with a vfit::Error in vfit's words; any other exception, or a refusal that quotes a JSON
+// library message ("[json.exception..."), is a finding (and a crash or hang fails the run).
+// Deterministic from --seed.
 //
 //   build/tests/fuzz_readers [--runs N | --seconds S] [--seed N] [--reader pattern|scene|mesh|rule|npy|manifest|fabric]
 //                            [--regressions DIR]
@@ -200,7 +202,7 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(seed);
   for (const Reader& r : readers) {
     if (!only.empty() && only != r.name) continue;
-    long runs = 0, accepted = 0, refused = 0;
+    long runs = 0, accepted = 0, refused = 0, unclear = 0;
     const auto t0 = std::chrono::steady_clock::now();
     while (max_runs > 0 ? runs < max_runs : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < seconds) {
       const size_t which = rng() % r.seeds.size();
@@ -214,8 +216,13 @@ int main(int argc, char** argv) {
       try {
         r.read(f);
         ++accepted;
-      } catch (const Error&) {
+      } catch (const Error& e) {
         ++refused;
+        // A refusal must say what is wrong in vfit's words, not pass a JSON library's message on.
+        if (std::strstr(e.what(), "[json.exception")) {
+          ++findings;
+          if (unclear++ < 3) std::printf("UNCLEAR %s: %s\n", r.name, e.what());
+        }
       } catch (const std::exception& e) {
         ++findings;
         const fs::path keep = dir.parent_path() / ("vfit-fuzz-finding-" + std::string(r.name) + "-" + std::to_string(runs) + ext);
@@ -225,8 +232,8 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       }
     }
-    std::printf("%-8s %7ld inputs in %.1f s: %ld read, %ld refused with a vfit error\n", r.name, runs,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), accepted, refused);
+    std::printf("%-8s %7ld inputs in %.1f s: %ld read, %ld refused with a vfit error (%ld of them quoting a JSON library message)\n",
+                r.name, runs, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), accepted, refused, unclear);
     std::fflush(stdout);
   }
   fs::remove_all(dir);
