@@ -142,6 +142,7 @@ void add_table1_command(CLI::App& app) {
     std::vector<std::string> rules, drapes, noise;
     std::string output = "out/table1";
     int repeats = 21;
+    int full_res_repeats = 5;
     bool no_figures = false, no_full_res = false;
     refine::RefineOptions refine;
   };
@@ -157,6 +158,11 @@ void add_table1_command(CLI::App& app) {
   cmd->add_option("--drapes", a->drapes, "drape dataset folder of each rule")->required();
   cmd->add_option("-o,--output", a->output, "output folder")->capture_default_str();
   cmd->add_option("--repeats", a->repeats, "timing repeats per body (median)")->capture_default_str()->check(in_range(1, 10000));
+  cmd->add_option("--full-res-repeats", a->full_res_repeats,
+                  "timing repeats per body of the rules carried to full resolution (median; each refinement there takes "
+                  "~50-80 ms)")
+      ->capture_default_str()
+      ->check(in_range(1, 10000));
   cmd->add_option("--noise-floor", a->noise,
                   "PBS repeatability figures (bench_sensitivity --json) of the main rules, for the noise-floor row")
       ->check(CLI::ExistingFile);
@@ -201,7 +207,9 @@ void add_table1_command(CLI::App& app) {
         // Two-level refinement; its coarse space is the pattern's 5 cm meshing (or the rule's own
         // mesh if that is coarser), whatever resolution the rule was learned at.
         const auto P = edge >= kCoarseSpaceEdge ? U : pipeline::welded_upsampling_matrix(sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge), fine);
-        e.full = pipeline::time_rule(fine_rule, bodies, eo, &P);
+        pipeline::EvaluateOptions fo = eo;
+        fo.repeats = a->full_res_repeats;
+        e.full = pipeline::time_rule(fine_rule, bodies, fo, &P);
       }
       entries.push_back(std::move(e));
       bar.advance(1, entries.back().label);

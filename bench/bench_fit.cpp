@@ -105,7 +105,24 @@ int main(int argc, char** argv) {
       ++learned_sizes[learned.recommended.size];
       std::printf("%-10s %-6s %-8s %-8s %-6s PBS: %s\n", ids[b].c_str(), data[0].rows[row[b][0]].size_class.c_str(), pbs_rec.size.c_str(),
                   learned.recommended.size.c_str(), learned.chart_size.c_str(), pbs_rec.reason.c_str());
-      if (learned.recommended.size != pbs_rec.size) std::printf("%38s learned: %s\n", "", learned.recommended.reason.c_str());
+      if (learned.recommended.size != pbs_rec.size) {
+        std::printf("%38s learned: %s\n", "", learned.recommended.reason.c_str());
+        // Where they part: each region of each size, learned vs PBS (girth stretch, contact
+        // pressure and share in contact, mean ease), for the regions labelled differently.
+        for (size_t s = 0; s < rules.sizes.size(); ++s)
+          for (int r = 0; r < nr; ++r) {
+            const auto& la = learned.sizes[s].labels.regions[r];
+            const auto& lp = pbs[s].labels.regions[r];
+            const auto& a = learned.sizes[s].fit.regions[r];
+            const auto& p = pbs[s].fit.regions[r];
+            if (!la || !lp || !a || !p || la->label == lp->label) continue;
+            std::printf("%38s %s %-10s learned %-9s girth %4.1f %% pressure %4.2f kPa (contact %3.0f %%) ease %5.1f mm | "
+                        "PBS %-9s girth %4.1f %% pressure %4.2f kPa (contact %3.0f %%) ease %5.1f mm\n",
+                        "", rules.sizes[s].c_str(), fit::to_string(static_cast<fit::FitRegion>(r)), fit::to_string(la->label),
+                        a->weft_mean_pct, a->pressure_mean_kpa, 100 * a->contact_fraction, a->ease_mean_mm, fit::to_string(lp->label),
+                        p->weft_mean_pct, p->pressure_mean_kpa, 100 * p->contact_fraction, p->ease_mean_mm);
+          }
+      }
       per_body.push_back({{"id", ids[b]}, {"pbs_size", pbs_rec.size}, {"learned_size", learned.recommended.size},
                           {"chart_size", learned.chart_size}, {"report_s", t_known.back()}, {"json_bytes", json_text.size()}});
     }

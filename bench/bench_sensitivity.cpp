@@ -8,10 +8,16 @@
 //
 //   build/bench/bench_sensitivity --bodies out/bodies --pattern patterns/dress.json --size M \
 //       --edge-cm 5 [--from-scratch] [--only body_038,body_055] [--json out/sensitivity.json]
+//       [--drapes out/table1/drapes/dress-M]
+// With --drapes (a `vfit dataset` folder of the same garment, size and meshing), the dataset's
+// cached reference drape and its drapes of the test bodies are the unperturbed drapes (as the
+// dataset's bodies, read from their meshes), so only the three variants are draped.
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/sidecar.hpp"
 #include "vfit/core/blas_threads.hpp"
+#include "vfit/core/npy.hpp"
 #include "vfit/core/paths.hpp"
+#include "vfit/pipeline/drape_dataset.hpp"
 #include "vfit/sim/continuation.hpp"
 
 #include <CLI/CLI.hpp>
@@ -24,10 +30,18 @@
 using namespace vfit;
 
 
+namespace {
+std::string fmt_pair(double mean, double max) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.3f / %.2f", mean, max);
+  return b;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   limit_openmp_threads(argv);
   CLI::App app("PBS repeatability: garment change under tiny body changes (the noise floor of Table 1).");
-  std::string bodies = "out/bodies", pattern = (pattern_dir() / "dress.json").string(), size = "M", only, json_out;
+  std::string bodies = "out/bodies", pattern = (pattern_dir() / "dress.json").string(), size = "M", only, json_out, drapes;
   double edge_cm = 5;
   bool from_scratch = false;
   int threads = 2, stages = sim::ContinuationOptions{}.stages, steps = sim::ContinuationOptions{}.steps_per_stage;
@@ -45,6 +59,12 @@ int main(int argc, char** argv) {
   app.add_option("--steps-per-stage", steps, "implicit steps per morph stage")->capture_default_str();
   app.add_option("-j,--threads", threads, "drapes at a time")->capture_default_str();
   app.add_option("--json", json_out, "write the figures here");
+  bool no_tiny_shift = false;
+  app.add_flag("--no-tiny-shift", no_tiny_shift,
+               "skip the x + 0.01 mm variant (continued drapes are translation-equivariant: it reads 0 like x + 0.5 mm)");
+  app.add_option("--drapes", drapes,
+                 "a vfit dataset folder of this garment, size and meshing: its reference and its drapes of the bodies "
+                 "are the unperturbed drapes (continued drapes only)");
   CLI11_PARSE(app, argc, argv);
   set_blas_threads(1);
 
@@ -59,7 +79,13 @@ int main(int argc, char** argv) {
   opt.continuation.stages = stages;
   opt.continuation.steps_per_stage = steps;
   std::optional<sim::DrapeReference> ref;
-  if (!from_scratch) {
+  if (!drapes.empty() && from_scratch) {
+    std::fprintf(stderr, "bench_sensitivity: --drapes takes continued drapes; drop --from-scratch\n");
+    return 2;
+  }
+  if (!drapes.empty()) {
+    ref = pipeline::dataset_reference(drapes, g, opt);  // the cached one (made there if missing)
+  } else if (!from_scratch) {
     std::printf("reference drape on the model's default body ...\n");
     std::fflush(stdout);
     ref = sim::make_drape_reference(g, body::BodyModel::shipped().build({}), opt);
@@ -82,19 +108,34 @@ int main(int argc, char** argv) {
   arena.execute([&] {
     tbb::parallel_for(0, static_cast<int>(recs.size()), 1, [&](int k) {
       const auto& rec = recs[k];
-      const body::Body b = body::BodyModel::shipped().build(rec.params);
+      // With --drapes, the body as the dataset draped it (its mesh) and the dataset's drape of it.
+      const body::Body b = drapes.empty() ? body::BodyModel::shipped().build(rec.params) : body::load_dataset_body(bodies, rec);
       body::BodyParams nudged = rec.params;
       nudged.weight += nudge;
       const Eigen::Vector3d dx1(1e-5, 0, 0), dx2(5e-4, 0, 0);
-      const sim::DrapeResult d0 = drape(b);
-      const sim::DrapeResult variants[3] = {drape(body::translated(b, dx1)), drape(body::translated(b, dx2)),
+      sim::DrapeResult d0;
+      const std::filesystem::path stored = std::filesystem::path(drapes) / "drapes" / (rec.id + ".npy");
+      if (!drapes.empty() && std::filesystem::exists(stored)) {
+        const auto a = read_npy_f64(stored);
+        d0.garment.V = Eigen::Map<const RowMatrixX3d>(a.data.data(), static_cast<Eigen::Index>(a.shape.at(0)), 3);
+        d0.converged = true;  // the dataset lists only usable drapes' positions
+        d0.wall_time = 0;
+        if (d0.garment.V.rows() != g.welded_vertices()) {
+          std::fprintf(stderr, "bench_sensitivity: %s has %lld vertices, the garment %d: another meshing\n", stored.c_str(),
+                       static_cast<long long>(d0.garment.V.rows()), g.welded_vertices());
+          std::exit(2);
+        }
+      } else {
+        d0 = drape(b);
+      }
+      const sim::DrapeResult variants[3] = {no_tiny_shift ? d0 : drape(body::translated(b, dx1)), drape(body::translated(b, dx2)),
                                             drape(body::BodyModel::shipped().build(nudged))};
       const Eigen::Vector3d shifts[3] = {dx1, dx2, Eigen::Vector3d::Zero()};
       Row& row = rows[k];
       row.id = rec.id;
       row.wall = d0.wall_time;
       row.ok = d0.converged && d0.penetrations == 0;
-      for (int v = 0; v < 3; ++v) {
+      for (int v = no_tiny_shift ? 1 : 0; v < 3; ++v) {
         const Eigen::VectorXd dist =
             ((variants[v].garment.V.rowwise() - shifts[v].transpose()) - d0.garment.V).rowwise().norm();
         row.mean[v] = 1000 * dist.mean();
@@ -120,18 +161,19 @@ int main(int argc, char** argv) {
   nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"vertices", g.welded_vertices()},
                       {"mode", from_scratch ? "from_scratch" : "continuation"}, {"bodies", nlohmann::json::array()}};
   for (const auto& r : rows) {
-    std::printf("| %s | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f |\n", r.id.c_str(), r.mean[0], r.max[0], r.mean[1], r.max[1],
-                r.mean[2], r.max[2]);
+    const std::string tiny = no_tiny_shift ? std::string("-") : fmt_pair(r.mean[0], r.max[0]);
+    std::printf("| %s | %s | %s | %s |\n", r.id.c_str(), tiny.c_str(), fmt_pair(r.mean[1], r.max[1]).c_str(), fmt_pair(r.mean[2], r.max[2]).c_str());
     nlohmann::json jr = {{"id", r.id}, {"wall_s", r.wall}, {"at_rest", r.ok}};
-    for (int v = 0; v < 3; ++v) {
+    for (int v = no_tiny_shift ? 1 : 0; v < 3; ++v) {
       mean[v] += r.mean[v] / rows.size();
       max[v] = std::max(max[v], r.max[v]);
       jr[names[v]] = {{"mean_mm", r.mean[v]}, {"max_mm", r.max[v]}};
     }
     j["bodies"].push_back(jr);
   }
-  std::printf("| **all** | **%.3f / %.2f** | **%.3f / %.2f** | **%.3f / %.2f** |\n", mean[0], max[0], mean[1], max[1], mean[2], max[2]);
-  for (int v = 0; v < 3; ++v) j["all"][names[v]] = {{"mean_mm", mean[v]}, {"max_mm", max[v]}};
+  std::printf("| **all** | **%s** | **%s** | **%s** |\n", no_tiny_shift ? "-" : fmt_pair(mean[0], max[0]).c_str(),
+              fmt_pair(mean[1], max[1]).c_str(), fmt_pair(mean[2], max[2]).c_str());
+  for (int v = no_tiny_shift ? 1 : 0; v < 3; ++v) j["all"][names[v]] = {{"mean_mm", mean[v]}, {"max_mm", max[v]}};
   if (!json_out.empty()) write_json_atomic(json_out, j);
   return 0;
 }

@@ -103,8 +103,10 @@ if [ -x "$SENS" ]; then
     f="$OUT/noise_floor_$1-$2.json"
     if [ ! -f "$f" ] || [ "$OUT/drapes/$1-$2/positions.npy" -nt "$f" ] || [ "$SENS" -nt "$f" ]; then
       echo "== noise floor: $1 $2 =="
+      # The dataset's reference and drapes are the unperturbed drapes: only the variants are draped
+      # (the two rows of Table 1: x + 0.5 mm and weight + 0.005; bench_sensitivity alone adds x + 0.01 mm).
       "$SENS" --bodies "$OUT/bodies" --pattern "patterns/$1.json" --size "$2" --edge-cm "${EDGE:-0}" \
-        ${JOBS[1]:+-j "${JOBS[1]}"} --json "$f" | tail -1
+        --drapes "$OUT/drapes/$1-$2" --no-tiny-shift ${JOBS[1]:+-j "${JOBS[1]}"} --json "$f" | tail -1
     fi
     NOISE_ARGS+=(--noise-floor "$f")
   done

@@ -1,5 +1,6 @@
 #include "vfit/fit/fit_labels.hpp"
 
+#include "vfit/core/json_fields.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/core/sidecar.hpp"
@@ -21,24 +22,24 @@ const char* to_string(Label l) {
 
 FitThresholds load_thresholds(const std::filesystem::path& file_in) {
   const std::filesystem::path file = file_in.empty() ? data_dir() / "fit" / "thresholds.json" : file_in;
-  const auto j = read_json(file);
+  const auto doc = read_json(file);
+  const JsonFields j(doc, file);
   FitThresholds t;
-  try {
-    t.stretch_snug_pct = j.at("stretch_snug_pct").get<double>();
-    t.pressure_snug_kpa = j.at("pressure_snug_kpa").get<double>();
-    t.pressure_too_tight_kpa = j.at("pressure_too_tight_kpa").get<double>();
-    for (int r = 0; r < kFitRegions; ++r) {
-      const auto& e = j.at("ease_mm").at(to_string(static_cast<FitRegion>(r)));
-      t.ease[r] = {e.at("snug_below").get<double>(), e.at("loose_above").get<double>(), e.at("too_loose_above").get<double>()};
-      if (!(t.ease[r].snug_below < t.ease[r].loose_above && t.ease[r].loose_above < t.ease[r].too_loose_above))
-        throw InputError(file, std::string("ease_mm.") + to_string(static_cast<FitRegion>(r)) +
-                                   ": needs snug_below < loose_above < too_loose_above");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file, std::string("malformed thresholds: ") + e.what());
+  t.stretch_snug_pct = j.at("stretch_snug_pct").number(0.01, 100, "%");
+  t.pressure_snug_kpa = j.at("pressure_snug_kpa").number(0.01, 1000, "kPa");
+  t.pressure_too_tight_kpa = j.at("pressure_too_tight_kpa").number(0.01, 1000, "kPa");
+  if (!(t.pressure_too_tight_kpa > t.pressure_snug_kpa))
+    j.at("pressure_too_tight_kpa").fail("must be above pressure_snug_kpa = " + j.at("pressure_snug_kpa").json().dump());
+  t.pressure_min_contact_share = j.number("pressure_min_contact_share", 0, 1, t.pressure_min_contact_share);
+  t.stretch_needs_contact = j.boolean("stretch_needs_contact", t.stretch_needs_contact);
+  const JsonFields ease = j.at("ease_mm");
+  for (int r = 0; r < kFitRegions; ++r) {
+    const JsonFields e = ease.at(to_string(static_cast<FitRegion>(r)));
+    t.ease[r] = {e.at("snug_below").number(0, 1000, "mm"), e.at("loose_above").number(0, 1000, "mm"),
+                 e.at("too_loose_above").number(0, 1000, "mm")};
+    if (!(t.ease[r].snug_below < t.ease[r].loose_above && t.ease[r].loose_above < t.ease[r].too_loose_above))
+      e.fail("needs snug_below < loose_above < too_loose_above");
   }
-  if (!(t.stretch_snug_pct > 0) || !(t.pressure_snug_kpa > 0) || !(t.pressure_too_tight_kpa > t.pressure_snug_kpa))
-    throw InputError(file, "thresholds must be positive, with pressure_too_tight_kpa > pressure_snug_kpa");
   return t;
 }
 
@@ -52,12 +53,19 @@ std::string fmt(const char* f, double a, double b) {
 
 RegionLabel label_region(FitRegion region, const RegionFit& f, double limit_pct, const FitThresholds& t) {
   const EaseBand& e = t.ease[static_cast<int>(region)];
-  if (f.weft_mean_pct >= limit_pct) return {Label::TooTight, fmt("girth stretch %.1f %% ≥ %.1f %%", f.weft_mean_pct, limit_pct)};
-  if (f.pressure_mean_kpa >= t.pressure_too_tight_kpa)
+  // Tightness where the body makes it: a girth stretch only where the region touches the skin at
+  // all (hanging free, its stretch is the fabric's own weight or, on a learned garment, folds
+  // smoothed out), a contact pressure only where it touches over a band (at least
+  // pressure_min_contact_share of its vertices: a mean over one or two vertices of a 5 cm mesh is
+  // a point, not a band of pressure).
+  const bool touching = !t.stretch_needs_contact || f.contact_fraction > 0, pressing = f.contact_fraction >= t.pressure_min_contact_share;
+  if (touching && f.weft_mean_pct >= limit_pct)
+    return {Label::TooTight, fmt("girth stretch %.1f %% ≥ %.1f %%", f.weft_mean_pct, limit_pct)};
+  if (pressing && f.pressure_mean_kpa >= t.pressure_too_tight_kpa)
     return {Label::TooTight, fmt("contact pressure %.2f kPa ≥ %.1f kPa", f.pressure_mean_kpa, t.pressure_too_tight_kpa)};
-  if (f.weft_mean_pct >= t.stretch_snug_pct)
+  if (touching && f.weft_mean_pct >= t.stretch_snug_pct)
     return {Label::Snug, fmt("girth stretch %.1f %% ≥ %.1f %%", f.weft_mean_pct, t.stretch_snug_pct)};
-  if (f.pressure_mean_kpa >= t.pressure_snug_kpa)
+  if (pressing && f.pressure_mean_kpa >= t.pressure_snug_kpa)
     return {Label::Snug, fmt("contact pressure %.2f kPa ≥ %.1f kPa", f.pressure_mean_kpa, t.pressure_snug_kpa)};
   if (f.ease_mean_mm < e.snug_below) return {Label::Snug, fmt("ease %.0f mm < %.0f mm", f.ease_mean_mm, e.snug_below)};
   if (f.ease_mean_mm > e.too_loose_above)

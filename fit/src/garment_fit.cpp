@@ -163,8 +163,14 @@ GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, c
   }
   out.ease_mm = 1000 * distance;
   std::vector<int> region(nv, -1);
-  for (int i = 0; i < nv; ++i)
+  for (int i = 0; i < nv; ++i) {
     region[i] = rest.feature[i] == static_cast<int>(GarmentFeature::Hem) ? static_cast<int>(FitRegion::Hem) : m_body.region[nearest[i]];
+    // The upper arms are measured on sleeves only: a body panel's armhole rim, nearest to the arm
+    // skin across the cut, belongs to the shoulders (else a sleeveless dress got an "upper arms"
+    // region of a few rim vertices, whose girth stretch decided its size).
+    if (region[i] == static_cast<int>(FitRegion::UpperArms) && !on_sleeve(rest.feature[i]))
+      region[i] = static_cast<int>(FitRegion::Shoulders);
+  }
 
   const FaceStrain s = face_strain(Xs, F, rest);
   out.stretch_pct = 100 * to_vertices(F, nv, s.stretch(), s.area);

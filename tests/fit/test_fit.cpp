@@ -233,6 +233,23 @@ TEST(GarmentFit, CylinderGarmentHasItsGapAsEaseAndLaplacePressure) {
   }
 }
 
+TEST(GarmentFit, TheUpperArmsAreMeasuredOnSleevesOnly) {
+  // A body whose skin is all labelled "upper arms": a body panel next to it (a sleeveless
+  // armhole rim) is counted at the shoulders, a sleeve at the upper arms.
+  fit::FitBody b = cylinder_body(0.15);
+  b.region.assign(b.skin.num_vertices(), static_cast<int>(body::Region::UpperArms));
+  fit::FitMeasurer m(b);
+  Sheet g = cylinder_garment(0.16, 0, 0);
+  fit::GarmentFit f = m.measure(g.X, g.F, g.rest);
+  EXPECT_FALSE(f.regions[static_cast<int>(fit::FitRegion::UpperArms)].has_value());
+  ASSERT_TRUE(f.regions[static_cast<int>(fit::FitRegion::Shoulders)].has_value());
+  EXPECT_NEAR(f.regions[static_cast<int>(fit::FitRegion::Shoulders)]->ease_mean_mm, 10.0, 0.1);
+  g.rest.feature.setConstant(static_cast<int>(GarmentFeature::SleevePanel));
+  f = m.measure(g.X, g.F, g.rest);
+  EXPECT_TRUE(f.regions[static_cast<int>(fit::FitRegion::UpperArms)].has_value());
+  EXPECT_FALSE(f.regions[static_cast<int>(fit::FitRegion::Shoulders)].has_value());
+}
+
 TEST(GarmentFit, LengthsAreMeasuredFromTheHemAndSleeveEnds) {
   fit::FitMeasurer m(cylinder_body(0.15));
   Sheet g = cylinder_garment(0.16, 0, 0, 96, 10);
@@ -276,13 +293,21 @@ TEST(FitLabels, ThresholdsDecideTheLabelAndTheSmallestUntightSizeIsRecommended) 
   EXPECT_EQ(fit::label_region(fit::FitRegion::Bust, r, 5, t).label, fit::Label::Snug);
   r.ease_mean_mm = 15;
   r.weft_mean_pct = 5.5;
+  // A region hanging free (no vertex touching) is not made tight by the body, whatever its stretch.
+  r.contact_fraction = 0;
+  EXPECT_EQ(fit::label_region(fit::FitRegion::Bust, r, 5, t).label, fit::Label::Good);
+  r.contact_fraction = 0.05;
   const auto tight = fit::label_region(fit::FitRegion::Bust, r, 5, t);
   EXPECT_EQ(tight.label, fit::Label::TooTight);
   EXPECT_NE(tight.why.find("stretch"), std::string::npos);
   r.weft_mean_pct = 0;
   r.stretch_p95_pct = 9;  // a few stretched faces do not make a region tight: the labels read the mean girth stretch
   EXPECT_EQ(fit::label_region(fit::FitRegion::Bust, r, 5, t).label, fit::Label::Good);
+  // A contact pressure counts over a band of contact, not at a point.
   r.pressure_mean_kpa = t.pressure_too_tight_kpa + 0.1;
+  r.contact_fraction = t.pressure_min_contact_share / 2;
+  EXPECT_EQ(fit::label_region(fit::FitRegion::Bust, r, 5, t).label, fit::Label::Good);
+  r.contact_fraction = t.pressure_min_contact_share;
   EXPECT_EQ(fit::label_region(fit::FitRegion::Bust, r, 5, t).label, fit::Label::TooTight);
 
   auto size = [](const char* name, fit::Label bust) {

@@ -25,6 +25,13 @@ struct EaseBand {
 struct FitThresholds {
   double stretch_snug_pct = 1.0;
   double pressure_snug_kpa = 2.3, pressure_too_tight_kpa = 4.7;
+  /// The pressure labels apply where at least this share of the region's vertices touch the skin
+  /// (below it the region rests on a few points: a mean over one or two vertices of a 5 cm mesh
+  /// is not a band of pressure).
+  double pressure_min_contact_share = 0.1;
+  /// The girth-stretch labels apply only where the region touches the skin (at least one vertex
+  /// in contact): a region hanging free is not made tight by the body.
+  bool stretch_needs_contact = true;
   std::array<EaseBand, kFitRegions> ease;
 };
 
