@@ -83,7 +83,18 @@ MeshCollider::MeshCollider(const TriMesh& mesh) : m_impl(std::make_unique<Impl>(
   }
   m_impl->tree.insert(m_impl->triangles.begin(), m_impl->triangles.end());
   m_impl->tree.build();
-  m_impl->tree.accelerate_distance_queries();
+  // Hints for the closest-point queries: a KD-tree over every 4th triangle's centroid (the
+  // traversal starts near the answer; the answer is exact whatever the hint). Measured on the
+  // body (26,756 triangles): over every triangle, CGAL's default, a collider took 12.1 ms to
+  // build and 4.5 µs per query near the skin; over every 4th, 7.8 ms and 4.1 µs (every 32nd:
+  // 7.1 ms, 5.0 µs). The continuation builds one per morph stage.
+  constexpr std::size_t kHintStride = 4;
+  std::vector<Impl::Tree::Point_and_primitive_id> hints;
+  for (std::size_t f = 0; f < m_impl->triangles.size(); f += kHintStride) {
+    const auto& t = m_impl->triangles[f];
+    hints.emplace_back(CGAL::centroid(t), m_impl->triangles.cbegin() + static_cast<long>(f));
+  }
+  m_impl->tree.accelerate_distance_queries(hints.begin(), hints.end());
 }
 
 MeshCollider::~MeshCollider() = default;
