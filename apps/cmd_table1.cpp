@@ -11,8 +11,7 @@
 #include "vfit/learn/rule.hpp"
 #include "vfit/pipeline/evaluate.hpp"
 #include "vfit/pipeline/metrics.hpp"
-#include "vfit/pipeline/upsample.hpp"
-#include "vfit/sim/garment.hpp"
+#include "vfit/pipeline/table1.hpp"
 #include "vfit/render/renderer.hpp"
 
 #include <cstdio>
@@ -42,20 +41,7 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-struct Entry {
-  std::string label;  ///< e.g. "T-shirt XL"
-  learn::Rule rule;
-  pipeline::DrapeDataset data;
-  pipeline::Evaluation eval;
-  nlohmann::json train;  ///< the rule's sidecar (fit report)
-  std::optional<pipeline::TimingEvaluation> full;  ///< timings at the pattern's own resolution
-};
-
-std::string nice_name(const std::string& garment, const std::string& size) {
-  if (garment == "tshirt") return "T-shirt " + size;
-  if (garment == "dress") return "dress " + size;
-  return garment + " " + size;
-}
+using Entry = pipeline::Table1Entry;
 
 /// Front render of a body alone or with a garment, framed on a common 2 m box.
 render::Image view(const TriMesh& body, const TriMesh* garment, const std::vector<render::Rgb>& colors, int w, int h,
@@ -172,51 +158,18 @@ void add_table1_command(CLI::App& app) {
   cmd->callback([a] {
     if (a->rules.size() != a->drapes.size()) throw CLI::ValidationError("--rule/--drapes", "give one --drapes per --rule");
     const FolderLock lock(a->output, "vfit table1");  // one evaluation per output folder at a time
-    std::vector<Entry> entries;
+    pipeline::Table1Options topt;
+    topt.evaluate.repeats = a->repeats;
+    topt.evaluate.refine = a->refine;
+    topt.full_res_repeats = a->full_res_repeats;
+    topt.full_res = !a->no_full_res;
+    std::vector<std::pair<fs::path, fs::path>> pairs;
+    for (size_t i = 0; i < a->rules.size(); ++i) pairs.emplace_back(a->rules[i], a->drapes[i]);
     ProgressBar bar("evaluating", static_cast<long>(a->rules.size()));
-    for (size_t i = 0; i < a->rules.size(); ++i) {
-      Entry e;
-      e.rule = learn::read_rule(a->rules[i]);
-      e.label = nice_name(e.rule.garment, e.rule.size);
-      e.data = pipeline::read_drape_dataset(a->drapes[i]);
-      if (fs::exists(sidecar_path(a->rules[i]))) e.train = read_json(sidecar_path(a->rules[i]));
-      pipeline::EvaluateOptions eo;
-      eo.repeats = a->repeats;
-      eo.refine = a->refine;
-      // The pattern as the dataset recorded it, else the shipped one of that name.
-      std::filesystem::path pattern = e.data.garment.at("pattern").get<std::string>();
-      if (!std::filesystem::exists(pattern)) pattern = pattern_dir() / pattern.filename();
-      // Two-level refinement, its coarse space the pattern's 5 cm meshing, for rules finer than that.
-      constexpr double kCoarseSpaceEdge = 0.05;
-      const double edge = e.data.garment.value("edge_length_m", 0.0);
-      std::optional<Eigen::SparseMatrix<double>> space;
-      if (edge == 0 || edge < kCoarseSpaceEdge) {
-        const sim::Garment g5 = sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge),
-                           own = sim::make_garment(pattern, e.rule.size, edge);
-        if (own.welded_vertices() == e.rule.garment_vertices() && g5.welded_vertices() < own.welded_vertices() / 4)
-          space = pipeline::welded_upsampling_matrix(g5, own);
-      }
-      e.eval = pipeline::evaluate_rule(e.rule, e.data, eo, space ? &*space : nullptr);
-      // The main rules also carried to the pattern's own (full) resolution, for the timings.
-      if (entries.size() < 2 && edge > 0 && !a->no_full_res) {
-        const sim::Garment coarse = sim::make_garment(pattern, e.rule.size, edge), fine = sim::make_garment(pattern, e.rule.size, 0);
-        const auto U = pipeline::welded_upsampling_matrix(coarse, fine);
-        const learn::Rule fine_rule = pipeline::upsample_rule(e.rule, U, fine.welded_faces);
-        std::vector<RowMatrixX3d> bodies;
-        for (int k : e.data.rows_of("test")) bodies.push_back(e.data.body(k));
-        // Two-level refinement; its coarse space is the pattern's 5 cm meshing (or the rule's own
-        // mesh if that is coarser), whatever resolution the rule was learned at.
-        const auto P = edge >= kCoarseSpaceEdge ? U : pipeline::welded_upsampling_matrix(sim::make_garment(pattern, e.rule.size, kCoarseSpaceEdge), fine);
-        pipeline::EvaluateOptions fo = eo;
-        fo.repeats = a->full_res_repeats;
-        e.full = pipeline::time_rule(fine_rule, bodies, fo, &P);
-      }
-      entries.push_back(std::move(e));
-      bar.advance(1, entries.back().label);
-    }
+    const pipeline::Table1 table = pipeline::table1(pairs, topt, [&](const std::string& label) { bar.advance(1, label); });
     bar.finish();
+    const std::vector<Entry>& entries = table.entries;
     using BE = pipeline::BodyEvaluation;
-    const double orig[2][4] = {{0.015, 0.327, 5.6, 13.7}, {0.004, 0.311, 0.99, 2.20}};
     std::ostringstream md;
     nlohmann::json js;
 #ifdef NDEBUG
@@ -238,8 +191,17 @@ void add_table1_command(CLI::App& app) {
       md << "| " << name << " | ";
       for (size_t i = 0; i < nmain; ++i) {
         const auto& e = entries[i];
-        const bool tshirt = e.rule.garment == "tshirt";
-        md << value(e) << " | " << (col >= 0 ? fmt(col < 2 ? "%.3f" : "%.2f", orig[tshirt ? 0 : 1][col]) : std::string("")) << " | ";
+        // The original's figure for this garment size (data/table1/original.json), "-" where it has none.
+        std::string original;
+        if (col >= 0) {
+          original = "-";
+          if (e.original) {
+            const double v[4] = {e.original->predict_time_s, e.original->refine_time_s, e.original->position_error_mm,
+                                 e.original->shape_error_mm};
+            original = fmt(col < 2 ? "%.3f" : "%.2f", v[col]);
+          }
+        }
+        md << value(e) << " | " << original << " | ";
       }
       md << "\n";
     };
@@ -358,8 +320,14 @@ void add_table1_command(CLI::App& app) {
                     {"w_smoothness", a->refine.w_smoothness}, {"w_damping", a->refine.w_damping},
                     {"iterations", a->refine.iterations}, {"edge_points", a->refine.edge_points},
                     {"face_points", a->refine.face_points}};
-    js["original"] = {{"tshirt_XL", {{"predict_time_s", 0.015}, {"refine_time_s", 0.327}, {"position_error_mm", 5.6}, {"shape_error_mm", 13.7}}},
-                      {"dress_M", {{"predict_time_s", 0.004}, {"refine_time_s", 0.311}, {"position_error_mm", 0.99}, {"shape_error_mm", 2.20}}}};
+    js["original"] = nlohmann::json::object();
+    for (const auto& e : entries)
+      if (e.original)
+        js["original"][e.rule.garment + "_" + e.rule.size] = {{"vertices", e.original->vertices},
+                                                              {"predict_time_s", e.original->predict_time_s},
+                                                              {"refine_time_s", e.original->refine_time_s},
+                                                              {"position_error_mm", e.original->position_error_mm},
+                                                              {"shape_error_mm", e.original->shape_error_mm}};
     std::vector<std::string> written = {(fs::path(a->output) / "table1.md").string(), (fs::path(a->output) / "table1.json").string()};
     if (!a->no_figures) {
       std::vector<Entry> main(entries.begin(), entries.begin() + static_cast<long>(nmain));

@@ -198,3 +198,33 @@ TEST(Refiner, TheTwoLevelVariantRemovesPenetrationsOfAFineGarment) {
   // The coarse space must fit the garment.
   EXPECT_THROW(refine::Refiner(coarse.faces, b.skin.F, {}, &U), InputError);
 }
+
+#include "vfit/core/sidecar.hpp"
+#include "vfit/pipeline/table1.hpp"
+
+TEST(Table1, TheOriginalsFiguresComeFromTheDataFileKeyedByGarmentAndSize) {
+  const auto xl = pipeline::original_figures("tshirt", "XL");
+  ASSERT_TRUE(xl.has_value());
+  EXPECT_DOUBLE_EQ(xl->shape_error_mm, 13.7);
+  EXPECT_DOUBLE_EQ(xl->refine_time_s, 0.327);
+  const auto m = pipeline::original_figures("dress", "M");
+  ASSERT_TRUE(m.has_value());
+  EXPECT_DOUBLE_EQ(m->position_error_mm, 0.99);
+  EXPECT_DOUBLE_EQ(m->predict_time_s, 0.004);
+  // Sizes and garments the original did not report have no figures (not another size's).
+  EXPECT_FALSE(pipeline::original_figures("dress", "L").has_value());
+  EXPECT_FALSE(pipeline::original_figures("skirt", "M").has_value());
+  EXPECT_EQ(pipeline::garment_label("tshirt", "XL"), "T-shirt XL");
+  EXPECT_EQ(pipeline::garment_label("skirt", "S"), "skirt S");
+  // A malformed row is refused with the file, the field and the value.
+  const fs::path bad = fs::temp_directory_path() / ("vfit_original_" + std::to_string(::getpid()) + ".json");
+  write_json_atomic(bad, {{"rows", {{{"garment", "dress"}, {"size", "M"}, {"vertices", 19000}, {"predict_time_s", -1},
+                                      {"refine_time_s", 0.3}, {"position_error_mm", 1}, {"shape_error_mm", 2}}}}});
+  try {
+    pipeline::original_figures("dress", "M", bad);
+    ADD_FAILURE() << "accepted a negative time";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rows[0].predict_time_s = -1: allowed 0 to"), std::string::npos) << e.what();
+  }
+  fs::remove(bad);
+}
