@@ -38,6 +38,7 @@ set(VFIT_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "vfit shipped da
 set(VFIT_PATTERN_DIR "${CMAKE_CURRENT_SOURCE_DIR}/patterns" CACHE PATH "vfit pattern folder")
 
 add_subdirectory(core)
+add_subdirectory(linalg)
 add_subdirectory(render)
 add_subdirectory(body)
 add_subdirectory(patterns)

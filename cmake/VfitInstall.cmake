@@ -5,7 +5,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(VFIT_MODULES core render body patterns sim learn refine fit pipeline)
+set(VFIT_MODULES core linalg render body patterns sim learn refine fit pipeline)
 set(_targets)
 foreach(m IN LISTS VFIT_MODULES)
   list(APPEND _targets vfit_${m})

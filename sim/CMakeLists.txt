@@ -1,5 +1,5 @@
 # vfit::sim — the implicit mass-spring cloth simulator: fabric presets, energies, cloth model,
-# CHOLMOD SPD solver, colliders (CGAL AABB tree), integrator, placement, sewing and draping.
+# colliders (CGAL AABB tree), integrators (solves by vfit::linalg), placement, sewing and draping.
 add_library(vfit_sim
   src/block_sparsity.cpp
   src/cloth_model.cpp
@@ -18,10 +18,9 @@ add_library(vfit_sim
   src/self_intersections.cpp
   src/sewn_model.cpp
   src/sim_loop.cpp
-  src/spd_solver.cpp
   src/static_equilibrium.cpp
   src/welding.cpp)
 add_library(vfit::sim ALIAS vfit_sim)
 target_include_directories(vfit_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(vfit_sim PROPERTIES EXPORT_NAME sim)
-target_link_libraries(vfit_sim PUBLIC vfit::core vfit::patterns vfit::body PRIVATE CHOLMOD::CHOLMOD CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:vfit_warnings>)
+target_link_libraries(vfit_sim PUBLIC vfit::core vfit::linalg vfit::patterns vfit::body PRIVATE CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:vfit_warnings>)

@@ -4,7 +4,7 @@
 
 #include "vfit/core/error.hpp"
 
-#include <Eigen/CholmodSupport>
+#include "vfit/linalg/spd_solver.hpp"
 
 #include <chrono>
 #include <limits>
@@ -17,18 +17,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// A sparse SPD matrix (lower triangle stored) whose values change between solves but whose
-/// pattern does not: analysed once, factorised per solve. Supernodal CHOLMOD for the fine
-/// system, simplicial CHOLMOD (no BLAS calls, less overhead) for the small coarse one.
-template <typename Llt>
+/// pattern does not: analysed once, factorised per solve (linalg::SpdSolver). Supernodal CHOLMOD
+/// for the fine system, simplicial CHOLMOD (no BLAS calls, less overhead) for the small coarse one.
 struct FixedPatternSolver {
+  explicit FixedPatternSolver(linalg::SolverKind kind) : llt(kind) {}
   Eigen::SparseMatrix<double> base;  ///< the constant part
   Eigen::SparseMatrix<double> M;     ///< base + the changing part, same pattern
-  Llt llt;
+  linalg::SpdSolver llt;
   void set_base(Eigen::SparseMatrix<double> A) {
     base = std::move(A);
     base.makeCompressed();
     M = base;
-    llt.analyzePattern(M);
+    llt.analyze(M);
   }
   /// Index of entry (r, c), r >= c, in the value array.
   int index(int r, int c) const {
@@ -82,10 +82,10 @@ struct Refiner::Impl {
   Eigen::SparseMatrix<double, Eigen::RowMajor> S;  ///< contact points × vertices (contact_points)
   BodyProximity proximity;
   // Fine (direct) path: M = M0 + w_p Σ_{q∈A} s_qᵀ s_q.
-  FixedPatternSolver<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>> fine;
+  FixedPatternSolver fine{linalg::SolverKind::Cholmod};
   // Two-level path: K = Pᵀ M0 P + w_p Σ_{q∈A} (s_q P)ᵀ (s_q P).
   std::optional<Eigen::SparseMatrix<double>> P;
-  FixedPatternSolver<Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>> coarse;
+  FixedPatternSolver coarse{linalg::SolverKind::CholmodSimplicial};
   /// For each contact point, the (value index, weight product) pairs its activation adds.
   std::vector<std::vector<std::pair<int, double>>> terms;
 
@@ -245,8 +245,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       for (int q = 0; q < nq; ++q)
         if (active[q])
           for (const auto& [k, w] : m->terms[q]) v[k] += o.w_penetration * w;
-      solver.llt.factorize(solver.M);
-      if (solver.llt.info() != Eigen::Success) throw Error("refine: the system is not positive definite");
+      if (!solver.llt.factorize(solver.M)) throw Error("refine: the system is not positive definite");
     };
     if (m->P)
       load(m->coarse);
@@ -261,11 +260,11 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     const RowMatrixX3d pull = m->S.transpose() * f;
     if (m->P) {
       // Coarse displacement z: (Pᵀ M0 P + w_p Σ (s_q P)ᵀ(s_q P)) z = Pᵀ pull.
-      const RowMatrixX3d z = m->coarse.llt.solve(RowMatrixX3d(m->P->transpose() * pull));
+      const RowMatrixX3d z = m->coarse.llt.solve(Eigen::MatrixXd(m->P->transpose() * pull));
       r.garment = Yhat + (*m->P) * z;
     } else {
       // Displacement u: (M0 + w_p Σ s_qᵀ s_q) u = pull (the prediction is M0's rest: u = 0).
-      r.garment = Yhat + RowMatrixX3d(m->fine.llt.solve(pull));
+      r.garment = Yhat + RowMatrixX3d(m->fine.llt.solve(Eigen::MatrixXd(pull)));
     }
     r.time_solve += seconds_since(ts);
     ++r.solves;

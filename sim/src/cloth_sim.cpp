@@ -5,7 +5,7 @@
 #include "vfit/core/error.hpp"
 #include "vfit/sim/block_sparsity.hpp"
 #include "vfit/sim/energies.hpp"
-#include "vfit/sim/spd_solver.hpp"
+#include "vfit/linalg/spd_solver.hpp"
 
 #include <algorithm>
 #include <array>

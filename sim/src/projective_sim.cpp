@@ -4,7 +4,7 @@
 
 #include "vfit/core/error.hpp"
 
-#include <Eigen/CholmodSupport>
+#include "vfit/linalg/spd_solver.hpp"
 #include <Eigen/Sparse>
 
 #include <chrono>
@@ -22,7 +22,7 @@ struct ProjectiveClothSimulator::Impl {
   SpMat stitches;   // unit-scale stitch Laplacian
   SpMat A;
   SpMat J;          // n × #springs: column s = k_s (e_i − e_j)
-  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
+  linalg::SpdSolver llt{linalg::SolverKind::Cholmod};  ///< the system matrix, refactorised when the stitch scale changes
   bool analyzed = false;
   std::vector<double> safe;  // lower bound of each vertex's distance to the obstacles
   double pin_weight = 0;
@@ -94,11 +94,10 @@ void ProjectiveClothSimulator::refactor() {
   }
   I.A = I.constant + m_stitch_scale * I.stitches;
   if (!I.analyzed) {
-    I.llt.analyzePattern(I.A);
+    I.llt.analyze(I.A);
     I.analyzed = true;
   }
-  I.llt.factorize(I.A);
-  if (I.llt.info() != Eigen::Success) throw Error("projective simulator: the system matrix is not positive definite");
+  if (!I.llt.factorize(I.A)) throw Error("projective simulator: the system matrix is not positive definite");
   m_factored_scale = m_stitch_scale;
   ++m_factorizations;
   m_timers.factorization += seconds_since(t0);

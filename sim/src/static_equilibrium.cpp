@@ -3,7 +3,7 @@
 #include "vfit/core/error.hpp"
 #include "vfit/sim/block_sparsity.hpp"
 #include "vfit/sim/energies.hpp"
-#include "vfit/sim/spd_solver.hpp"
+#include "vfit/linalg/spd_solver.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -304,7 +304,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
       for (int c = a; c < 4; ++c)
         sparsity.add(bending, sparsity.block(b.v[a], b.v[c]), b.K(a) * b.K(c) * Eigen::Matrix3d::Identity());
   Eigen::SparseMatrix<double> A = sparsity.pattern();
-  SpdSolver solver(SolverKind::Cholmod);
+  linalg::SpdSolver solver(linalg::SolverKind::Cholmod);
   solver.analyze(A);
 
   StaticResult res;

@@ -21,12 +21,15 @@
 #include "vfit/sim/cloth_model.hpp"
 #include "vfit/sim/cloth_stepper.hpp"
 #include "vfit/sim/collider.hpp"
-#include "vfit/sim/spd_solver.hpp"
+#include "vfit/linalg/spd_solver.hpp"
 
 #include <memory>
 #include <vector>
 
 namespace vfit::sim {
+
+using linalg::SolverKind;
+using linalg::SpdSolver;
 
 struct SimOptions {
   double dt = 1.0 / 30.0;          ///< s, largest step

@@ -1,9 +1,9 @@
-#include "vfit/sim/spd_solver.hpp"
+#include "vfit/linalg/spd_solver.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
-namespace vfit::sim {
+namespace vfit::linalg {
 
 namespace {
 using Llt = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
@@ -31,6 +31,8 @@ struct SpdSolver::Impl {
   SolverKind kind;
   double tolerance;
   Llt llt;
+  Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> simplicial;
+  bool ok = false;
   mutable Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::DiagonalPreconditioner<double>> cg;
   mutable Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, FactorPreconditioner> lagged;
   const Eigen::SparseMatrix<double>* A = nullptr;
@@ -50,6 +52,8 @@ SpdSolver& SpdSolver::operator=(SpdSolver&&) noexcept = default;
 void SpdSolver::analyze(const Eigen::SparseMatrix<double>& A) {
   if (m_impl->kind == SolverKind::Pcg)
     m_impl->cg.analyzePattern(A);
+  else if (m_impl->kind == SolverKind::CholmodSimplicial)
+    m_impl->simplicial.analyzePattern(A);
   else
     m_impl->llt.analyzePattern(A);
   m_impl->analyzed = true;
@@ -58,11 +62,20 @@ void SpdSolver::analyze(const Eigen::SparseMatrix<double>& A) {
 bool SpdSolver::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!m_impl->analyzed) analyze(A);
   auto& I = *m_impl;
+  I.ok = factorize_now(I, A);
+  return I.ok;
+}
+
+bool SpdSolver::factorize_now(Impl& I, const Eigen::SparseMatrix<double>& A) {
   switch (I.kind) {
     case SolverKind::Cholmod:
       I.llt.factorize(A);
       ++I.factorizations;
       return I.llt.info() == Eigen::Success;
+    case SolverKind::CholmodSimplicial:
+      I.simplicial.factorize(A);
+      ++I.factorizations;
+      return I.simplicial.info() == Eigen::Success;
     case SolverKind::Pcg:
       I.cg.setTolerance(I.tolerance);
       I.cg.setMaxIterations(2000);
@@ -92,6 +105,9 @@ Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b, const Eigen::VectorXd
     case SolverKind::Cholmod:
       I.iterations = 0;
       return I.llt.solve(b);
+    case SolverKind::CholmodSimplicial:
+      I.iterations = 0;
+      return I.simplicial.solve(b);
     case SolverKind::Pcg: {
       Eigen::VectorXd x = warm ? Eigen::VectorXd(I.cg.solveWithGuess(b, guess)) : Eigen::VectorXd(I.cg.solve(b));
       I.iterations = static_cast<int>(I.cg.iterations());
@@ -112,9 +128,29 @@ Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b, const Eigen::VectorXd
   return {};
 }
 
+Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd& B) const {
+  auto& I = *m_impl;
+  switch (I.kind) {
+    case SolverKind::Cholmod:
+      I.iterations = 0;
+      return I.llt.solve(B);
+    case SolverKind::CholmodSimplicial:
+      I.iterations = 0;
+      return I.simplicial.solve(B);
+    case SolverKind::Pcg:
+    case SolverKind::LaggedCholmod: {
+      Eigen::MatrixXd X(B.rows(), B.cols());
+      for (Eigen::Index c = 0; c < B.cols(); ++c) X.col(c) = solve(Eigen::VectorXd(B.col(c)));
+      return X;
+    }
+  }
+  return {};
+}
+
+bool SpdSolver::ok() const { return m_impl->ok; }
 bool SpdSolver::analyzed() const { return m_impl->analyzed; }
 SolverKind SpdSolver::kind() const { return m_impl->kind; }
 int SpdSolver::last_iterations() const { return m_impl->iterations; }
 int SpdSolver::factorizations() const { return m_impl->factorizations; }
 
-}  // namespace vfit::sim
+}  // namespace vfit::linalg

@@ -1,0 +1,60 @@
+#pragma once
+/// \file spd_solver.hpp
+/// The one sparse symmetric positive-definite solver of vfit: SuiteSparse CHOLMOD (supernodal
+/// or simplicial Cholesky via Eigen's CholmodSupport) or conjugate gradients, behind a pimpl so
+/// that headers stay backend-free. The symbolic analysis is done once per sparsity pattern (the
+/// first factorisation does it if analyze() was not called); each numeric factorisation reuses
+/// it; a failed factorisation is a status, not an exception, on these hot paths. Used by the
+/// implicit integrator and the static solve (sim), the projective integrator (sim) and the
+/// penetration removal (refine).
+#include <Eigen/Sparse>
+
+#include <memory>
+
+namespace vfit::linalg {
+
+/// Which backend solves the system.
+enum class SolverKind {
+  Cholmod,  ///< supernodal Cholesky (CHOLMOD): exact; BLAS-backed, for the large systems
+  /// simplicial Cholesky (CHOLMOD): exact; no BLAS calls, less overhead on small systems
+  /// (e.g. the refinement's coarse space of a few thousand unknowns)
+  CholmodSimplicial,
+  Pcg,      ///< conjugate gradient with a Jacobi preconditioner, warm-started (Eigen)
+  /// Conjugate gradient preconditioned by a CHOLMOD factorisation of an earlier matrix of the
+  /// same pattern ("lagged" factorisation): refactorised only when PCG needs more than a few
+  /// iterations, so most steps cost a handful of triangular solves instead of a factorisation.
+  LaggedCholmod,
+};
+
+class SpdSolver {
+public:
+  explicit SpdSolver(SolverKind kind = SolverKind::Cholmod, double pcg_tolerance = 1e-6);
+  ~SpdSolver();
+  SpdSolver(SpdSolver&&) noexcept;
+  SpdSolver& operator=(SpdSolver&&) noexcept;
+
+  /// Symbolic analysis of the pattern of `A` (its lower triangle is read).
+  void analyze(const Eigen::SparseMatrix<double>& A);
+  /// Numeric factorisation of `A` (same pattern as analysed); false when A is not positive
+  /// definite. PCG keeps a reference to A: it must outlive the solves.
+  bool factorize(const Eigen::SparseMatrix<double>& A);
+  /// Solves A x = b; for PCG, `guess` (if sized) warm-starts the iteration.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b, const Eigen::VectorXd& guess = {}) const;
+  /// Solves A X = B column by column (a direct factorisation solves all columns at once).
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+  bool analyzed() const;
+  SolverKind kind() const;
+  /// Whether the last factorisation succeeded.
+  bool ok() const;
+  /// PCG iterations of the last solve (0 for a direct solve).
+  int last_iterations() const;
+  /// Numeric factorisations done so far.
+  int factorizations() const;
+
+private:
+  struct Impl;
+  static bool factorize_now(Impl& impl, const Eigen::SparseMatrix<double>& A);
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace vfit::linalg

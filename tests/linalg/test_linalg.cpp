@@ -1,0 +1,79 @@
+// The one SPD solver: every backend solves a known system to its tolerance, multiple right-hand
+// sides at once, refactorises on a new matrix of the same pattern, and reports a matrix that is
+// not positive definite as a status.
+#include "vfit/linalg/spd_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <string>
+
+using namespace vfit::linalg;
+
+namespace {
+/// A 1D Laplacian plus `shift` on the diagonal (SPD for shift > 0), n × n.
+Eigen::SparseMatrix<double> laplacian(int n, double shift) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    t.emplace_back(i, i, 2.0 + shift);
+    if (i + 1 < n) {
+      t.emplace_back(i, i + 1, -1.0);
+      t.emplace_back(i + 1, i, -1.0);
+    }
+  }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+std::string name(SolverKind k) {
+  switch (k) {
+    case SolverKind::Cholmod: return "Cholmod";
+    case SolverKind::CholmodSimplicial: return "CholmodSimplicial";
+    case SolverKind::Pcg: return "Pcg";
+    case SolverKind::LaggedCholmod: return "LaggedCholmod";
+  }
+  return "?";
+}
+}  // namespace
+
+class SpdSolverKinds : public ::testing::TestWithParam<SolverKind> {};
+
+TEST_P(SpdSolverKinds, SolvesAKnownSystemAndANewMatrixOfTheSamePattern) {
+  const int n = 200;
+  SpdSolver solver(GetParam(), 1e-12);
+  Eigen::SparseMatrix<double> A = laplacian(n, 0.5);
+  solver.analyze(A);
+  ASSERT_TRUE(solver.factorize(A));
+  EXPECT_TRUE(solver.ok());
+  const Eigen::VectorXd x_true = Eigen::VectorXd::LinSpaced(n, -1, 2);
+  const Eigen::VectorXd x = solver.solve(Eigen::VectorXd(A * x_true));
+  EXPECT_LT((x - x_true).norm(), 1e-8 * x_true.norm()) << name(GetParam());
+  // Three right-hand sides at once.
+  Eigen::MatrixXd X_true(n, 3);
+  X_true << x_true, x_true.cwiseAbs(), Eigen::VectorXd::Ones(n);
+  const Eigen::MatrixXd X = solver.solve(Eigen::MatrixXd(A * X_true));
+  EXPECT_LT((X - X_true).norm(), 1e-8 * X_true.norm()) << name(GetParam());
+  // New values, same pattern (the lagged factorisation is refreshed when PCG needs it).
+  Eigen::SparseMatrix<double> B = laplacian(n, 3.0);
+  ASSERT_TRUE(solver.factorize(B));
+  const Eigen::VectorXd y = solver.solve(Eigen::VectorXd(B * x_true));
+  EXPECT_LT((y - x_true).norm(), 1e-8 * x_true.norm()) << name(GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBackends, SpdSolverKinds,
+                         ::testing::Values(SolverKind::Cholmod, SolverKind::CholmodSimplicial, SolverKind::Pcg,
+                                           SolverKind::LaggedCholmod),
+                         [](const ::testing::TestParamInfo<SolverKind>& i) { return name(i.param); });
+
+TEST(SpdSolver, AMatrixThatIsNotPositiveDefiniteIsAStatus) {
+  for (SolverKind k : {SolverKind::Cholmod, SolverKind::CholmodSimplicial}) {
+    SpdSolver solver(k);
+    const Eigen::SparseMatrix<double> A = laplacian(50, -3.0);  // eigenvalues down to -3
+    EXPECT_FALSE(solver.factorize(A)) << name(k);
+    EXPECT_FALSE(solver.ok()) << name(k);
+    EXPECT_TRUE(solver.analyzed());
+    EXPECT_EQ(solver.factorizations(), 1);
+  }
+}
