@@ -130,11 +130,35 @@ void ClothSimulator::gather_contacts(double h) {
 }
 
 bool ClothSimulator::try_step(double h) {
+  // One implicit Euler step, linearised (Baraff & Witkin 1998): (M + h·αM + h²H) Δv = h(f − h·H v),
+  // assembled in named stages, solved, then accepted or rolled back.
+  auto& A = *m_asm;
+  const int n = m_model.num_vertices;
+  gather_contacts(h);
+  const auto t_asm = Clock::now();
+  assemble_constant(h);
+  std::vector<double> values = A.constant_values;
+  // Forces f (as #V×3) and H·v0.
+  RowMatrixX3d f = RowMatrixX3d::Zero(n, 3), Hv = RowMatrixX3d::Zero(n, 3);
+  add_internal_forces(h, values, f, Hv);
+  add_contact_forces(h, values, f, Hv);
+  // Right-hand side.
+  Eigen::VectorXd b(3 * n);
+  for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
+  Eigen::VectorXd z;
+  const bool any_pinned = filter_pins(values, b, z);
+  std::copy(values.begin(), values.end(), A.A.valuePtr());
+  m_timers.assembly += seconds_since(t_asm);
+  Eigen::VectorXd dv;
+  if (!solve_velocity_change(b, dv)) return false;
+  if (any_pinned) dv += z;
+  return accept_or_roll_back(h, dv);
+}
+
+void ClothSimulator::assemble_constant(double h) {
   auto& A = *m_asm;
   const int n = m_model.num_vertices;
   const double alpha = m_opt.damping;
-  gather_contacts(h);
-  const auto t_asm = Clock::now();
   // Constant part of the matrix: masses and bending.
   if (A.constant_h != h || A.constant_alpha != alpha) {
     A.constant_values.assign(A.A.nonZeros(), 0.0);
@@ -150,9 +174,14 @@ bool ClothSimulator::try_step(double h) {
     A.constant_h = h;
     A.constant_alpha = alpha;
   }
-  std::vector<double> values = A.constant_values;
-  // Forces f (as #V×3) and H·v0.
-  RowMatrixX3d f = RowMatrixX3d::Zero(n, 3), Hv = RowMatrixX3d::Zero(n, 3);
+}
+
+void ClothSimulator::add_internal_forces(double h, std::vector<double>& values, RowMatrixX3d& f, RowMatrixX3d& Hv) const {
+  // Gravity and mass damping, springs (stretch and shear), stitches at their current scale, and
+  // the linear bending (Bergou et al. 2006: constant Hessian, in the constant part).
+  auto& A = *m_asm;
+  const int n = m_model.num_vertices;
+  const double alpha = m_opt.damping;
   const Eigen::RowVector3d g = m_gravity_scale * m_opt.gravity.transpose();
   for (int i = 0; i < n; ++i) f.row(i) = m_model.mass(i) * (g - alpha * m_v.row(i));
   auto add_spring = [&](const Spring& s, int blk) {
@@ -186,6 +215,10 @@ bool ClothSimulator::try_step(double h) {
       Hv.row(b.v[a]) += b.K(a) * sv;
     }
   }
+}
+
+void ClothSimulator::add_contact_forces(double h, std::vector<double>& values, RowMatrixX3d& f, RowMatrixX3d& Hv) const {
+  auto& A = *m_asm;
   // Body contacts: a penalty inside the implicit solve (Baraff & Witkin 1998, section 5, with
   // the stiffness and friction treated implicitly). A vertex closer than the thickness δ to an
   // obstacle feels E = ½·k·(δ − n·(x − p))² against the tangent plane at its closest point p
@@ -246,14 +279,15 @@ bool ClothSimulator::try_step(double h) {
     const Eigen::Matrix3d blk = 0.25 * (h * h * t.H + h * t.cf * t.T);
     for (int s = 0; s < 3; ++s) A.sparsity->add(values, A.edge_blk[e][s], blk);
   }
-  // Right-hand side.
-  Eigen::VectorXd b(3 * n);
-  for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
+}
+
+bool ClothSimulator::filter_pins(std::vector<double>& values, Eigen::VectorXd& b, Eigen::VectorXd& z) const {
+  auto& A = *m_asm;
+  const int n = m_model.num_vertices;
   // Pinned vertices by constraint filtering (Baraff & Witkin 1998, section 5.3, applied to the
   // matrix so that a direct solver can be used): their velocity change is prescribed (z), their
   // rows and columns replaced by the mass:  (S A S + (I − S) M) y = S (b − A z),  dv = y + z.
   bool any_pinned = false;
-  Eigen::VectorXd z;
   for (int i = 0; i < n && !any_pinned; ++i) any_pinned = m_pinned[i];
   if (any_pinned) {
     z = Eigen::VectorXd::Zero(3 * n);
@@ -271,17 +305,27 @@ bool ClothSimulator::try_step(double h) {
       }
     }
   }
-  std::copy(values.begin(), values.end(), A.A.valuePtr());
-  m_timers.assembly += seconds_since(t_asm);
+  return any_pinned;
+}
+
+bool ClothSimulator::solve_velocity_change(const Eigen::VectorXd& b, Eigen::VectorXd& dv) {
+  auto& A = *m_asm;
   const auto t_fac = Clock::now();
   const bool ok = A.solver.factorize(A.A);
   m_timers.factorization += seconds_since(t_fac);
   if (!ok) return false;
   const auto t_sol = Clock::now();
-  Eigen::VectorXd dv = A.solver.solve(b, A.last_y);
+  dv = A.solver.solve(b, A.last_y);
   A.last_y = dv;
-  if (any_pinned) dv += z;
   m_timers.solve += seconds_since(t_sol);
+  return true;
+}
+
+bool ClothSimulator::accept_or_roll_back(double h, const Eigen::VectorXd& dv) {
+  // Rejected (state unchanged, false) when the solve is not finite or the step overstretches a
+  // spring; else the contacts' safety net runs and the distance bounds are updated.
+  auto& A = *m_asm;
+  const int n = m_model.num_vertices;
   if (!dv.allFinite()) return false;
   const RowMatrixX3d x_before = m_x, v_before = m_v;
   const double strain_before = strain().first;

@@ -98,8 +98,17 @@ private:
   RowMatrixX3d& state_positions() override { return m_x; }
   RowMatrixX3d& state_velocities() override { return m_v; }
   double& state_time() override { return m_time; }
+  // One step of length h, in stages (cloth_sim.cpp): contacts, the constant part of the matrix,
+  // internal forces, contact and friction, pin filtering, the solve, then accept or roll back.
   bool try_step(double h);
   void gather_contacts(double h);
+  void assemble_constant(double h);
+  void add_internal_forces(double h, std::vector<double>& values, RowMatrixX3d& f, RowMatrixX3d& Hv) const;
+  void add_contact_forces(double h, std::vector<double>& values, RowMatrixX3d& f, RowMatrixX3d& Hv) const;
+  /// Constraint filtering of pinned vertices; z their prescribed velocity change; false if none.
+  bool filter_pins(std::vector<double>& values, Eigen::VectorXd& b, Eigen::VectorXd& z) const;
+  bool solve_velocity_change(const Eigen::VectorXd& b, Eigen::VectorXd& dv);
+  bool accept_or_roll_back(double h, const Eigen::VectorXd& dv);
   void resolve_contacts(const RowMatrixX3d& x_before);
 
   ClothModel m_model;
