@@ -59,6 +59,21 @@ class Panel:
                 "points": self.points, "edges": self.edges}
 
 
+def upper_edges(plus, minus, armhole_minus_controls):
+    """The edges from the underarm over the shoulders and the neck to the other underarm, shared
+    by the T-shirt's bodices and the dress's panels (the controls of the minus-side armhole are
+    given in the order its points are named)."""
+    return [
+        {"name": f"armhole_{plus}", "from": f"underarm_{plus}",
+         "path": [{"to": f"shoulder_{plus}", "controls": [f"ah_{plus}_1", f"ah_{plus}_2"]}]},
+        {"name": f"shoulder_{plus}", "from": f"shoulder_{plus}", "path": [{"to": f"hps_{plus}"}]},
+        {"name": "neck", "from": f"hps_{plus}", "path": [{"to": f"hps_{minus}", "controls": ["neck_1", "neck_2"]}]},
+        {"name": f"shoulder_{minus}", "from": f"hps_{minus}", "path": [{"to": f"shoulder_{minus}"}]},
+        {"name": f"armhole_{minus}", "from": f"shoulder_{minus}",
+         "path": [{"to": f"underarm_{minus}", "controls": armhole_minus_controls}]},
+    ]
+
+
 def bodice(name, region, depth_neck, s, size, p, armhole):
     """Front or back torso panel of the T-shirt: p holds the size's dimensions."""
     a, L, sh, n, slope, d = p["half_chest"], p["length"], p["half_shoulder"], p["half_neck"], p["slope"], p["armhole_depth"]
@@ -83,13 +98,7 @@ def bodice(name, region, depth_neck, s, size, p, armhole):
     s.edges = [
         {"name": "hem", "from": f"hem_{minus}", "path": [{"to": f"hem_{plus}"}]},
         {"name": f"side_{plus}", "from": f"hem_{plus}", "path": [{"to": f"underarm_{plus}"}]},
-        {"name": f"armhole_{plus}", "from": f"underarm_{plus}",
-         "path": [{"to": f"shoulder_{plus}", "controls": [f"ah_{plus}_1", f"ah_{plus}_2"]}]},
-        {"name": f"shoulder_{plus}", "from": f"shoulder_{plus}", "path": [{"to": f"hps_{plus}"}]},
-        {"name": "neck", "from": f"hps_{plus}", "path": [{"to": f"hps_{minus}", "controls": ["neck_1", "neck_2"]}]},
-        {"name": f"shoulder_{minus}", "from": f"hps_{minus}", "path": [{"to": f"shoulder_{minus}"}]},
-        {"name": f"armhole_{minus}", "from": f"shoulder_{minus}",
-         "path": [{"to": f"underarm_{minus}", "controls": [f"ah_{minus}_1", f"ah_{minus}_2"]}]},
+        *upper_edges(plus, minus, [f"ah_{minus}_1", f"ah_{minus}_2"]),
         {"name": f"side_{minus}", "from": f"underarm_{minus}", "path": [{"to": f"hem_{minus}"}]},
     ]
     return math.dist((a, yu), (sh, ys)), cubic((a, yu), pts[f"ah_{plus}_1"], pts[f"ah_{plus}_2"], (sh, ys))
@@ -212,13 +221,7 @@ def dress():
                 {"to": f"hip_{plus}"},
                 {"to": f"waist_{plus}", "controls": [f"hw_{plus}_1", f"hw_{plus}_2"]},
                 {"to": f"underarm_{plus}", "controls": [f"wu_{plus}_1", f"wu_{plus}_2"]}]},
-            {"name": f"armhole_{plus}", "from": f"underarm_{plus}",
-             "path": [{"to": f"shoulder_{plus}", "controls": [f"ah_{plus}_1", f"ah_{plus}_2"]}]},
-            {"name": f"shoulder_{plus}", "from": f"shoulder_{plus}", "path": [{"to": f"hps_{plus}"}]},
-            {"name": "neck", "from": f"hps_{plus}", "path": [{"to": f"hps_{minus}", "controls": ["neck_1", "neck_2"]}]},
-            {"name": f"shoulder_{minus}", "from": f"hps_{minus}", "path": [{"to": f"shoulder_{minus}"}]},
-            {"name": f"armhole_{minus}", "from": f"shoulder_{minus}",
-             "path": [{"to": f"underarm_{minus}", "controls": [f"ah_{minus}_2", f"ah_{minus}_1"]}]},
+            *upper_edges(plus, minus, [f"ah_{minus}_2", f"ah_{minus}_1"]),
             {"name": f"side_{minus}", "from": f"underarm_{minus}", "path": [
                 {"to": f"waist_{minus}", "controls": [f"wu_{minus}_2", f"wu_{minus}_1"]},
                 {"to": f"hip_{minus}", "controls": [f"hw_{minus}_2", f"hw_{minus}_1"]},
