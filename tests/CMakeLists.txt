@@ -28,6 +28,7 @@ vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/
               LIBS vfit::sim vfit::body SLOW Cusick.* CoarseToFineDrape.* SmallAndLarge/CoarseDrape.* Continuation.*)
 target_compile_definitions(test_sim PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 vfit_add_test(test_linalg SOURCES linalg/test_linalg.cpp LIBS vfit::linalg)
+vfit_add_test(test_render SOURCES render/test_render.cpp LIBS vfit::render)
 vfit_add_test(test_learn SOURCES learn/test_learn.cpp LIBS vfit::learn)
 vfit_add_test(test_refine SOURCES refine/test_refine.cpp LIBS vfit::refine vfit::sim vfit::body)
 vfit_add_test(test_fit SOURCES fit/test_fit.cpp LIBS vfit::fit vfit::sim vfit::learn vfit::pipeline)

@@ -156,12 +156,18 @@ TEST(Rule, RoundTripsBitExactlyAndPredictsTheSame) {
   EXPECT_EQ(back.net.W0, r.net.W0);
   const RowMatrixX3d body = Eigen::Map<const RowMatrixX3d>(r.body_pca.mean.data(), 10, 3);
   EXPECT_EQ(back.predict(body), r.predict(body));
-  EXPECT_EQ(r.predict(body).rows(), 8);
-  // The single-precision path agrees with the double one to float rounding.
+  // At the body PCA mean the body coefficients are 0: the garment is the garment PCA's
+  // reconstruction of the network's output for the standardised zero coefficients.
+  const Eigen::RowVectorXd c0 = Eigen::RowVectorXd::Zero(r.body_pca.components());
+  const Eigen::RowVectorXd gc = r.garment_scale.invert(r.net.evaluate(r.body_scale.apply(c0)));
+  const Eigen::VectorXd y = r.garment_pca.reconstruct(gc.transpose());
+  EXPECT_LT((Eigen::Map<const RowMatrixX3d>(y.data(), 8, 3) - r.predict(body)).cwiseAbs().maxCoeff(), 1e-6);  // r is prepared: the float path
+  // The single-precision path agrees with the double one to float rounding, a hundred times
+  // finer than the change the bump makes.
   Rule plain = small_rule();
   const RowMatrixX3d bumped = body.array() + 0.01;
   EXPECT_LT((plain.predict(bumped) - r.predict(bumped)).cwiseAbs().maxCoeff(), 1e-5);
-  EXPECT_GT((plain.predict(bumped) - r.predict(body)).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT((r.predict(bumped) - r.predict(body)).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 // A version-1 file (written before the skip-layer weights existed) is still read, as a network

@@ -74,7 +74,8 @@ TEST_P(Catalogue, EverySizeIsClosedCounterClockwiseAndSeamsMatch) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Garments, Catalogue, ::testing::Values("tshirt", "dress"));
+INSTANTIATE_TEST_SUITE_P(Garments, Catalogue, ::testing::Values("tshirt", "dress"),
+                         [](const auto& info) { return std::string(info.param); });
 
 TEST(Pattern, TshirtHasFrontBackAndTwoSleevesWithTheExpectedSeams) {
   const Pattern p = load_pattern(catalogue("tshirt"), "M");

@@ -23,7 +23,7 @@ const body::BodyDataset& bodies() {
 }
 }  // namespace
 
-class CoarseDrape : public ::testing::TestWithParam<std::pair<int, const char*>> {};
+class CoarseDrape : public ::testing::TestWithParam<std::pair<int, std::string>> {};
 
 // A coarse T-shirt (4 cm edges), size S on a small body and XL on a large one: the seams sew shut and stay
 // shut (the sewn model merges them), the drape comes to rest, nothing ends inside the body (independent
@@ -45,8 +45,8 @@ TEST_P(CoarseDrape, TshirtSewsShutAndStaysOutsideTheBody) {
   EXPECT_LT(r.mean_strain, 0.02);
 }
 
-INSTANTIATE_TEST_SUITE_P(SmallAndLarge, CoarseDrape,
-                         ::testing::Values(std::pair{0, "S"}, std::pair{2, "XL"}));
+INSTANTIATE_TEST_SUITE_P(SmallAndLarge, CoarseDrape, ::testing::Values(std::pair{0, std::string("S")}, std::pair{2, std::string("XL")}),
+                         [](const auto& info) { return "body_class_" + std::to_string(info.param.first) + "_size_" + info.param.second; });
 
 // Coarse to fine: a 2 cm T-shirt M is sewn and draped at 4 cm, carried over and relaxed: seams shut, at
 // rest, outside the body, and the relaxation only adds detail (it stays close to the carried coarse drape).

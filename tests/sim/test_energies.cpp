@@ -65,8 +65,14 @@ TEST_P(SpringFd, GradientAndHessianMatchFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Laws, SpringFd, ::testing::Values(std::make_tuple(0.0, 0.0, 1.0), std::make_tuple(400.0, 0.05, 1.0),
-                                                      std::make_tuple(0.0, 0.0, 0.1)));
+INSTANTIATE_TEST_SUITE_P(Laws, SpringFd,
+                         ::testing::Values(std::make_tuple(0.0, 0.0, 1.0), std::make_tuple(400.0, 0.05, 1.0),
+                                           std::make_tuple(0.0, 0.0, 0.1)),
+                         [](const auto& info) {
+                           // (stiffening k2, stretch limit, compression ratio)
+                           if (std::get<0>(info.param) > 0) return std::string("Stiffening");
+                           return std::string(std::get<2>(info.param) < 1 ? "SoftCompression" : "Linear");
+                         });
 
 TEST(SpringFd, ZeroRestLengthStitch) {
   const Eigen::VectorXd x = random_vector(6, 3);

@@ -69,7 +69,7 @@ Topology topology(int nv, const RowMatrixX3i& F) {
 }
 }  // namespace
 
-class WeldedGarment : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
+class WeldedGarment : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
 // The welded garment is one surface with the garment's openings as its only boundary: a sphere
 // with four holes (T-shirt: neck, hem, two cuffs; dress: neck, hem, two armholes), Euler
@@ -94,8 +94,8 @@ TEST_P(WeldedGarment, IsOneSurfaceWithTheGarmentsOpeningsAsItsBoundary) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, WeldedGarment,
-                         ::testing::Values(std::make_pair("tshirt", "XL"), std::make_pair("tshirt", "S"),
-                                           std::make_pair("dress", "M"), std::make_pair("dress", "L")),
+                         ::testing::Values(std::make_pair(std::string("tshirt"), std::string("XL")), std::make_pair(std::string("tshirt"), std::string("S")),
+                                           std::make_pair(std::string("dress"), std::string("M")), std::make_pair(std::string("dress"), std::string("L"))),
                          [](const auto& info) { return std::string(info.param.first) + "_" + info.param.second; });
 
 // Carrying a welded coarse garment to the welded fine one: convex rows (sums 1, weights ≥ 0), and
