@@ -108,6 +108,7 @@ void add_drape_command(CLI::App& app) {
     side["seed"] = nullptr;  // deterministic: no random numbers
     side["mode"] = a->from.empty() ? "from_scratch" : "continuation";
     if (!a->from.empty()) side["reference"] = a->from;
+    side["options"] = sim::to_json(opt);
     write_sidecar(a->output, side);
     std::printf("%s %s on %s: %d vertices; ", g.pattern.garment.c_str(), size.c_str(), a->body.c_str(), r.garment.num_vertices());
     if (r.coarse_vertices > 0) std::printf("sewn and draped at %d vertices, ", r.coarse_vertices);

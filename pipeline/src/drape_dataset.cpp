@@ -194,7 +194,8 @@ sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& g
   write_npy(npy, ref.garment.data(), {static_cast<std::size_t>(ref.garment.rows()), 3});
   nlohmann::json j = {{"body", "BodyParams{} (the model's default female body)"},
                       {"garment", garment.pattern.garment}, {"vertices", ref.garment.rows()},
-                      {"drape", sim::to_json(ref.drape)}, {"seed", nullptr}, {"vfit_version", version_string()}};
+                      {"drape", sim::to_json(ref.drape)}, {"drape_options", sim::to_json(opt)}, {"seed", nullptr},
+                      {"vfit_version", version_string()}};
   write_json_atomic(side, j);
   return ref;
 }
@@ -220,6 +221,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"rest", {{"speed_m_s", opt.drape.rest.rest_speed}, {"window_s", opt.drape.rest.rest_hold},
                                 {"max_time_s", opt.drape.rest.max_time}, {"moving_fraction", opt.drape.rest.moving_fraction}}},
                       {"mode", opt.from_scratch ? "from_scratch" : "continuation"},
+                      {"drape_options", sim::to_json(opt.drape)},  // every option, with units (not part of the identity)
                       {"seed", nullptr},
                       {"vfit_version", version_string()}};
   if (!opt.from_scratch) {

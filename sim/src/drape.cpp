@@ -170,6 +170,60 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
   return r;
 }
 
+nlohmann::json to_json(const RestRule& r) {
+  return {{"rest_speed_m_s", r.rest_speed}, {"window_s", r.rest_hold}, {"max_time_s", r.max_time}, {"moving_share", r.moving_fraction}};
+}
+
+nlohmann::json to_json(const SimOptions& o) {
+  return {{"dt_s", o.dt},
+          {"dt_min_s", o.dt_min},
+          {"gravity_m_s2", {o.gravity.x(), o.gravity.y(), o.gravity.z()}},
+          {"damping_per_s", o.damping},
+          {"thickness_m", o.thickness},
+          {"friction", o.friction},
+          {"contact_rate_per_s2", o.contact_rate},
+          {"contact_ramp_m", o.contact_ramp},
+          {"friction_slip_speed_m_s", o.friction_slip_speed},
+          {"max_push_speed_m_s", o.max_push_speed},
+          {"edge_contact", o.edge_contact},
+          {"max_strain", o.max_strain},
+          {"pcg_above_vertices", o.pcg_above},
+          {"solver", o.solver == SolverKind::Cholmod             ? "cholmod"
+                     : o.solver == SolverKind::CholmodSimplicial ? "cholmod_simplicial"
+                     : o.solver == SolverKind::Pcg               ? "pcg"
+                                                                 : "lagged_cholmod"},
+          {"pcg_tolerance", o.pcg_tolerance}};
+}
+
+nlohmann::json to_json(const DrapeOptions& o) {
+  const ContinuationOptions& c = o.continuation;
+  return {{"stitch_stiffness_N_m", o.stitch_stiffness},
+          {"seam_gap_m", o.seam_gap},
+          {"sew_time_s", o.sew_time},
+          {"rest", to_json(o.rest)},
+          {"damping_per_s", o.damping},
+          {"integrator", o.newton ? "newton" : "projective"},
+          {"sim", to_json(o.sim)},
+          {"placement_clearance_m", o.placement.clearance},
+          {"coarse_edge_m", o.coarse_edge},
+          {"coarse_share", o.coarse_share},
+          {"fine_rest", to_json(o.fine_rest)},
+          {"fine_dt_s", o.fine_dt},
+          {"fine_contact_rate_per_s2", o.fine_contact_rate},
+          {"continuation",
+           {{"stages", c.stages},
+            {"steps_per_stage", c.steps_per_stage},
+            {"settle_time_s", c.settle_time},
+            {"fine_settle_time_s", c.fine_settle_time},
+            {"contact_ramp_m", c.contact_ramp},
+            {"contact_rate_per_s2", c.contact_rate},
+            {"edge_contact", c.edge_contact}}},
+          {"equilibrium", o.equilibrium},
+          {"equilibrium_tolerance_of_weight", o.equilibrium_tolerance},
+          {"equilibrium_iterations", o.equilibrium_iterations},
+          {"equilibrium_max_vertices", o.equilibrium_max_vertices}};
+}
+
 nlohmann::json to_json(const DrapeResult& r) {
   nlohmann::json j = {{"converged", r.converged},
                       {"seams_closed", r.seams_closed},

@@ -1,6 +1,7 @@
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
+#include "vfit/core/sidecar.hpp"
 #include "vfit/pipeline/drape_dataset.hpp"
 #include "vfit/pipeline/metrics.hpp"
 #include "vfit/pipeline/train_rule.hpp"
@@ -112,6 +113,13 @@ TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
   o.drape.continuation.settle_time = 0.5;
   const auto first = pipeline::run_drape_dataset(o);
   ASSERT_TRUE(fs::exists(o.output / "reference" / "garment.npy"));
+  // The folder names the options that made its drapes, with units.
+  const auto gj = read_json(o.output / "garment.json");
+  ASSERT_TRUE(gj.contains("drape_options"));
+  EXPECT_EQ(gj["drape_options"]["continuation"]["stages"], 4);
+  EXPECT_DOUBLE_EQ(gj["drape_options"]["continuation"]["settle_time_s"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(gj["drape_options"]["sim"]["dt_s"].get<double>(), o.drape.sim.dt);
+  EXPECT_EQ(read_json(o.output / "reference" / "garment.json")["drape_options"], gj["drape_options"]);
   EXPECT_EQ(first.ran, 2);
   EXPECT_EQ(first.skipped, 0);
   const std::string id = bodies.bodies[1].id;

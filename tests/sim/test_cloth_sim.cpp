@@ -289,7 +289,7 @@ struct BallScene {
     ball.V *= r;
     ball.V.rowwise() += Eigen::RowVector3d(mid.x(), top - r, mid.z());
     collider = std::make_unique<MeshCollider>(ball);
-    for (const Eigen::RowVector3d d : {Eigen::RowVector3d(1, 0, 1), Eigen::RowVector3d(1, 0, -1), Eigen::RowVector3d(-1, 0, 1),
+    for (const Eigen::RowVector3d& d : {Eigen::RowVector3d(1, 0, 1), Eigen::RowVector3d(1, 0, -1), Eigen::RowVector3d(-1, 0, 1),
                                        Eigen::RowVector3d(-1, 0, -1)}) {
       Eigen::Index c = 0;
       (s.V * d.transpose()).maxCoeff(&c);

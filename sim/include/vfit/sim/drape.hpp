@@ -150,6 +150,11 @@ int count_penetrations(const RowMatrixX3d& X, const MeshCollider& body);
 /// of issue 13: segment against triangle, CGAL's exact-enough AABB segment query).
 int count_edges_through(const TriMesh& garment, const MeshCollider& body);
 
+/// Every option that shapes a drape, with units in the keys: written to the drape sidecars
+/// (`vfit drape`, `vfit dataset`'s garment.json and reference) so that a result names what made it.
+nlohmann::json to_json(const RestRule& r);
+nlohmann::json to_json(const SimOptions& o);
+nlohmann::json to_json(const DrapeOptions& o);
 nlohmann::json to_json(const DrapeResult& r);
 
 }  // namespace vfit::sim
