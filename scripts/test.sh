@@ -15,8 +15,13 @@ if [ -n "${VFIT_SANITIZE:-}" ]; then
   fi
   cmake --build build-asan -j "${VFIT_JOBS:-2}"
   cd build-asan
-  [ $# -eq 0 ] && set -- -L "fast|Fuzz"
-  ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "${VFIT_JOBS:-2}" "$@"
+  if [ $# -gt 0 ]; then
+    ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "${VFIT_JOBS:-2}" "$@"
+    exit
+  fi
+  # The labelled-fast tests, then the reader fuzzing (labelled slow: it is selected by name).
+  ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j "${VFIT_JOBS:-2}" -L fast
+  ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -R '^Fuzz\.'
   exit
 fi
 bash scripts/build.sh

@@ -38,6 +38,10 @@ std::string name(SolverKind k) {
 }
 }  // namespace
 
+namespace vfit::linalg {
+void PrintTo(SolverKind k, std::ostream* os) { *os << name(k); }
+}  // namespace vfit::linalg
+
 class SpdSolverKinds : public ::testing::TestWithParam<SolverKind> {};
 
 TEST_P(SpdSolverKinds, SolvesAKnownSystemAndANewMatrixOfTheSamePattern) {
