@@ -25,6 +25,12 @@ int main(int argc, char** argv) {
   double duration = 3.0;
   app.add_option("--n", sizes, "grid sizes (vertices per side)")->capture_default_str();
   app.add_option("--duration", duration, "simulated time, s")->capture_default_str();
+  std::string solver = "cholmod";
+  app.add_option("--solver", solver, "linear solver of the implicit steps")
+      ->check(CLI::IsMember({"cholmod", "simplicial", "pcg", "lagged"}))
+      ->capture_default_str();
+  double dt = 1.0 / 60;
+  app.add_option("--dt", dt, "largest step, s")->check(CLI::Range(1e-4, 0.5))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   set_blas_threads(1);
   std::printf("| grid | vertices | lowest point m | centre of mass y m | max strain %% | inside sphere | steps | wall s |\n"
@@ -60,7 +66,11 @@ int main(int argc, char** argv) {
     SimOptions o;
     o.friction = 0.5;
     o.damping = 0.5;
-    o.dt = 1.0 / 60;
+    o.dt = dt;
+    o.solver = solver == "simplicial" ? SolverKind::CholmodSimplicial
+               : solver == "pcg"      ? SolverKind::Pcg
+               : solver == "lagged"   ? SolverKind::LaggedCholmod
+                                      : SolverKind::Cholmod;
     RowMatrixX3d x0 = rest;
     x0.col(1).array() += 0.4;
     const SphereCollider sphere(Eigen::Vector3d::Zero(), 0.3);
