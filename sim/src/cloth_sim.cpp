@@ -373,7 +373,7 @@ double ClothSimulator::step() {
       m_time += m_h;
       ++m_steps;
       const double taken = m_h;
-      if (++m_good_steps >= 4 && m_h < m_opt.dt) {
+      if (++m_good_steps >= m_opt.grow_after_steps && m_h < m_opt.dt) {
         m_h = std::min(m_opt.dt, 2 * m_h);
         m_good_steps = 0;
       }

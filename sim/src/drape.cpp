@@ -44,14 +44,11 @@ std::unique_ptr<ClothStepper> make_stepper(const DrapeOptions& opt, ClothModel m
   return std::make_unique<ProjectiveClothSimulator>(std::move(m), x, std::vector<const Collider*>{&body}, po);
 }
 
-/// Stitch stiffness: ×0.25 m / largest gap (wide gaps close gently, the last millimetres
-/// quickly), doubled every 0.5 s of sewing (a seam held open by a snug fit still closes), the
-/// first factor up to ×1000 and the doubling up to ×100.
-double stitch_scale(double gap, double t = 0.0) {
-  return std::clamp(0.25 / std::max(gap, 1e-6), 1.0, 1000.0) * std::min(100.0, std::exp2(t / 0.5));
-}
-
 }  // namespace
+
+double StitchSchedule::scale(double gap, double t) const {
+  return std::clamp(gap_scale / std::max(gap, 1e-6), 1.0, max_gap_factor) * std::min(max_doubling, std::exp2(t / doubling_time));
+}
 
 namespace {
 /// The static-equilibrium settings that match a stepper's (its contact, friction, gravity) and
@@ -111,7 +108,7 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
     const RowMatrixX3d xs = r.seams_closed ? sewn.gather(x) : x;
     auto next = make_stepper(o, r.seams_closed ? sewn.model : model, xs, collider, g.fabric.friction);
     next->set_state(xs, r.seams_closed ? sewn.gather(v) : v, time);
-    next->set_stitch_scale(stitch_scale(0.0));
+    next->set_stitch_scale(o.stitch_schedule.scale(0.0));
     return next;
   };
   auto garment_positions = [&](const ClothStepper& s) { return r.seams_closed ? sewn.scatter(s.positions()) : s.positions(); };
@@ -150,10 +147,10 @@ DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt
   RestRule sew;
   sew.max_time = opt.sew_time;
   sew.rest_speed = -1;  // never "at rest": the frame callback stops the phase
-  stepper->set_stitch_scale(stitch_scale(stepper->max_stitch_gap()));
+  stepper->set_stitch_scale(opt.stitch_schedule.scale(stepper->max_stitch_gap()));
   r.sewing = run_to_rest(*stepper, sew, [&](const ClothStepper& s) {
     if (frame) frame("sewing", s);
-    stepper->set_stitch_scale(stitch_scale(s.max_stitch_gap(), s.time()));
+    stepper->set_stitch_scale(opt.stitch_schedule.scale(s.max_stitch_gap(), s.time()));
     return s.max_stitch_gap() > opt.seam_gap;
   });
   r.seams_closed = stepper->max_stitch_gap() <= opt.seam_gap;
@@ -187,6 +184,7 @@ nlohmann::json to_json(const SimOptions& o) {
           {"max_push_speed_m_s", o.max_push_speed},
           {"edge_contact", o.edge_contact},
           {"max_strain", o.max_strain},
+          {"grow_after_steps", o.grow_after_steps},
           {"pcg_above_vertices", o.pcg_above},
           {"solver", o.solver == SolverKind::Cholmod             ? "cholmod"
                      : o.solver == SolverKind::CholmodSimplicial ? "cholmod_simplicial"
@@ -198,6 +196,11 @@ nlohmann::json to_json(const SimOptions& o) {
 nlohmann::json to_json(const DrapeOptions& o) {
   const ContinuationOptions& c = o.continuation;
   return {{"stitch_stiffness_N_m", o.stitch_stiffness},
+          {"stitch_schedule",
+           {{"gap_scale_m", o.stitch_schedule.gap_scale},
+            {"max_gap_factor", o.stitch_schedule.max_gap_factor},
+            {"doubling_time_s", o.stitch_schedule.doubling_time},
+            {"max_doubling", o.stitch_schedule.max_doubling}}},
           {"seam_gap_m", o.seam_gap},
           {"sew_time_s", o.sew_time},
           {"rest", to_json(o.rest)},

@@ -58,6 +58,10 @@ struct SimOptions {
   /// from-scratch drapes); the shape continuation turns it on (ContinuationOptions::edge_contact).
   bool edge_contact = false;
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
+  /// Step-length adaptation: a failed step is retried at half the length; after this many
+  /// accepted steps in a row the length doubles again, up to dt. (Four: a step that failed once
+  /// is not retried at full length on the very next step, where it would likely fail again.)
+  int grow_after_steps = 4;
   /// Linear solver: `solver` below `pcg_above` vertices, Jacobi-PCG above. Measured on a 3 cm
   /// dress L drape (5 s simulated, one thread): CHOLMOD 6.1 s, lagged CHOLMOD 8.2 s (the friction
   /// damper changes the matrix every step, so the old factor rarely preconditions well), PCG

@@ -43,11 +43,24 @@ struct ContinuationOptions {
   bool edge_contact = true;
 };
 
+/// How the stitches' stiffness grows while sewing: ×gap_scale / largest gap (up to
+/// ×max_gap_factor), so that wide gaps close gently and the last millimetres quickly, times 2
+/// every doubling_time of sewing (up to ×max_doubling), so that a seam held open by a snug fit
+/// still closes. (Chosen on the 3 cm T-shirt and dress, S and XL on small and large bodies: every
+/// seam of those drapes closes within the 3 s sewing phase.)
+struct StitchSchedule {
+  double gap_scale = 0.25;       ///< m
+  double max_gap_factor = 1000;  ///< reached at a largest gap of 0.25 mm
+  double doubling_time = 0.5;    ///< s of sewing
+  double max_doubling = 100;
+  /// The factor on DrapeOptions::stitch_stiffness at largest gap `gap` (m) after `t` s of sewing.
+  double scale(double gap, double t = 0.0) const;
+};
+
 struct DrapeOptions {
-  /// N/m per stitch at the start; it grows as the seams close (×0.25 m / largest gap, up to
-  /// ×1000), so that wide gaps close gently and the last millimetres quickly, and doubles
-  /// every 0.5 s of sewing (up to ×100), so that a seam held open by a snug fit still closes.
+  /// N/m per stitch at the start; it grows as the seams close (StitchSchedule).
   double stitch_stiffness = 0.5;
+  StitchSchedule stitch_schedule;
   double seam_gap = 0.001;         ///< m, sewing ends when every stitch is shorter
   double sew_time = 3.0;           ///< s, longest sewing phase
   RestRule rest{0.001, 1.0, 20.0, 0.005};  ///< drape: rest speed (m/s), window (s), max time (s), moving share
