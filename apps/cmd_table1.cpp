@@ -179,7 +179,8 @@ void add_table1_command(CLI::App& app) {
 #endif
     js["machine"] = {{"cpu", cpu_model()}, {"build", build}, {"threads", 1}, {"vfit_version", version_string()}};
     md << "# Table 1, reproduced\n\nMachine: " << cpu_model() << ", one thread, " << build << " build, vfit " << version_string()
-       << ". Times are medians over " << a->repeats << " runs per test body, then the mean over test bodies; errors are "
+       << ". Times are medians over " << a->repeats << " runs per test body (the full-resolution rows over "
+       << a->full_res_repeats << "), then the mean over test bodies; errors are "
        << "means over the test bodies (after refinement).\n\n";
     const size_t nmain = std::min<size_t>(2, entries.size());
     md << "| | ";
