@@ -54,9 +54,11 @@ BodyParams body_params_from_json(const JsonFields& j) {
     if (key == "measure") {
       for (const std::string& name : v.keys(kMeasureSliders.size())) {
         int index = -1;
-        for (size_t i = 0; i < kMeasureSliders.size(); ++i)
-          if (name == kMeasureSliders[i]) index = static_cast<int>(i);
-        if (index < 0) v.at(name).fail("unknown measure slider");
+        try {
+          index = BodyParams::measure_index(name);
+        } catch (const InputError&) {
+          v.at(name).fail("unknown measure slider");
+        }
         p.measure[index] = v.at(name).number(-1, 1);
       }
       continue;

@@ -7,6 +7,8 @@
 #include "vfit/pipeline/upsample.hpp"
 #include "vfit/sim/garment.hpp"
 
+#include <map>
+
 namespace fs = std::filesystem;
 
 namespace vfit::pipeline {
@@ -52,25 +54,29 @@ Table1 table1(const std::vector<std::pair<fs::path, fs::path>>& pairs, const Tab
     fs::path pattern = e.data.garment.value("pattern", e.rule.garment + ".json");
     if (!fs::exists(pattern)) pattern = pattern_dir() / pattern.filename();
     const double edge = e.data.garment.value("edge_length_m", 0.0);
+    // The pattern meshed at an edge length (0: its own), each meshing made once.
+    std::map<double, sim::Garment> meshed;
+    auto garment_at = [&](double h) -> const sim::Garment& {
+      auto it = meshed.find(h);
+      if (it == meshed.end()) it = meshed.emplace(h, sim::make_garment(pattern, e.rule.size, h)).first;
+      return it->second;
+    };
     // Two-level refinement, its coarse space the pattern's coarse meshing, for rules finer than it.
     std::optional<Eigen::SparseMatrix<double>> space;
     if (edge == 0 || edge < opt.coarse_space_edge) {
-      const sim::Garment coarse = sim::make_garment(pattern, e.rule.size, opt.coarse_space_edge),
-                         own = sim::make_garment(pattern, e.rule.size, edge);
+      const sim::Garment &coarse = garment_at(opt.coarse_space_edge), &own = garment_at(edge);
       if (own.welded_vertices() == e.rule.garment_vertices() && coarse.welded_vertices() < own.welded_vertices() / 4)
         space = welded_upsampling_matrix(coarse, own);
     }
     e.eval = evaluate_rule(e.rule, e.data, opt.evaluate, space ? &*space : nullptr);
     // A main rule learned coarser than the pattern's own mesh is also carried there and timed.
     if (static_cast<int>(t.entries.size()) < opt.main_rules && edge > 0 && opt.full_res) {
-      const sim::Garment coarse = sim::make_garment(pattern, e.rule.size, edge), fine = sim::make_garment(pattern, e.rule.size, 0);
+      const sim::Garment &coarse = garment_at(edge), &fine = garment_at(0);
       const auto U = welded_upsampling_matrix(coarse, fine);
       const learn::Rule fine_rule = upsample_rule(e.rule, U, fine.welded_faces);
       std::vector<RowMatrixX3d> bodies;
       for (int k : e.data.rows_of("test")) bodies.push_back(e.data.body(k));
-      const auto P = edge >= opt.coarse_space_edge
-                         ? U
-                         : welded_upsampling_matrix(sim::make_garment(pattern, e.rule.size, opt.coarse_space_edge), fine);
+      const auto P = edge >= opt.coarse_space_edge ? U : welded_upsampling_matrix(garment_at(opt.coarse_space_edge), fine);
       EvaluateOptions fo = opt.evaluate;
       fo.repeats = opt.full_res_repeats;
       e.full = time_rule(fine_rule, bodies, fo, &P);
