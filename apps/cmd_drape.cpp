@@ -6,6 +6,7 @@
 
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/body/body_model.hpp"
+#include "vfit/body/body_shape.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/mesh_io.hpp"
 #include "vfit/core/progress.hpp"
@@ -65,7 +66,7 @@ void add_drape_command(CLI::App& app) {
     if (!a->png.empty()) ensure_parent_dir(a->png);
     if (!a->png.empty()) refuse_overwrite("--png", a->png, {a->pattern, a->body, a->from, a->output});
     const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
-    const body::Body b = body::read_body(a->body);
+    const BodyShape b = body::body_shape(body::read_body(a->body));
     const sim::Garment g = sim::make_garment(a->pattern, size, a->edge_cm / 100.0);
     sim::DrapeOptions opt;
     opt.newton = a->integrator == "newton";

@@ -4,6 +4,7 @@
 // share of assembly / factorisation / solve / collision, and peak memory.
 //
 //   build/bench/bench_drape [--bodies out/bodies] [--body body_040] [--edge-cm 0]
+#include "vfit/body/body_shape.hpp"
 #include "vfit/core/blas_threads.hpp"
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/error.hpp"
@@ -42,7 +43,7 @@ int main(int argc, char** argv) {
                 100 * rec->measurements.bust);
     for (const auto& [garment, size] : {std::pair{"tshirt", "XL"}, std::pair{"dress", "M"}}) {
       const sim::Garment g = sim::make_garment(pattern_dir() / (std::string(garment) + ".json"), size, edge_cm / 100);
-      const auto r = sim::drape(g, b);
+      const auto r = sim::drape(g, body::body_shape(b));
       struct rusage ru;
       getrusage(RUSAGE_SELF, &ru);
       std::printf("%-6s %-2s %6d vertices: %.1f s wall, %s, %s, seam gap %.2f mm, %d penetrating, peak RSS %.0f MB\n",

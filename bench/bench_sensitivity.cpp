@@ -12,6 +12,7 @@
 // With --drapes (a `vfit dataset` folder of the same garment, size and meshing), the dataset's
 // cached reference drape and its drapes of the test bodies are the unperturbed drapes (as the
 // dataset's bodies, read from their meshes), so only the three variants are draped.
+#include "vfit/body/body_shape.hpp"
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/sidecar.hpp"
 #include "vfit/core/blas_threads.hpp"
@@ -88,10 +89,11 @@ int main(int argc, char** argv) {
   } else if (!from_scratch) {
     std::printf("reference drape on the model's default body ...\n");
     std::fflush(stdout);
-    ref = sim::make_drape_reference(g, body::BodyModel::shipped().build({}), opt);
+    ref = sim::make_drape_reference(g, body::body_shape(body::BodyModel::shipped().build({})), opt);
   }
   auto drape = [&](const body::Body& b) {
-    return from_scratch ? sim::drape(g, b, opt) : sim::drape_from(g, *ref, b, opt);
+    const BodyShape s = body::body_shape(b);
+    return from_scratch ? sim::drape(g, s, opt) : sim::drape_from(g, *ref, s, opt);
   };
   struct Row {
     std::string id;

@@ -6,6 +6,7 @@ add_library(vfit_body
   src/body_fit.cpp
   src/body_model.cpp
   src/body_params.cpp
+  src/body_shape.cpp
   src/body_regions.cpp
   src/measurement_regression.cpp
   src/measurements.cpp

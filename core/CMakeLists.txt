@@ -11,6 +11,7 @@ add_custom_target(vfit_revision
 add_library(vfit_core
   src/atomic_file.cpp
   src/blas_threads.cpp
+  src/body_shape.cpp
   src/folder_lock.cpp
   src/garment_rest.cpp
   src/hash.cpp

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Drafts the vfit garment catalogue: writes patterns/tshirt.json and patterns/dress.json.
+"""Drafts the vfit garment catalogue: writes patterns/tshirt.json, patterns/dress.json
+and patterns/skirt.json.
 
 The patterns are drafted from the garment size chart below (finished garment measurements =
 body measurements of the size + ease), one set of point coordinates per size, so every size is a
@@ -57,6 +58,23 @@ class Panel:
     def to_json(self):
         return {"name": self.name, "placement": self.placement, "grain": self.grain,
                 "points": self.points, "edges": self.edges}
+
+
+def pattern_doc(garment, description, fabric, edge_length_cm, chart, panels, seams):
+    """The pattern file's JSON document (patterns/FORMAT.md)."""
+    return {
+        "format": "vfit-pattern", "version": 1, "garment": garment, "description": description,
+        "units": "cm", "fabric": fabric, "sizes": SIZES, "default_size": "M",
+        "mesh": {"edge_length_cm": edge_length_cm},
+        "size_chart_cm": chart,
+        "panels": [p.to_json() for p in panels],
+        "seams": seams,
+    }
+
+
+def side_seams(pairs):
+    """Left and right seams between each (panel_a.edge prefix, panel_b.edge prefix) pair."""
+    return [{"a": f"{a}_{side}", "b": f"{b}_{side}", "reverse": True} for side in ("l", "r") for a, b in pairs]
 
 
 def upper_edges(plus, minus, armhole_minus_controls):
@@ -170,17 +188,10 @@ def tshirt():
             {"a": f"back.armhole_{side}", "b": f"sleeve_{side}.cap_b", "reverse": True},
             {"a": f"sleeve_{side}.underarm_f", "b": f"sleeve_{side}.underarm_b", "reverse": True},
         ]
-    return {
-        "format": "vfit-pattern", "version": 1, "garment": "tshirt",
-        "description": "Crew-neck T-shirt with set-in short sleeves; knit, 10 cm ease at the chest.",
-        "units": "cm", "fabric": "cotton_jersey", "sizes": SIZES, "default_size": "M",
-        "mesh": {"edge_length_cm": 0.768},
-        "size_chart_cm": {s: {"body_bust": BODY["bust"][i], "chest": BODY["bust"][i] + ease,
-                              "length": dims[i]["length"], "sleeve": dims[i]["sleeve_length"]}
-                          for i, s in enumerate(SIZES)},
-        "panels": [front.to_json(), back.to_json(), sleeves["l"].to_json(), sleeves["r"].to_json()],
-        "seams": seams,
-    }
+    chart = {s: {"body_bust": BODY["bust"][i], "chest": BODY["bust"][i] + ease,
+                 "length": dims[i]["length"], "sleeve": dims[i]["sleeve_length"]} for i, s in enumerate(SIZES)}
+    return pattern_doc("tshirt", "Crew-neck T-shirt with set-in short sleeves; knit, 10 cm ease at the chest.",
+                       "cotton_jersey", 0.768, chart, [front, back, sleeves["l"], sleeves["r"]], seams)
 
 
 def dress():
@@ -227,25 +238,77 @@ def dress():
                 {"to": f"hip_{minus}", "controls": [f"hw_{minus}_2", f"hw_{minus}_1"]},
                 {"to": f"hem_{minus}"}]},
         ]
-    seams = []
-    for side in ("l", "r"):
-        seams += [{"a": f"front.shoulder_{side}", "b": f"back.shoulder_{side}", "reverse": True},
-                  {"a": f"front.side_{side}", "b": f"back.side_{side}", "reverse": True}]
-    return {
-        "format": "vfit-pattern", "version": 1, "garment": "dress",
-        "description": "Sleeveless knee-length A-line dress, front and back panels; woven, "
-                       "8 cm ease at bust and hips, 10 cm at the waist.",
-        "units": "cm", "fabric": "woven_cotton_poly", "sizes": SIZES, "default_size": "M",
-        "mesh": {"edge_length_cm": 1.107},
-        "size_chart_cm": chart,
-        "panels": [front.to_json(), back.to_json()],
-        "seams": seams,
-    }
+    seams = side_seams([("front.shoulder", "back.shoulder"), ("front.side", "back.side")])
+    return pattern_doc("dress", "Sleeveless knee-length A-line dress, front and back panels; woven, "
+                                "8 cm ease at bust and hips, 10 cm at the waist.",
+                       "woven_cotton_poly", 1.107, chart, [front, back], seams)
+
+
+def skirt():
+    """Knee-length A-line skirt: front and back panels gathered into a two-piece elastic waistband."""
+    ease = {"waist": 2.0, "hips": 6.0}
+    band_h = 4.0                              # waistband height, cm
+    front = Panel("front", {"region": "torso_front", "wrap": "cylinder_front", "top": "waist",
+                            "top_offset_cm": -band_h / 2})
+    back = Panel("back", {"region": "torso_back", "wrap": "cylinder_back", "top": "waist",
+                          "top_offset_cm": -band_h / 2})
+    band_f = Panel("band_front", {"region": "torso_front", "wrap": "cylinder_front", "top": "waist",
+                                  "top_offset_cm": band_h / 2})
+    band_b = Panel("band_back", {"region": "torso_back", "wrap": "cylinder_back", "top": "waist",
+                                 "top_offset_cm": band_h / 2})
+    elastic = 0.85                            # relaxed waistband girth / the size's body waist
+    chart = {}
+    for i, size in enumerate(SIZES):
+        hw, hh = [(BODY[k][i] + ease[k]) / 4 for k in ("waist", "hips")]
+        hb = elastic * BODY["waist"][i] / 4   # the elastic band's half width; the skirt is gathered into it
+        L = 54 + 1.5 * i                      # waistband seam to hem (knee length)
+        y_hip = L - 19 - 0.5 * i              # hip line below the waistband
+        hem = hh + 8.0                        # A-line flare
+        chart[size] = {"body_waist": BODY["waist"][i], "body_hips": BODY["hips"][i], "waist": 4 * hb,
+                       "skirt_waist": 4 * hw, "hips": 4 * hh, "length": L + band_h}
+        for panel, plus, minus in ((front, "l", "r"), (back, "r", "l")):
+            for sgn, side in ((1, plus), (-1, minus)):
+                panel.pt(f"hem_{side}", size, (sgn * hem, 0))
+                panel.pt(f"hip_{side}", size, (sgn * hh, y_hip))
+                panel.pt(f"waist_{side}", size, (sgn * hw, L))
+                panel.pt(f"hw_{side}_1", size, (sgn * hh, y_hip + 0.45 * (L - y_hip)))
+                panel.pt(f"hw_{side}_2", size, (sgn * (hw + 0.25 * (hh - hw)), L - 0.2 * (L - y_hip)))
+            panel.grain[size] = [[0, 0.2 * L], [0, 0.8 * L]]
+        for panel, plus, minus in ((band_f, "l", "r"), (band_b, "r", "l")):
+            for sgn, side in ((1, plus), (-1, minus)):
+                panel.pt(f"bottom_{side}", size, (sgn * hb, 0))
+                panel.pt(f"top_{side}", size, (sgn * hb, band_h))
+            panel.grain[size] = [[0, 0], [0, band_h]]
+    for panel, plus, minus in ((front, "l", "r"), (back, "r", "l")):
+        panel.edges = [
+            {"name": "hem", "from": f"hem_{minus}", "path": [{"to": f"hem_{plus}"}]},
+            {"name": f"side_{plus}", "from": f"hem_{plus}", "path": [
+                {"to": f"hip_{plus}"},
+                {"to": f"waist_{plus}", "controls": [f"hw_{plus}_1", f"hw_{plus}_2"]}]},
+            {"name": "waist", "from": f"waist_{plus}", "path": [{"to": f"waist_{minus}"}]},
+            {"name": f"side_{minus}", "from": f"waist_{minus}", "path": [
+                {"to": f"hip_{minus}", "controls": [f"hw_{minus}_2", f"hw_{minus}_1"]},
+                {"to": f"hem_{minus}"}]},
+        ]
+    for panel, plus, minus in ((band_f, "l", "r"), (band_b, "r", "l")):
+        panel.edges = [
+            {"name": "seam", "from": f"bottom_{minus}", "path": [{"to": f"bottom_{plus}"}]},
+            {"name": f"side_{plus}", "from": f"bottom_{plus}", "path": [{"to": f"top_{plus}"}]},
+            {"name": "top", "from": f"top_{plus}", "path": [{"to": f"top_{minus}"}]},
+            {"name": f"side_{minus}", "from": f"top_{minus}", "path": [{"to": f"bottom_{minus}"}]},
+        ]
+    seams = [{"a": "front.waist", "b": "band_front.seam", "reverse": True, "eased": True},
+             {"a": "back.waist", "b": "band_back.seam", "reverse": True, "eased": True}]
+    seams += side_seams([("front.side", "back.side"), ("band_front.side", "band_back.side")])
+    return pattern_doc("skirt", "Knee-length A-line skirt gathered into a 4 cm elastic waistband (front and back "
+                                "panels, two waistband pieces; the band's relaxed girth 85 % of the size's waist, so "
+                                "that every size stays up on every body); cotton jersey, 6 cm ease at the hips.",
+                       "cotton_jersey", 1.2, chart, [front, back, band_f, band_b], seams)
 
 
 if __name__ == "__main__":
     here = os.path.dirname(os.path.abspath(__file__))
-    for name, doc in (("tshirt", tshirt()), ("dress", dress())):
+    for name, doc in (("tshirt", tshirt()), ("dress", dress()), ("skirt", skirt())):
         with open(os.path.join(here, name + ".json"), "w") as f:
             json.dump(doc, f, indent=1)
             f.write("\n")

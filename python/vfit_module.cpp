@@ -1,6 +1,7 @@
 // The `vfit` Python module (pybind11): bodies, rules, prediction, refinement, fit reports, drapes
 // and drape datasets, with numpy arrays in and out. Inputs are read in place when they are
 // C-contiguous float64 (else converted once); outputs are moved into numpy arrays, not copied.
+#include "vfit/body/body_shape.hpp"
 #include "vfit/body/body_fit.hpp"
 #include "vfit/body/body_model.hpp"
 #include "vfit/body/measurements.hpp"
@@ -164,7 +165,7 @@ PYBIND11_MODULE(vfit, m) {
       [](const std::filesystem::path& pattern, const std::string& size, const body::Body& b, double edge_cm) {
         py::gil_scoped_release release;
         const sim::Garment g = sim::make_garment(pattern, size, edge_cm / 100);
-        sim::DrapeResult r = sim::drape(g, b);
+        sim::DrapeResult r = sim::drape(g, body::body_shape(b));
         py::gil_scoped_acquire acquire;
         py::dict d;
         d["vertices"] = std::move(r.garment.V);

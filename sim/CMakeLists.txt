@@ -23,4 +23,4 @@ add_library(vfit_sim
 add_library(vfit::sim ALIAS vfit_sim)
 target_include_directories(vfit_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(vfit_sim PROPERTIES EXPORT_NAME sim)
-target_link_libraries(vfit_sim PUBLIC vfit::core vfit::linalg vfit::patterns vfit::body PRIVATE CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:vfit_warnings>)
+target_link_libraries(vfit_sim PUBLIC vfit::core vfit::linalg vfit::patterns PRIVATE CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:vfit_warnings>)

@@ -1,5 +1,6 @@
 #include "vfit/patterns/pattern.hpp"
 
+#include "vfit/core/body_shape.hpp"
 #include "vfit/core/json_fields.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/sidecar.hpp"
@@ -21,8 +22,10 @@ namespace {
 
 constexpr double kCm = 0.01;
 constexpr int kSamplesPerCubic = 96;
-constexpr const char* kRegions[] = {"torso_front", "torso_back", "arm_left", "arm_right"};
-constexpr const char* kWraps[] = {"cylinder_front", "cylinder_back", "cylinder_arm"};
+/// Each placement region and the wraps it can take.
+constexpr std::pair<const char*, const char*> kRegionWraps[] = {
+    {"torso_front", "cylinder_front cylinder_back"}, {"torso_back", "cylinder_front cylinder_back"},
+    {"arm_left", "cylinder_arm"}, {"arm_right", "cylinder_arm"}, {"front", "flat"}};
 
 Eigen::Vector2d bezier(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
                        const Eigen::Vector2d& p3, double t) {
@@ -130,6 +133,8 @@ Pattern load_pattern(const fs::path& file, const std::string& size) {
       fail(file, where, "the panel has no placement (region and wrap)");
     panel.placement.region = jp.at("placement").string("region", "", 64);
     panel.placement.wrap = jp.at("placement").string("wrap", "", 64);
+    panel.placement.top = jp.at("placement").string("top", "", 64);
+    panel.placement.top_offset = jp.at("placement").number("top_offset_cm", -100.0, 100.0, 0.0, "cm") * kCm;
     std::map<std::string, Eigen::Vector2d> pts;
     const JsonFields points = jp.at("points");
     for (const std::string& pname : points.keys(10000)) {
@@ -224,13 +229,24 @@ void validate(const Pattern& pat) {
     if (!names.insert(panel.name).second) fail(file, where, "duplicate panel name");
     if (panel.placement.region.empty() || panel.placement.wrap.empty())
       fail(file, where, "the panel has no placement (region and wrap)");
-    if (std::find_if(std::begin(kRegions), std::end(kRegions), [&](const char* r) { return panel.placement.region == r; }) ==
-        std::end(kRegions))
-      fail(file, where, "unknown placement region '" + panel.placement.region +
-                            "' (torso_front, torso_back, arm_left, arm_right)");
-    if (std::find_if(std::begin(kWraps), std::end(kWraps), [&](const char* r) { return panel.placement.wrap == r; }) ==
-        std::end(kWraps))
-      fail(file, where, "unknown wrap '" + panel.placement.wrap + "' (cylinder_front, cylinder_back, cylinder_arm)");
+    const auto rw = std::find_if(std::begin(kRegionWraps), std::end(kRegionWraps),
+                                 [&](const auto& r) { return panel.placement.region == r.first; });
+    if (rw == std::end(kRegionWraps))
+      fail(file, where, "unknown placement region '" + panel.placement.region + "' (torso_front, torso_back, arm_left, arm_right, front)");
+    std::istringstream wraps(rw->second);
+    bool agrees = false;
+    for (std::string w; wraps >> w;) agrees = agrees || w == panel.placement.wrap;
+    if (!agrees)
+      fail(file, where, "placement region '" + panel.placement.region + "' cannot take wrap '" + panel.placement.wrap + "' (it takes: " + rw->second + ")");
+    if (!panel.placement.top.empty()) {
+      const auto& names = landmark_names();
+      if (std::find(names.begin(), names.end(), panel.placement.top) == names.end()) {
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        fail(file, where, "placement top '" + panel.placement.top + "' is not a body landmark (" + list + ")");
+      }
+      if (panel.placement.wrap == "cylinder_arm") fail(file, where, "a sleeve's placement (cylinder_arm) takes no top");
+    }
     if (panel.edges.size() < 2) fail(file, where, "an outline needs at least 2 edges");
     for (size_t i = 0; i < panel.edges.size(); ++i) {
       const Edge& e = panel.edges[i];

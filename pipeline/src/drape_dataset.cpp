@@ -1,6 +1,7 @@
 #include "vfit/pipeline/drape_dataset.hpp"
 
 #include "vfit/body/body_dataset.hpp"
+#include "vfit/body/body_shape.hpp"
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/folder_lock.hpp"
@@ -105,7 +106,7 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
   r.split = rec.split;
   r.size_class = body::to_string(rec.size);
   try {
-    const body::Body b = body::load_dataset_body(bodies, rec);
+    const BodyShape b = body::body_shape(body::load_dataset_body(bodies, rec));
     const sim::DrapeResult d =
         reference ? sim::drape_from(garment, *reference, b, opt.drape) : sim::drape(garment, b, opt.drape);
     r.wall_time = d.wall_time;
@@ -189,7 +190,7 @@ sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& g
     check_finite(ref.garment, npy.string());
     return ref;
   }
-  sim::DrapeReference ref = sim::make_drape_reference(garment, ref_body, opt);
+  sim::DrapeReference ref = sim::make_drape_reference(garment, body::body_shape(ref_body), opt);
   fs::create_directories(dir / "reference");
   write_npy(npy, ref.garment.data(), {static_cast<std::size_t>(ref.garment.rows()), 3});
   nlohmann::json j = {{"body", "BodyParams{} (the model's default female body)"},

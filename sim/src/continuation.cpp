@@ -60,7 +60,7 @@ Garment continued_garment(const Garment& g, const DrapeOptions& opt) {
   return coarse ? std::move(*coarse) : g;
 }
 
-DrapeReference make_drape_reference(const Garment& g, const body::Body& reference_body, const DrapeOptions& opt) {
+DrapeReference make_drape_reference(const Garment& g, const BodyShape& reference_body, const DrapeOptions& opt) {
   DrapeOptions copt = opt;
   copt.coarse_edge = 0;
   // The reference is draped once per garment size and must be at rest: it may settle for up to
@@ -103,7 +103,7 @@ DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& X,
   return ref;
 }
 
-DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const body::Body& target, const DrapeOptions& opt,
+DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const BodyShape& target, const DrapeOptions& opt,
                        const std::function<void(const char*, const ClothStepper&)>& frame) {
   const auto t0 = Clock::now();
   const Garment& c = ref.continued;

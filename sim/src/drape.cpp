@@ -94,7 +94,7 @@ std::optional<Garment> coarse_garment(const Garment& g, const DrapeOptions& opt)
   return coarse;
 }
 
-DrapeResult drape(const Garment& g, const body::Body& b, const DrapeOptions& opt,
+DrapeResult drape(const Garment& g, const BodyShape& b, const DrapeOptions& opt,
                   const std::function<void(const char*, const ClothStepper&)>& frame) {
   const auto t0 = Clock::now();
   const MeshCollider collider(b.skin);
@@ -207,7 +207,21 @@ nlohmann::json to_json(const DrapeOptions& o) {
           {"damping_per_s", o.damping},
           {"integrator", o.newton ? "newton" : "projective"},
           {"sim", to_json(o.sim)},
-          {"placement_clearance_m", o.placement.clearance},
+          {"placement",
+           {{"clearance_m", o.placement.clearance},
+            {"torso_wrap",
+             {{"below_hips_m", o.placement.torso.below_hips},
+              {"neck_half_width_m", o.placement.torso.neck_half_width},
+              {"shoulder_reach_m", o.placement.torso.shoulder_reach},
+              {"band_m", o.placement.torso.band},
+              {"max_flare_m_per_m", o.placement.torso.max_flare}}},
+            {"limb_tube",
+             {{"cover", o.placement.limb.cover},
+              {"radius_from", o.placement.limb.radius_from},
+              {"radius_to", o.placement.limb.radius_to},
+              {"max_radius_m", o.placement.limb.max_radius},
+              {"fallback_radius_m", o.placement.limb.fallback_radius},
+              {"axes", o.placement.limb.axes}}}}},
           {"coarse_edge_m", o.coarse_edge},
           {"coarse_share", o.coarse_share},
           {"fine_rest", to_json(o.fine_rest)},

@@ -23,7 +23,7 @@ patterns::Pattern polygon_pattern(const std::vector<Eigen::Vector2d>& ring, int 
   p.edge_length = h;
   patterns::Panel panel;
   panel.name = "sheet";
-  panel.placement = {"torso_front", "cylinder_front"};
+  panel.placement = {"front", "flat", "", 0.0};
   const int n = static_cast<int>(ring.size());
   for (int e = 0; e < edges; ++e) {
     patterns::Edge edge;

@@ -158,7 +158,7 @@ expect fabric-negative-density "bad_fabric.json: density_kg_per_m2 = -0.2: allow
 # --- fit reports (issue 14): a rules folder without every size, an unknown garment ---
 mkdir -p "$T/rules_empty"
 expect fit-missing-size "tshirt-S.rule: missing" "$T/fit1" -- "$VFIT" fit --rules "$T/rules_empty" --garment tshirt --bust 84 -o "$T/fit1"
-expect fit-unknown-garment "no pattern for garment 'skirt'" "$T/fit2" -- "$VFIT" fit --rules "$T/rules_empty" --garment skirt --bust 84 -o "$T/fit2"
+expect fit-unknown-garment "no pattern for garment 'trousers'" "$T/fit2" -- "$VFIT" fit --rules "$T/rules_empty" --garment trousers --bust 84 -o "$T/fit2"
 expect fit-output-is-a-file "must be a folder" "" -- "$VFIT" fit --rules "$T/rules_empty" --garment tshirt --bust 84 -o "$T/body.obj"
 
 # --- unclear messages ---

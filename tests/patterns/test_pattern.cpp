@@ -64,6 +64,7 @@ TEST_P(Catalogue, EverySizeIsClosedCounterClockwiseAndSeamsMatch) {
       }
     }
     for (const auto& seam : p.seams) {
+      if (seam.eased) continue;  // gathered on purpose (the skirt into its waistband)
       const auto& a = p.panels[p.panel_index(seam.panel_a)];
       const auto& b = p.panels[p.panel_index(seam.panel_b)];
       EXPECT_NEAR(a.edges[a.edge_index(seam.edge_a)].length(), b.edges[b.edge_index(seam.edge_b)].length(), 0.003)
@@ -74,7 +75,7 @@ TEST_P(Catalogue, EverySizeIsClosedCounterClockwiseAndSeamsMatch) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Garments, Catalogue, ::testing::Values("tshirt", "dress"),
+INSTANTIATE_TEST_SUITE_P(Garments, Catalogue, ::testing::Values("tshirt", "dress", "skirt"),
                          [](const auto& info) { return std::string(info.param); });
 
 TEST(Pattern, TshirtHasFrontBackAndTwoSleevesWithTheExpectedSeams) {
@@ -83,6 +84,25 @@ TEST(Pattern, TshirtHasFrontBackAndTwoSleevesWithTheExpectedSeams) {
   EXPECT_EQ(p.seams.size(), 10u);  // 2 × (shoulder, side, front armhole, back armhole, underarm)
   EXPECT_EQ(p.fabric, "cotton_jersey");
   EXPECT_GE(p.panel_index("sleeve_l"), 0);
+}
+
+// The skirt: two panels and a two-piece waistband, placed by landmark (the waist), not by the
+// shoulders; the skirt's waist is gathered into the waistband's lower edge.
+TEST(Pattern, SkirtHangsItsWaistbandFromTheWaistLandmark) {
+  const Pattern p = load_pattern(catalogue("skirt"), "M");
+  ASSERT_EQ(p.panels.size(), 4u);
+  EXPECT_EQ(p.seams.size(), 6u);  // 2 sides, 2 waistband sides, 2 waistband-to-skirt
+  for (const auto& panel : p.panels) {
+    EXPECT_EQ(panel.placement.top, "waist") << panel.name;
+    const bool band = panel.name.rfind("band_", 0) == 0;
+    EXPECT_NEAR(panel.placement.top_offset, band ? 0.02 : -0.02, 1e-12) << panel.name;
+  }
+  // The skirt is gathered into an elastic band of 85 % of the size's body waist (72 cm for M).
+  const auto& front = p.panels[p.panel_index("front")];
+  const auto& band = p.panels[p.panel_index("band_front")];
+  EXPECT_NEAR(2 * band.edges[band.edge_index("seam")].length(), 0.85 * 0.72, 1e-9);
+  EXPECT_GT(front.edges[front.edge_index("waist")].length(), 1.15 * band.edges[band.edge_index("seam")].length());
+  for (const auto& seam : p.seams) EXPECT_EQ(seam.eased, seam.panel_b.rfind("band_", 0) == 0 && seam.edge_b == "seam") << seam.panel_a << "." << seam.edge_a;
 }
 
 TEST(Pattern, BadInputsNameFilePanelAndEdge) {
@@ -110,6 +130,20 @@ TEST(Pattern, BadInputsNameFilePanelAndEdge) {
   w = error_of("placement", [](json& d) { panel(d, "sleeve_r").erase("placement"); });
   EXPECT_NE(w.find("panel sleeve_r"), std::string::npos) << w;
   EXPECT_NE(w.find("placement"), std::string::npos) << w;
+
+  // Placement is data checked at load: region and wrap must agree, a top must be a body landmark.
+  w = error_of("wrap", [](json& d) { panel(d, "sleeve_l")["placement"]["wrap"] = "cylinder_front"; });
+  EXPECT_NE(w.find("panel sleeve_l"), std::string::npos) << w;
+  EXPECT_NE(w.find("cannot take wrap 'cylinder_front'"), std::string::npos) << w;
+  w = error_of("region", [](json& d) { panel(d, "front")["placement"]["region"] = "leg_left"; });
+  EXPECT_NE(w.find("unknown placement region 'leg_left'"), std::string::npos) << w;
+  w = error_of("top", [](json& d) { panel(d, "front")["placement"]["top"] = "belly_button"; });
+  EXPECT_NE(w.find("placement top 'belly_button' is not a body landmark"), std::string::npos) << w;
+  EXPECT_NE(w.find("waist"), std::string::npos) << w;  // the list of landmarks
+  w = error_of("sleeve_top", [](json& d) { panel(d, "sleeve_l")["placement"]["top"] = "waist"; });
+  EXPECT_NE(w.find("takes no top"), std::string::npos) << w;
+  w = error_of("top_offset", [](json& d) { panel(d, "front")["placement"]["top_offset_cm"] = 1e9; });
+  EXPECT_NE(w.find("top_offset_cm"), std::string::npos) << w;
 
   w = error_of("point", [](json& d) { edge(d, "front", "hem")["path"][0]["to"] = "nowhere"; });
   EXPECT_NE(w.find("unknown point 'nowhere'"), std::string::npos) << w;

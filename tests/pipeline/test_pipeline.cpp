@@ -1,4 +1,5 @@
 #include "vfit/body/body_dataset.hpp"
+#include "vfit/body/body_shape.hpp"
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/core/sidecar.hpp"
@@ -189,7 +190,7 @@ TEST(Refiner, TheTwoLevelVariantRemovesPenetrationsOfAFineGarment) {
   const auto U = pipeline::upsampling_matrix(coarse, fine);
   const body::Body b = body::BodyModel::shipped().build(body::BodyParams{});
   // The placed garment, squeezed 35 % towards the body axis: much of it ends inside the body.
-  RowMatrixX3d Y = sim::place_garment(fine, b);
+  RowMatrixX3d Y = sim::place_garment(fine, body::body_shape(b));
   const Eigen::RowVector3d axis = b.joint("pelvis").transpose();
   for (int i = 0; i < Y.rows(); ++i) {
     Y(i, 0) = axis[0] + 0.65 * (Y(i, 0) - axis[0]);

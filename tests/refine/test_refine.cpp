@@ -1,4 +1,5 @@
 #include "vfit/body/body_model.hpp"
+#include "vfit/body/body_shape.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/refine/body_proximity.hpp"
 #include "vfit/refine/refiner.hpp"
@@ -186,7 +187,7 @@ TEST(Refiner, BadInputsAreRejected) {
 TEST(Refiner, EdgeContactPointsTakeGarmentEdgesOutOfTheBody) {
   const body::Body b = body::BodyModel::shipped().build(body::BodyParams{});
   const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.03);
-  RowMatrixX3d Y = g.welding.weld(sim::place_garment(g, b));
+  RowMatrixX3d Y = g.welding.weld(sim::place_garment(g, body::body_shape(b)));
   const Eigen::RowVector3d axis = b.joint("pelvis").transpose();
   for (int i = 0; i < Y.rows(); ++i) {
     Y(i, 0) = axis[0] + 0.65 * (Y(i, 0) - axis[0]);

@@ -1,9 +1,11 @@
 #include "vfit/body/body_dataset.hpp"
+#include "vfit/body/body_shape.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/core/error.hpp"
 #include "vfit/sim/continuation.hpp"
 #include "vfit/sim/drape.hpp"
 #include "vfit/sim/garment_upsampling.hpp"
+#include "vfit/sim/scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,7 +32,7 @@ class CoarseDrape : public ::testing::TestWithParam<std::pair<int, std::string>>
 // winding-number test), and the shirt hangs from the shoulders.
 TEST_P(CoarseDrape, TshirtSewsShutAndStaysOutsideTheBody) {
   const auto& rec = bodies().bodies[GetParam().first];
-  const body::Body b = body::BodyModel::shipped().build(rec.params);
+  const BodyShape b = body::body_shape(body::BodyModel::shipped().build(rec.params));
   const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", GetParam().second, 0.04);
   const sim::DrapeResult r = sim::drape(g, b);
   EXPECT_TRUE(r.seams_closed);
@@ -39,8 +41,8 @@ TEST_P(CoarseDrape, TshirtSewsShutAndStaysOutsideTheBody) {
   EXPECT_EQ(r.penetrations, 0);
   EXPECT_TRUE(r.garment.V.allFinite());
   const auto [lo, hi] = bounding_box(r.garment.V);
-  EXPECT_LT(hi.y(), b.joint("neck").y() + 0.05);   // not above the neck
-  EXPECT_GT(hi.y(), b.joint("l-shoulder").y());    // resting on the shoulders
+  EXPECT_LT(hi.y(), b.landmark("neck").y() + 0.05);   // not above the neck
+  EXPECT_GT(hi.y(), b.landmark("shoulder_l").y());    // resting on the shoulders
   EXPECT_GT(lo.y(), rec.measurements.inseam - 0.25);  // hem around the hips, not on the floor
   EXPECT_LT(r.mean_strain, 0.02);
 }
@@ -52,7 +54,7 @@ INSTANTIATE_TEST_SUITE_P(SmallAndLarge, CoarseDrape, ::testing::Values(std::pair
 // rest, outside the body, and the relaxation only adds detail (it stays close to the carried coarse drape).
 TEST(CoarseToFineDrape, RelaxesTheCarriedCoarseDrapeAtRest) {
   const auto& rec = bodies().bodies[1];
-  const body::Body b = body::BodyModel::shipped().build(rec.params);
+  const BodyShape b = body::body_shape(body::BodyModel::shipped().build(rec.params));
   const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.02);
   sim::DrapeOptions opt;
   opt.coarse_edge = 0.04;
@@ -77,7 +79,7 @@ TEST(CoarseToFineDrape, RelaxesTheCarriedCoarseDrapeAtRest) {
 }
 
 TEST(Placement, PanelsStartOutsideTheTorsoAndSleevesAroundTheArms) {
-  const body::Body b = body::BodyModel::shipped().build({});
+  const BodyShape b = body::body_shape(body::BodyModel::shipped().build({}));
   const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "M", 0.04);
   const RowMatrixX3d X = sim::place_garment(g, b);
   ASSERT_EQ(X.rows(), g.rest.rows());
@@ -96,11 +98,75 @@ TEST(Placement, PanelsStartOutsideTheTorsoAndSleevesAroundTheArms) {
 // Placement follows the body: the same body shifted in x, y and z gets the same start, shifted
 // (an earlier placement centred the torso panels on x = 0 whatever the body's mid-plane).
 TEST(Placement, IsTranslationEquivariant) {
-  const body::Body b = body::BodyModel::shipped().build({});
+  const BodyShape b = body::body_shape(body::BodyModel::shipped().build({}));
   const sim::Garment g = sim::make_garment(pattern_dir() / "dress.json", "M", 0.05);
   const Eigen::Vector3d d(0.013, -0.021, 0.034);
-  const RowMatrixX3d X0 = sim::place_garment(g, b), X1 = sim::place_garment(g, body::translated(b, d));
+  const RowMatrixX3d X0 = sim::place_garment(g, b), X1 = sim::place_garment(g, translated(b, d));
   EXPECT_LT(((X1.rowwise() - d.transpose()) - X0).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// Placement is data (sim/placement.hpp): the skirt's panels go to the waist landmark, each top at
+// its offset, on a body that is not a vfit body at all — a 30 cm cylinder with five landmarks — so
+// the torso wrap's geometry has a closed form: a circle of radius 0.15 + 0.03 m (the wrap grows it
+// only where a panel is wider than its quarter), each panel centred front or back.
+TEST(Placement, TorsoWrapPutsEachPanelTopAtItsLandmarkOnAnyBody) {
+  BodyShape cyl;
+  cyl.skin = sim::make_cylinder(Eigen::Vector3d(0, 1.4, 0), 0.15, 0.7);  // its top ring is the torso's extent
+  cyl.landmarks = {{"neck", {0, 1.45, 0}},  {"shoulder_l", {0.18, 1.4, 0}}, {"shoulder_r", {-0.18, 1.4, 0}},
+                   {"hip_l", {0.09, 0.9, 0}}, {"hip_r", {-0.09, 0.9, 0}},    {"waist", {0, 1.05, 0}}};
+  sim::Garment g = sim::make_garment(pattern_dir() / "skirt.json", "M", 0.04);
+  const RowMatrixX3d X = sim::place_garment(g, cyl);
+  const auto off = g.meshed.vertex_offsets();
+  for (const char* name : {"front", "back", "band_front", "band_back"}) {
+    const int p = g.pattern.panel_index(name);
+    const auto P = X.middleRows(off[p], g.meshed.panels[p].X.rows());
+    const bool band = std::string(name).rfind("band_", 0) == 0, front = std::string(name).find("front") != std::string::npos;
+    EXPECT_NEAR(P.col(1).maxCoeff(), 1.05 + (band ? 0.02 : -0.02), 1e-12) << name;
+    double r_min = 1e9;
+    for (Eigen::Index i = 0; i < P.rows(); ++i) r_min = std::min(r_min, std::hypot(P(i, 0), P(i, 2)));
+    EXPECT_NEAR(r_min, 0.18, 1e-9) << name;  // never closer than the clearance
+    // Material x = 0 (the panel's centre line) lands straight in front of / behind the axis.
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      if (std::abs(g.meshed.panels[p].X(i, 0)) < 1e-12 && band) EXPECT_NEAR(P(i, 2), front ? 0.18 : -0.18, 1e-9) << name;
+  }
+  // The flat strategy: the panel as drawn, in the plane clearance in front of the torso.
+  const int f = g.pattern.panel_index("front");
+  g.pattern.panels[f].placement = {"front", "flat", "waist", 0.0};
+  const RowMatrixX3d Y = sim::place_garment(g, cyl);
+  const auto& P = g.meshed.panels[f].X;
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    EXPECT_NEAR(Y(off[f] + i, 2), 0.18, 1e-12);
+    EXPECT_NEAR(Y(off[f] + i, 0), P(i, 0), 1e-12);
+  }
+  EXPECT_NEAR(Y.middleRows(off[f], P.rows()).col(1).maxCoeff(), 1.05, 1e-12);
+  // A body without the landmark a panel needs: the error names the panel and the landmark.
+  cyl.landmarks.erase("waist");
+  try {
+    sim::place_garment(g, cyl);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("panel 'front'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no landmark 'waist'"), std::string::npos) << e.what();
+  }
+}
+
+// The third garment through the same simulator code: a 5 cm skirt M on the default body sews shut,
+// comes to rest with nothing inside the body, and hangs from its elastic waistband between the
+// waist and the hips (its hem at the knees).
+TEST(SkirtDrape, HangsFromTheWaist) {
+  const BodyShape b = body::body_shape(body::BodyModel::shipped().build({}));
+  const sim::Garment g = sim::make_garment(pattern_dir() / "skirt.json", "M", 0.05);
+  const sim::DrapeResult r = sim::drape(g, b);
+  EXPECT_TRUE(r.seams_closed);
+  EXPECT_EQ(r.max_seam_gap, 0.0);
+  EXPECT_TRUE(r.converged) << "net motion " << 1000 * r.draping.window_speed << " mm/s";
+  EXPECT_EQ(r.penetrations, 0);
+  const auto [lo, hi] = bounding_box(r.garment.V);
+  const double waist = b.landmark("waist").y();
+  EXPECT_GT(hi.y(), b.landmark("hips").y());
+  EXPECT_LT(hi.y(), waist + 0.04);
+  EXPECT_LT(lo.y(), b.landmark("hips").y() - 0.3);  // knee length: well below the hips
+  EXPECT_GT(lo.y(), b.landmark("knee_l").y() - 0.15);
 }
 
 // Shape continuation (sim/continuation.hpp): from one reference drape on the default body to a
@@ -109,11 +175,11 @@ TEST(Placement, IsTranslationEquivariant) {
 TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "L", 0.05);
   const sim::DrapeOptions opt;
-  const sim::DrapeReference ref = sim::make_drape_reference(g, body::BodyModel::shipped().build({}), opt);
+  const sim::DrapeReference ref = sim::make_drape_reference(g, body::body_shape(body::BodyModel::shipped().build({})), opt);
   ASSERT_EQ(ref.garment.rows(), g.welded_vertices());
   for (int k : {0, 2}) {
     const auto& rec = bodies().bodies[k];
-    const body::Body b = body::BodyModel::shipped().build(rec.params);
+    const BodyShape b = body::body_shape(body::BodyModel::shipped().build(rec.params));
     const sim::DrapeResult r = sim::drape_from(g, ref, b, opt);
     EXPECT_TRUE(r.converged) << rec.id << ": net motion " << 1000 * r.draping.window_speed << " mm/s";
     EXPECT_EQ(r.max_seam_gap, 0.0);
@@ -123,13 +189,13 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
     EXPECT_GE(r.equilibrium.value().energy_drop, 0.0) << rec.id;
     EXPECT_LT(r.equilibrium.value().residual, 1.0) << rec.id << ": largest residual in vertex weights";
     const auto [lo, hi] = bounding_box(r.garment.V);
-    EXPECT_GT(hi.y(), b.joint("l-shoulder").y());
-    EXPECT_LT(hi.y(), b.joint("neck").y() + 0.05);
+    EXPECT_GT(hi.y(), b.landmark("shoulder_l").y());
+    EXPECT_LT(hi.y(), b.landmark("neck").y() + 0.05);
     // It is this body's drape, not the reference's: the garment moved with the body.
     EXPECT_GT((r.garment.V - ref.garment).rowwise().norm().mean(), 0.002);
     if (k == 2) {
       const Eigen::Vector3d d(0.02, 0.01, -0.03);
-      const sim::DrapeResult rs = sim::drape_from(g, ref, body::translated(b, d), opt);
+      const sim::DrapeResult rs = sim::drape_from(g, ref, translated(b, d), opt);
       // Measured 2.7e-6 m: rounding differences of the shifted coordinates, amplified by the drape.
       EXPECT_LT(((rs.garment.V.rowwise() - d.transpose()) - r.garment.V).cwiseAbs().maxCoeff(), 1e-5);
     }
@@ -137,5 +203,5 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   // A reference of another garment or body topology is refused.
   sim::DrapeReference bad = ref;
   bad.garment = ref.garment.topRows(10);  // from ref: assigning a block of itself would read freed memory (ASan)
-  EXPECT_THROW(sim::drape_from(g, bad, body::BodyModel::shipped().build({}), opt), Error);
+  EXPECT_THROW(sim::drape_from(g, bad, body::body_shape(body::BodyModel::shipped().build({})), opt), Error);
 }

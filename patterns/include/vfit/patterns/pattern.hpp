@@ -15,9 +15,15 @@
 namespace vfit::patterns {
 
 /// Where a panel goes on the body and how it is wrapped before sewing.
+/// Where a panel goes before sewing and how it is laid there; the simulator's placement
+/// strategies (sim/placement.hpp) read it. `region` and `wrap` must agree (`validate`):
+/// torso_front / torso_back take cylinder_front / cylinder_back (the torso wrap), arm_left /
+/// arm_right take cylinder_arm (the limb tube), front takes flat.
 struct Placement {
-  std::string region;  ///< "torso_front", "torso_back", "arm_left", "arm_right"
-  std::string wrap;    ///< "cylinder_front", "cylinder_back", "cylinder_arm"
+  std::string region;      ///< "torso_front", "torso_back", "arm_left", "arm_right", "front"
+  std::string wrap;        ///< "cylinder_front", "cylinder_back", "cylinder_arm", "flat"
+  std::string top;         ///< torso wrap, flat: body landmark the panel top goes to ("": above the shoulders)
+  double top_offset = 0;   ///< m, added to that landmark's height (the format's top_offset_cm)
 };
 
 /// A named, open boundary curve of a panel: a chain of straight and cubic Bézier pieces.

@@ -17,8 +17,9 @@
 /// garment retargeting by Brouet et al. 2012 ("Design preserving garment transfer"): move the
 /// obstacle in small steps and let the cloth follow.
 ///
-/// The reference body is the model's default female body (BodyParams{}: medium build, 1.62 m
-/// class, the middle of the dataset's size range), the same for every garment size.
+/// The datasets' reference body is the model's default female body (BodyParams{}, made by the
+/// caller: 1.49 m, bust 79.5 cm, waist 61.4 cm, hips 84.6 cm as measured — at the S/M class
+/// boundary, inside the dataset's range), the same for every garment size.
 #include "vfit/sim/drape.hpp"
 
 namespace vfit::sim {
@@ -40,7 +41,7 @@ Garment continued_garment(const Garment& g, const DrapeOptions& options);
 /// Sews and drapes `g` from scratch on `reference_body` (at the continued mesh), settling for up
 /// to 60 s simulated (or options.rest.max_time if longer). Throws Error when that drape is not
 /// usable as a reference (seams open, not at rest, vertices inside).
-DrapeReference make_drape_reference(const Garment& g, const body::Body& reference_body, const DrapeOptions& options = {});
+DrapeReference make_drape_reference(const Garment& g, const BodyShape& reference_body, const DrapeOptions& options = {});
 
 /// A reference from a welded drape of `g` at any meshing of its pattern: positions at the continued
 /// mesh directly, or (another meshing) the least-squares coarse positions whose barycentric
@@ -50,7 +51,7 @@ DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& po
 
 /// Drapes `g` on `target` by continuation from `reference` (made for `g` with the same options).
 /// Throws Error when the reference does not fit the garment (vertex count) or the body (topology).
-DrapeResult drape_from(const Garment& g, const DrapeReference& reference, const body::Body& target,
+DrapeResult drape_from(const Garment& g, const DrapeReference& reference, const BodyShape& target,
                        const DrapeOptions& options = {},
                        const std::function<void(const char*, const ClothStepper&)>& frame = {});
 

@@ -4,7 +4,7 @@
 /// off, stitches pull the seams closed until every seam gap is under `seam_gap`), merge the
 /// stitched vertices (sewn_model.hpp), then drape under gravity to static equilibrium (the rest
 /// rule of sim_loop.hpp), with the body as a static collider. Optionally coarse to fine.
-#include "vfit/body/body_model.hpp"
+#include "vfit/core/body_shape.hpp"
 #include "vfit/sim/garment.hpp"
 #include "vfit/sim/cloth_sim.hpp"
 #include "vfit/sim/placement.hpp"
@@ -150,7 +150,7 @@ void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const
                   const MeshCollider& body);
 
 /// `frame(phase, sim)` is called after each step (progress, frame dumps).
-DrapeResult drape(const Garment& garment, const body::Body& body, const DrapeOptions& options = {},
+DrapeResult drape(const Garment& garment, const BodyShape& body, const DrapeOptions& options = {},
                   const std::function<void(const char*, const ClothStepper&)>& frame = {});
 
 /// Garment vertices inside the body: inside by ray parity (MeshCollider::inside_by_parity),
