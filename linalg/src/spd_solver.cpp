@@ -130,21 +130,14 @@ Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b, const Eigen::VectorXd
 
 Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd& B) const {
   auto& I = *m_impl;
-  switch (I.kind) {
-    case SolverKind::Cholmod:
-      I.iterations = 0;
-      return I.llt.solve(B);
-    case SolverKind::CholmodSimplicial:
-      I.iterations = 0;
-      return I.simplicial.solve(B);
-    case SolverKind::Pcg:
-    case SolverKind::LaggedCholmod: {
-      Eigen::MatrixXd X(B.rows(), B.cols());
-      for (Eigen::Index c = 0; c < B.cols(); ++c) X.col(c) = solve(Eigen::VectorXd(B.col(c)));
-      return X;
-    }
+  // The direct factorisations solve every column at once; the iterative kinds one by one.
+  if (I.kind == SolverKind::Cholmod || I.kind == SolverKind::CholmodSimplicial) {
+    I.iterations = 0;
+    return I.kind == SolverKind::Cholmod ? Eigen::MatrixXd(I.llt.solve(B)) : Eigen::MatrixXd(I.simplicial.solve(B));
   }
-  return {};
+  Eigen::MatrixXd X(B.rows(), B.cols());
+  for (Eigen::Index c = 0; c < B.cols(); ++c) X.col(c) = solve(Eigen::VectorXd(B.col(c)));
+  return X;
 }
 
 bool SpdSolver::ok() const { return m_impl->ok; }
