@@ -71,6 +71,8 @@ void add_dataset_command(CLI::App& app) {
   cmd->add_flag("--retry-failed", a->opt.retry_failed, "rerun bodies whose earlier drape failed");
   cmd->add_flag("--from-scratch", a->opt.from_scratch,
                 "sew and drape every body from scratch (default: continue from the reference drape)");
+  cmd->add_flag("--self-contact", a->opt.drape.sim.self_contact,
+                "cloth self-contact after the sewing (vertex-triangle repulsion, 2 mm thickness; sim/self_contact.hpp)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   CLI::App* merge = cmd->add_subcommand("merge", "Join shard folders (or re-assemble one) into positions.npy & co.");
   merge->add_option("inputs", a->merge_inputs, "shard folders")->required()->check(CLI::ExistingDirectory);

@@ -29,6 +29,7 @@ void add_drape_command(CLI::App& app) {
     double coarse_cm = 100 * sim::DrapeOptions{}.coarse_edge;
     bool quiet = false;
     std::string integrator = "newton";
+    bool self_contact = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("drape", "Sew and drape one garment size on one body (physically based simulation).");
@@ -59,6 +60,8 @@ void add_drape_command(CLI::App& app) {
                   "continue from this reference drape (a vfit drape output of the same pattern and size; its sidecar names "
                   "its body): the body morphs from the reference's to --body with the cloth in contact, then settles")
       ->check(CLI::ExistingFile);
+  cmd->add_flag("--self-contact", a->self_contact,
+                "cloth self-contact after the sewing (vertex-triangle repulsion, 2 mm thickness; sim/self_contact.hpp)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
     refuse_overwrite("-o", a->output, {a->pattern, a->body, a->from});
@@ -73,6 +76,7 @@ void add_drape_command(CLI::App& app) {
     opt.damping = a->damping;
     opt.rest.max_time = a->max_drape;
     opt.coarse_edge = a->coarse_cm / 100.0;
+    opt.sim.self_contact = a->self_contact;
     ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time + opt.fine_rest.max_time)), !a->quiet);
     long shown = 0;
     FrameWriter frames(a->frames);

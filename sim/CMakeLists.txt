@@ -15,6 +15,7 @@ add_library(vfit_sim
   src/placement.cpp
   src/projective_sim.cpp
   src/scene.cpp
+  src/self_contact.cpp
   src/self_intersections.cpp
   src/sewn_model.cpp
   src/sim_loop.cpp

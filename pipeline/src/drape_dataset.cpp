@@ -75,7 +75,8 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
           {"vertices", g.at("vertices")}, {"faces", g.at("faces")}, {"fabric", g.at("fabric")},
           {"accept_seam_gap_mm", g.value("accept_seam_gap_mm", 2.0)}, {"accept_penetrating", g.value("accept_penetrating", 0)},
           {"rest", g.value("rest", nlohmann::json())}, {"mode", g.value("mode", std::string("from_scratch"))},
-          {"continuation", g.value("continuation", nlohmann::json())}, {"welded", g.value("welded", false)}};
+          {"continuation", g.value("continuation", nlohmann::json())}, {"welded", g.value("welded", false)},
+          {"self_contact", g.value("self_contact", false)}};
 }
 
 void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
@@ -222,6 +223,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"rest", {{"speed_m_s", opt.drape.rest.rest_speed}, {"window_s", opt.drape.rest.rest_hold},
                                 {"max_time_s", opt.drape.rest.max_time}, {"moving_fraction", opt.drape.rest.moving_fraction}}},
                       {"mode", opt.from_scratch ? "from_scratch" : "continuation"},
+                      {"self_contact", opt.drape.sim.self_contact},
                       {"drape_options", sim::to_json(opt.drape)},  // every option, with units (not part of the identity)
                       {"seed", nullptr},
                       {"vfit_version", version_string()}};

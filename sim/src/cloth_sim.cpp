@@ -5,6 +5,7 @@
 #include "vfit/core/error.hpp"
 #include "vfit/sim/block_sparsity.hpp"
 #include "vfit/sim/energies.hpp"
+#include "vfit/sim/self_contact.hpp"
 #include "vfit/linalg/spd_solver.hpp"
 
 #include <algorithm>
@@ -37,6 +38,11 @@ struct ClothSimulator::Assembly {
   std::vector<int> contact_edge;
   std::vector<Contact> edge_contact;
   std::vector<double> safe;  // per vertex: lower bound of its distance to every obstacle
+  // Self-contacts of the current step, with their 10 blocks ((p,p), (i,i) ×3, (p,i) ×3, (i,j) ×3),
+  // and the vertex pairs they added to the pattern.
+  std::vector<SelfContact> self;
+  std::vector<std::array<int, 10>> self_blk;
+  std::vector<std::pair<int, int>> extra_pairs;
   Eigen::VectorXd last_y;  // previous solution, warm start for PCG
 };
 
@@ -46,9 +52,23 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
       m_opt(opt), m_h(opt.dt), m_pinned(x0.rows(), false), m_asm(std::make_unique<Assembly>()) {
   if (x0.rows() != m_model.num_vertices) throw Error("cloth simulator: positions do not match the model");
   check_finite(x0, "cloth simulator initial positions");
+  build_pattern({});
+  m_asm->safe.assign(m_model.num_vertices, -1.0);
+}
+
+ClothSimulator::~ClothSimulator() = default;
+
+void ClothSimulator::build_pattern(const std::vector<std::pair<int, int>>& extra) {
   const int n = m_model.num_vertices;
   auto& A = *m_asm;
-  A.sparsity = std::make_unique<BlockSparsity>(n, interaction_pairs(m_model));
+  auto pairs = interaction_pairs(m_model);
+  pairs.insert(pairs.end(), extra.begin(), extra.end());
+  A.sparsity = std::make_unique<BlockSparsity>(n, pairs);
+  A.spring_blk.clear();
+  A.stitch_blk.clear();
+  A.bend_blk.clear();
+  A.diag_blk.clear();
+  A.edge_blk.clear();
   for (const auto& s : m_model.springs) A.spring_blk.push_back(A.sparsity->block(s.i, s.j));
   for (const auto& s : m_model.stitches) A.stitch_blk.push_back(s.i == s.j ? -1 : A.sparsity->block(s.i, s.j));
   for (const auto& b : m_model.bends) {
@@ -60,7 +80,7 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
     A.bend_blk.push_back(blk);
   }
   for (int i = 0; i < n; ++i) A.diag_blk.push_back(A.sparsity->block(i, i));
-  if (opt.edge_contact) {
+  if (m_opt.edge_contact) {
     // Every cloth edge is a spring's, so its off-diagonal block is in the pattern; an edge
     // without one (a degenerate model) gets no contact point.
     const RowMatrixX2i E = unique_edges(m_model.faces);
@@ -75,12 +95,11 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
     }
   }
   A.A = A.sparsity->pattern();
-  A.solver = SpdSolver(n > opt.pcg_above ? SolverKind::Pcg : opt.solver, opt.pcg_tolerance);
+  A.solver = SpdSolver(n > m_opt.pcg_above ? SolverKind::Pcg : m_opt.solver, m_opt.pcg_tolerance);
   A.solver.analyze(A.A);
-  A.safe.assign(n, -1.0);
+  A.constant_h = -1;  // the constant part is laid out on the pattern
+  A.last_y.resize(0);
 }
-
-ClothSimulator::~ClothSimulator() = default;
 
 void ClothSimulator::set_colliders(std::vector<const Collider*> colliders) {
   m_colliders = std::move(colliders);
@@ -129,12 +148,47 @@ void ClothSimulator::gather_contacts(double h) {
   m_timers.collision += seconds_since(t0);
 }
 
+void ClothSimulator::gather_self_contacts(double h) {
+  auto& A = *m_asm;
+  A.self.clear();
+  A.self_blk.clear();
+  if (!m_opt.self_contact) return;
+  const auto t0 = Clock::now();
+  std::vector<double> travel(m_model.num_vertices);
+  for (int i = 0; i < m_model.num_vertices; ++i) travel[i] = m_v.row(i).norm() * h;
+  A.self = find_self_contacts(m_x, m_model.faces, m_opt.self_thickness, travel, m_pinned);
+  // The blocks of each pair; pairs of vertices the pattern lacks are added and the pattern rebuilt.
+  auto blocks = [&](const SelfContact& c, std::array<int, 10>& blk, std::vector<std::pair<int, int>>* missing) {
+    const auto& v = c.vertices;
+    int k = 0;
+    for (int a = 0; a < 4; ++a) blk[k++] = A.diag_blk[v[a]];
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) {
+        blk[k] = A.sparsity->block(v[a], v[b]);
+        if (blk[k] < 0 && missing) missing->push_back({std::max(v[a], v[b]), std::min(v[a], v[b])});
+        ++k;
+      }
+  };
+  std::vector<std::pair<int, int>> missing;
+  A.self_blk.resize(A.self.size());
+  for (size_t c = 0; c < A.self.size(); ++c) blocks(A.self[c], A.self_blk[c], &missing);
+  if (!missing.empty()) {
+    std::sort(missing.begin(), missing.end());
+    missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+    A.extra_pairs.insert(A.extra_pairs.end(), missing.begin(), missing.end());
+    build_pattern(A.extra_pairs);
+    for (size_t c = 0; c < A.self.size(); ++c) blocks(A.self[c], A.self_blk[c], nullptr);
+  }
+  m_timers.collision += seconds_since(t0);
+}
+
 bool ClothSimulator::try_step(double h) {
   // One implicit Euler step, linearised (Baraff & Witkin 1998): (M + h·αM + h²H) Δv = h(f − h·H v),
   // assembled in named stages, solved, then accepted or rolled back.
   auto& A = *m_asm;
   const int n = m_model.num_vertices;
   gather_contacts(h);
+  gather_self_contacts(h);
   const auto t_asm = Clock::now();
   assemble_constant(h);
   std::vector<double> values = A.constant_values;
@@ -142,6 +196,7 @@ bool ClothSimulator::try_step(double h) {
   RowMatrixX3d f = RowMatrixX3d::Zero(n, 3), Hv = RowMatrixX3d::Zero(n, 3);
   add_internal_forces(h, values, f, Hv);
   add_contact_forces(h, values, f, Hv);
+  add_self_contact_forces(h, values, f, Hv);
   // Right-hand side.
   Eigen::VectorXd b(3 * n);
   for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
@@ -278,6 +333,50 @@ void ClothSimulator::add_contact_forces(double h, std::vector<double>& values, R
     }
     const Eigen::Matrix3d blk = 0.25 * (h * h * t.H + h * t.cf * t.T);
     for (int s = 0; s < 3; ++s) A.sparsity->add(values, A.edge_blk[e][s], blk);
+  }
+}
+
+void ClothSimulator::add_self_contact_forces(double h, std::vector<double>& values, RowMatrixX3d& f, RowMatrixX3d& Hv) const {
+  // Self-contacts (SimOptions::self_contact): the penalty on the separation r = Σ c_a x_a of the
+  // pair (self_contact.hpp); ∂r/∂x_a = c_a·I, so vertex a takes c_a of the force and block (a, b)
+  // c_a·c_b of the Hessian (self_contact_hessian).
+  auto& A = *m_asm;
+  for (size_t c = 0; c < A.self.size(); ++c) {
+    const SelfContact& sc = A.self[c];
+    const auto& v = sc.vertices;
+    const Eigen::Vector4d& cw = sc.coefficients;
+    Eigen::Vector3d r = Eigen::Vector3d::Zero(), vr = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 4; ++a) {
+      r += cw[a] * m_x.row(v[a]).transpose();
+      vr += cw[a] * m_v.row(v[a]).transpose();
+    }
+    // A pair found closer than the thickness is eased apart at self_push_speed, not at once (a
+    // sudden push drives other parts through each other): the plane's offset is
+    // min(thickness, d + self_push_speed·h).
+    const double offset = std::min(m_opt.self_thickness, sc.distance + m_opt.self_push_speed * h);
+    // Active when in the band, or predicted to enter it during the step (separation + h × its
+    // rate below the offset): a one-Newton-step solve would not see a penalty that is zero where
+    // it is linearised, and two layers closing faster than thickness/h would pass each other.
+    // The quadratic is then taken whole (its depth may start negative), so the step ends with the
+    // pair at the offset instead of through it.
+    const double separation = sc.normal.dot(r);
+    const double predicted = separation + h * sc.normal.dot(vr);
+    if (offset - separation <= 0 && offset - predicted <= 0) continue;
+    // Stiffness per unit of the pair's mass: the mean of the two sides' interpolated masses.
+    double mass = 0;
+    for (int a = 0; a < 4; ++a) mass += 0.5 * std::abs(cw[a]) * m_model.mass(v[a]);
+    const double k = mass * m_opt.self_contact_rate;
+    const Eigen::Vector3d g = -k * std::max(0.0, offset - separation) * sc.normal;
+    const Eigen::Matrix3d H = k * sc.normal * sc.normal.transpose();
+    const Eigen::Vector3d Hvr = H * vr;
+    for (int a = 0; a < 4; ++a) {
+      f.row(v[a]) -= cw[a] * g.transpose();
+      Hv.row(v[a]) += cw[a] * Hvr.transpose();
+    }
+    int kb = 0;
+    for (int a = 0; a < 4; ++a) A.sparsity->add(values, A.self_blk[c][kb++], h * h * cw[a] * cw[a] * H);
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) A.sparsity->add(values, A.self_blk[c][kb++], h * h * cw[a] * cw[b] * H);
   }
 }
 

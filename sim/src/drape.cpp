@@ -30,12 +30,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// A stepper for one phase; `self_contact`: SimOptions::self_contact as the options have it
+/// (off while sewing: stitched panel edges must be free to meet).
 std::unique_ptr<ClothStepper> make_stepper(const DrapeOptions& opt, ClothModel m, const RowMatrixX3d& x,
-                                           const Collider& body, double friction) {
+                                           const Collider& body, double friction, bool self_contact) {
   if (opt.newton) {
     SimOptions so = opt.sim;
     so.damping = opt.damping;
     so.friction = friction;
+    so.self_contact = self_contact && opt.sim.self_contact;
     return std::make_unique<ClothSimulator>(std::move(m), x, std::vector<const Collider*>{&body}, so);
   }
   ProjectiveOptions po = opt.projective;
@@ -73,6 +76,10 @@ StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& so, doub
   StaticResult r = static_equilibrium(sim.model(), x, {&body}, static_options(so, friction, opt));
   const int inside = count_penetrations(x, body);
   r.kept = inside == 0 || inside <= count_penetrations(sim.positions(), body);
+  // The static solve has no self-contact term: with self-contact on, a solve that makes the
+  // cloth cross itself where the dynamics did not is not kept either.
+  if (r.kept && so.self_contact)
+    r.kept = count_self_intersections(TriMesh{x, sim.model().faces}) <= count_self_intersections(TriMesh{sim.positions(), sim.model().faces});
   if (r.kept) sim.set_state(x, RowMatrixX3d::Zero(x.rows(), 3), sim.time());
   return r;
 }
@@ -106,7 +113,7 @@ DrapeResult drape(const Garment& g, const BodyShape& b, const DrapeOptions& opt,
   // with stitches at full strength; and the garment positions of such a stepper.
   auto continue_from = [&](const DrapeOptions& o, const RowMatrixX3d& x, const RowMatrixX3d& v, double time) {
     const RowMatrixX3d xs = r.seams_closed ? sewn.gather(x) : x;
-    auto next = make_stepper(o, r.seams_closed ? sewn.model : model, xs, collider, g.fabric.friction);
+    auto next = make_stepper(o, r.seams_closed ? sewn.model : model, xs, collider, g.fabric.friction, r.seams_closed);
     next->set_state(xs, r.seams_closed ? sewn.gather(v) : v, time);
     next->set_stitch_scale(o.stitch_schedule.scale(0.0));
     return next;
@@ -142,7 +149,7 @@ DrapeResult drape(const Garment& g, const BodyShape& b, const DrapeOptions& opt,
   const RowMatrixX3d x0 = place_garment(g, b, opt.placement);
   // Sewing without friction: stitches pull panel edges over the shoulders, and sticking skin
   // would hold them apart (as cloth is slid into place on a dress form before it is pinned).
-  std::unique_ptr<ClothStepper> stepper = make_stepper(opt, model, x0, collider, 0.0);
+  std::unique_ptr<ClothStepper> stepper = make_stepper(opt, model, x0, collider, 0.0, false);
   stepper->set_gravity_scale(0.0);
   RestRule sew;
   sew.max_time = opt.sew_time;
@@ -183,6 +190,10 @@ nlohmann::json to_json(const SimOptions& o) {
           {"friction_slip_speed_m_s", o.friction_slip_speed},
           {"max_push_speed_m_s", o.max_push_speed},
           {"edge_contact", o.edge_contact},
+          {"self_contact", o.self_contact},
+          {"self_thickness_m", o.self_thickness},
+          {"self_contact_rate_per_s2", o.self_contact_rate},
+          {"self_push_speed_m_s", o.self_push_speed},
           {"max_strain", o.max_strain},
           {"grow_after_steps", o.grow_after_steps},
           {"pcg_above_vertices", o.pcg_above},

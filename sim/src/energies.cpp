@@ -121,4 +121,26 @@ Eigen::Matrix3d contact_hessian(const Eigen::Vector3d& x, const Eigen::Vector3d&
   return ramp(t - n.dot(x - c), k, w).dde * n * n.transpose();
 }
 
+double self_contact_energy(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& c, const Eigen::Vector3d& n, double t,
+                           double k, double ramp_width) {
+  return contact_energy((c.transpose() * X).transpose(), n, Eigen::Vector3d::Zero(), t, k, ramp_width);
+}
+
+Vector12d self_contact_gradient(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& c, const Eigen::Vector3d& n, double t,
+                                double k, double ramp_width) {
+  const Eigen::Vector3d gr = contact_gradient((c.transpose() * X).transpose(), n, Eigen::Vector3d::Zero(), t, k, ramp_width);
+  Vector12d g;
+  for (int a = 0; a < 4; ++a) g.segment<3>(3 * a) = c(a) * gr;
+  return g;
+}
+
+Matrix12d self_contact_hessian(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& c, const Eigen::Vector3d& n, double t,
+                               double k, double ramp_width) {
+  const Eigen::Matrix3d Hr = contact_hessian((c.transpose() * X).transpose(), n, Eigen::Vector3d::Zero(), t, k, ramp_width);
+  Matrix12d H;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) H.block<3, 3>(3 * a, 3 * b) = c(a) * c(b) * Hr;
+  return H;
+}
+
 }  // namespace vfit::sim

@@ -152,6 +152,17 @@ TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(bodies.bodies[2].id), std::string::npos) << e.what();
   }
+  // Drapes made with self-contact never join a folder made without it: the message names the setting.
+  {
+    pipeline::DatasetOptions sc = o;
+    sc.drape.sim.self_contact = true;
+    try {
+      pipeline::run_drape_dataset(sc);
+      ADD_FAILURE() << "self-contact drapes joined a folder made without";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("self_contact"), std::string::npos) << e.what();
+    }
+  }
   // Another garment into the same folder is refused.
   o.size = "L";
   EXPECT_THROW(pipeline::run_drape_dataset(o), InputError);

@@ -3,6 +3,7 @@
 #include "vfit/sim/drape.hpp"
 #include "vfit/sim/projective_sim.hpp"
 #include "vfit/sim/scene.hpp"
+#include "vfit/sim/self_intersections.hpp"
 #include "vfit/sim/sim_loop.hpp"
 #include "vfit/sim/static_equilibrium.hpp"
 
@@ -359,4 +360,68 @@ TEST(StaticEquilibrium, EdgeContactHoldsTheSameEdgeAsTheDynamics) {
   RowMatrixX3d y = rest;
   static_equilibrium(b.model(), y, {b.collider.get()}, so);
   EXPECT_LT(b.mid_height(y), 0.0);
+}
+
+// Self-contact (sim/self_contact.hpp): a 1 cm jersey strip folded onto itself — a 25 cm lower
+// layer on a table, a half-turn of radius 2 cm, and a 25 cm upper layer — falls under gravity for 1 s.
+// Without self-contact the upper layer falls through the lower one onto the table (the layers
+// cross: self-intersecting triangle pairs); with it the upper layer rests on the lower one,
+// the thickness above it, and the strip never crosses itself.
+TEST(SelfContact, AStripFoldedOntoItselfRestsOnItselfInsteadOfFallingThrough) {
+  const double L1 = 0.25, R = 0.02, L = 2 * L1 + M_PI * R, W = 0.1;
+  Sheet s;
+  make_rectangle(L, W, 0.01, s.V, s.F);
+  RowMatrixX3d x0 = s.V;
+  const double y0 = 0.004;  // the lower layer just above the table top, inside its contact band
+  for (int i = 0; i < s.V.rows(); ++i) {
+    const double u = s.V(i, 0) + L / 2;
+    if (u <= L1) {
+      x0.row(i) << u, y0, s.V(i, 2);
+    } else if (u <= L1 + M_PI * R) {
+      const double th = (u - L1) / R;
+      x0.row(i) << L1 + R * std::sin(th), y0 + R * (1 - std::cos(th)), s.V(i, 2);
+    } else {
+      x0.row(i) << L1 - (u - L1 - M_PI * R), y0 + 2 * R, s.V(i, 2);
+    }
+  }
+  const MeshCollider table(make_cylinder(Eigen::Vector3d(0.15, 0, 0), 0.6, 0.1));
+  const ClothModel model = make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey"));
+  auto run = [&](bool self_contact) {
+    SimOptions o;
+    o.self_contact = self_contact;
+    o.damping = 2.0;
+    // 10 ms steps: the layers meet at about 1 m/s, 1 cm per step. (At 1/30 s steps, 3 cm per step
+    // against the 2 mm thickness, one linearised step per time step lets 124 pairs cross, against
+    // 2,900 without self-contact: self_contact.hpp.)
+    o.dt = 0.01;
+    ClothSimulator sim(model, x0, {&table}, o);
+    int crossings = 0;
+    for (int k = 0; k < 100; ++k) {  // 1 s at 10 ms steps
+      sim.step();
+      if (k % 20 == 19) crossings = std::max(crossings, count_self_intersections(TriMesh{sim.positions(), s.F}));
+    }
+    return std::make_pair(RowMatrixX3d(sim.positions()), crossings);
+  };
+  // The free end of the upper layer (material u > L1 + πR + 20 cm) and the lower layer under it.
+  auto heights = [&](const RowMatrixX3d& X) {
+    double top = 0, bottom = 0;
+    int nt = 0, nb = 0;
+    for (int i = 0; i < s.V.rows(); ++i) {
+      const double u = s.V(i, 0) + L / 2;
+      if (u > L1 + M_PI * R + 0.2) top += X(i, 1), ++nt;
+      if (u < 0.05) bottom += X(i, 1), ++nb;
+    }
+    return std::make_pair(top / nt, bottom / nb);
+  };
+  const auto [with, crossings_with] = run(true);
+  const auto [without, crossings_without] = run(false);
+  const auto [top_with, bottom_with] = heights(with);
+  const auto [top_without, bottom_without] = heights(without);
+  std::printf("[ fold ] upper − lower layer: %.2f mm with self-contact (%d crossing pairs), %.2f mm without (%d)\n",
+              1000 * (top_with - bottom_with), crossings_with, 1000 * (top_without - bottom_without), crossings_without);
+  EXPECT_EQ(crossings_with, 0);
+  EXPECT_GT(top_with - bottom_with, 0.001);   // resting on the lower layer, about the thickness above it
+  EXPECT_LT(top_with - bottom_with, 0.006);   // and not held up in the air
+  EXPECT_GT(crossings_without, 0);            // the test sees the failure it guards against
+  EXPECT_LT(top_without - bottom_without, 0.001);
 }

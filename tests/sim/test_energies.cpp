@@ -132,6 +132,61 @@ TEST(Contact, PenaltyDerivativesMatchAndVanishOutside) {
   EXPECT_NEAR(contact_force(0.002, k, w), k * (0.002 - w / 2), 1e-12);
 }
 
+// Self-contact (energies.hpp): a vertex 0.5 mm above a triangle (coefficients (1, −w)) and two
+// crossing edges 0.8 mm apart (coefficients (1 − s, s, −(1 − t), −t)), 2 mm thickness: gradient and
+// Hessian against finite differences, the force split by the coefficients (Σ c_k f_k = the
+// separation's force, momentum conserved: the forces sum to zero), and nothing beyond the band.
+TEST(SelfContactEnergy, DerivativesMatchAndConserveMomentum) {
+  const double t = 0.002, k = 300;
+  const Eigen::Vector3d n = Eigen::Vector3d(0.1, 1, 0.2).normalized();
+  struct Case {
+    Eigen::Matrix<double, 4, 3> X;
+    Eigen::Vector4d c;
+  };
+  std::vector<Case> cases(2);
+  // Vertex over the triangle's point q = 0.2 a + 0.5 b + 0.3 c.
+  cases[0].X << 0, 0, 0, 0.05, 0, 0, 0, 0, 0.05, 0, 0, 0;
+  const Eigen::Vector3d w(0.2, 0.5, 0.3);
+  const Eigen::Vector3d q = (w.transpose() * cases[0].X.bottomRows(3)).transpose();
+  cases[0].X.row(0) = (q + 0.0005 * n).transpose();
+  cases[0].c << 1, -w(0), -w(1), -w(2);
+  // Edge (a0, a1) 0.8 mm above the edge (b0, b1), closest at s = 0.4, t = 0.6.
+  const Eigen::Vector3d b0(0, 0, 0), b1(0.04, 0, 0.0), dir = Eigen::Vector3d(0, 0, 1);
+  const Eigen::Vector3d pb = b0 + 0.6 * (b1 - b0), pa = pb + 0.0008 * Eigen::Vector3d::UnitY();
+  cases[1].X.row(0) = (pa - 0.4 * 0.05 * dir).transpose();
+  cases[1].X.row(1) = (pa + 0.6 * 0.05 * dir).transpose();
+  cases[1].X.row(2) = b0.transpose();
+  cases[1].X.row(3) = b1.transpose();
+  cases[1].c << 0.6, 0.4, -0.4, -0.6;
+  const Eigen::Vector3d n1 = Eigen::Vector3d::UnitY();
+  for (int ci = 0; ci < 2; ++ci) {
+    const Case& cs = cases[ci];
+    const Eigen::Vector3d nn = ci == 0 ? n : n1;
+    auto unflat = [](const Eigen::VectorXd& v) {
+      Eigen::Matrix<double, 4, 3, Eigen::RowMajor> M = Eigen::Map<const Eigen::Matrix<double, 4, 3, Eigen::RowMajor>>(v.data());
+      return Eigen::Matrix<double, 4, 3>(M);
+    };
+    Eigen::Matrix<double, 4, 3, Eigen::RowMajor> Xr = cs.X;
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(Xr.data(), 12);
+    auto E = [&](const Eigen::VectorXd& v) { return self_contact_energy(unflat(v), cs.c, nn, t, k); };
+    auto G = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return self_contact_gradient(unflat(v), cs.c, nn, t, k); };
+    const Eigen::VectorXd g = G(x);
+    EXPECT_GT(E(x), 0.0) << ci;
+    EXPECT_LT((g - fd_gradient(E, x, 1e-8)).norm(), 1e-6 * (1 + g.norm())) << ci;
+    EXPECT_LT((Eigen::MatrixXd(self_contact_hessian(cs.X, cs.c, nn, t, k)) - fd_jacobian(G, x)).norm(), 1e-5 * k) << ci;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 4; ++a) sum += g.segment<3>(3 * a);
+    EXPECT_LT(sum.norm(), 1e-12 * (1 + g.norm())) << ci;
+    const double depth = ci == 0 ? t - 0.0005 : t - 0.0008;
+    EXPECT_NEAR(g.head<3>().norm() / std::abs(cs.c(0)), k * depth, 1e-9) << ci;
+    // Beyond the thickness: nothing.
+    Eigen::Matrix<double, 4, 3> far = cs.X;
+    far.row(0) += 0.01 * nn.transpose();
+    if (ci == 1) far.row(1) += 0.01 * nn.transpose();
+    EXPECT_EQ(self_contact_energy(far, cs.c, nn, t, k), 0.0) << ci;
+  }
+}
+
 TEST(Bending, SheetBentToACylinderStoresHalfBKappaSquaredPerArea) {
   // B is the bending rigidity in N·m: a 60 × 60 cm sheet (CGAL meshing, 2 cm edges) rolled
   // onto a cylinder of radius R, about either material axis, stores ½·B·A/R² (within 10 %:

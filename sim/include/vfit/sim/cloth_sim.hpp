@@ -57,6 +57,24 @@ struct SimOptions {
   /// the bust) can no longer pass between two vertices unopposed. Off by default (scenes,
   /// from-scratch drapes); the shape continuation turns it on (ContinuationOptions::edge_contact).
   bool edge_contact = false;
+  /// Cloth self-contact (self_contact.hpp; Bridson, Fedkiw & Anderson 2002, section 7.1, as an
+  /// implicit penalty): a vertex closer than self_thickness (+ how far the pair may move this
+  /// step) to a triangle it is not a corner of, and an edge that close to an edge it shares no
+  /// vertex with, feel self_contact_energy on their separation, normal and weights frozen for
+  /// the step, stiffness k = (the pair's mean mass)·self_contact_rate; frictionless. The matrix
+  /// couples the four vertices: blocks not yet in the sparsity pattern are added and the pattern
+  /// is analysed again (rare once a drape has settled). Off by default; the drape turns it on
+  /// after the sewing (DrapeOptions::sim, `--self-contact`).
+  bool self_contact = false;
+  double self_thickness = 0.002;   ///< m, kept between cloth layers
+  /// 1/s² (N/m per kg): 1e6 holds a layer 10 µm under its own weight, and is stiff enough against
+  /// the sewing's and the continuation's pulls while the implicit step stays well conditioned.
+  double self_contact_rate = 1e6;
+  /// m/s, fastest a pair found closer than self_thickness is eased apart (as max_push_speed for
+  /// the body, but gentler: the seams' merging leaves pairs closer than the thickness, and pushing
+  /// them apart in one step moves their neighbours a lot; measured on the 5 cm T-shirt XL on the
+  /// nine test bodies: 30 crossing pairs at 0.01 m/s, 33 at 0.3 m/s)
+  double self_push_speed = 0.01;
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
   /// Step-length adaptation: a failed step is retried at half the length; after this many
   /// accepted steps in a row the length doubles again, up to dt. (Four: a step that failed once
@@ -106,9 +124,15 @@ private:
   // internal forces, contact and friction, pin filtering, the solve, then accept or roll back.
   bool try_step(double h);
   void gather_contacts(double h);
+  /// Vertex–triangle self-contacts of this step (SimOptions::self_contact), growing the sparsity
+  /// pattern when a pair couples vertices it does not hold yet.
+  void gather_self_contacts(double h);
+  /// The matrix pattern: the model's interactions and `extra` vertex pairs; analysed again.
+  void build_pattern(const std::vector<std::pair<int, int>>& extra);
   void assemble_constant(double h);
   void add_internal_forces(double h, std::vector<double>& values, RowMatrixX3d& f, RowMatrixX3d& Hv) const;
   void add_contact_forces(double h, std::vector<double>& values, RowMatrixX3d& f, RowMatrixX3d& Hv) const;
+  void add_self_contact_forces(double h, std::vector<double>& values, RowMatrixX3d& f, RowMatrixX3d& Hv) const;
   /// Constraint filtering of pinned vertices; z their prescribed velocity change; false if none.
   bool filter_pins(std::vector<double>& values, Eigen::VectorXd& b, Eigen::VectorXd& z) const;
   bool solve_velocity_change(const Eigen::VectorXd& b, Eigen::VectorXd& dv);

@@ -65,6 +65,19 @@ Eigen::Vector3d contact_gradient(const Eigen::Vector3d& x, const Eigen::Vector3d
                                  double thickness, double k, double ramp = 0);
 Eigen::Matrix3d contact_hessian(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Eigen::Vector3d& c,
                                 double thickness, double k, double ramp = 0);
+/// Cloth self-contact (self_contact.hpp; Bridson, Fedkiw & Anderson 2002, section 7.1, as an
+/// implicit penalty) between two points of the cloth whose separation is r = Σ_k c_k x_k over four
+/// vertices (X rows; coefficients c and unit normal n along r frozen for the step): the contact
+/// penalty above applied to r against the plane through the origin,
+/// E = contact_energy(r, n, 0, thickness, k, ramp). Gradient and Hessian by the chain rule with
+/// ∂r/∂x_k = c_k·I.
+double self_contact_energy(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& c, const Eigen::Vector3d& n,
+                           double thickness, double k, double ramp = 0);
+Vector12d self_contact_gradient(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& c, const Eigen::Vector3d& n,
+                                double thickness, double k, double ramp = 0);
+Matrix12d self_contact_hessian(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& c, const Eigen::Vector3d& n,
+                               double thickness, double k, double ramp = 0);
+
 /// The penalty as a function of the depth p into the band alone: energy (J), normal force
 /// magnitude dE/dp (N, also for friction) and stiffness d²E/dp² (N/m).
 double contact_penalty(double depth, double k, double ramp = 0);
