@@ -69,7 +69,7 @@ void add_drape_command(CLI::App& app) {
     if (!a->png.empty()) ensure_parent_dir(a->png);
     if (!a->png.empty()) refuse_overwrite("--png", a->png, {a->pattern, a->body, a->from, a->output});
     const std::string size = a->size.empty() ? patterns::default_size(a->pattern) : a->size;
-    const BodyShape b = body::body_shape(body::read_body(a->body));
+    const body::Body b = body::read_body(a->body);
     const sim::Garment g = sim::make_garment(a->pattern, size, a->edge_cm / 100.0);
     sim::DrapeOptions opt;
     opt.newton = a->integrator == "newton";
@@ -90,7 +90,7 @@ void add_drape_command(CLI::App& app) {
     };
     sim::DrapeResult r;
     if (a->from.empty()) {
-      r = sim::drape(g, b, opt, frame);
+      r = sim::drape(g, body::body_shape(b), opt, frame);
     } else {
       const TriMesh ref_mesh = read_mesh_like(a->from, g.welded_faces, g.welded_vertices(),
                                               "the garment " + g.pattern.garment + " " + size + " at this resolution");
@@ -100,7 +100,7 @@ void add_drape_command(CLI::App& app) {
       if (!ref_side.contains("body")) throw InputError(ref_sidecar, "names no body (write the reference with vfit drape)");
       const body::Body ref_body = body::read_body(ref_side["body"].get<std::string>());
       const sim::DrapeReference ref = sim::reference_from_positions(g, ref_mesh.V, ref_body.skin, opt);
-      r = sim::drape_from(g, ref, b, opt, frame);
+      r = sim::drape_from(g, ref, b.skin, opt, frame);
     }
     bar.finish();
     write_mesh(a->output, r.garment);

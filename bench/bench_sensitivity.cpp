@@ -92,8 +92,7 @@ int main(int argc, char** argv) {
     ref = sim::make_drape_reference(g, body::body_shape(body::BodyModel::shipped().build({})), opt);
   }
   auto drape = [&](const body::Body& b) {
-    const BodyShape s = body::body_shape(b);
-    return from_scratch ? sim::drape(g, s, opt) : sim::drape_from(g, *ref, s, opt);
+    return from_scratch ? sim::drape(g, body::body_shape(b), opt) : sim::drape_from(g, *ref, b.skin, opt);
   };
   struct Row {
     std::string id;

@@ -107,9 +107,10 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
   r.split = rec.split;
   r.size_class = body::to_string(rec.size);
   try {
-    const BodyShape b = body::body_shape(body::load_dataset_body(bodies, rec));
+    const body::Body b = body::load_dataset_body(bodies, rec);
+    // The continuation needs the skin only; placing from scratch needs the landmarks too.
     const sim::DrapeResult d =
-        reference ? sim::drape_from(garment, *reference, b, opt.drape) : sim::drape(garment, b, opt.drape);
+        reference ? sim::drape_from(garment, *reference, b.skin, opt.drape) : sim::drape(garment, body::body_shape(b), opt.drape);
     r.wall_time = d.wall_time;
     r.max_seam_gap = d.max_seam_gap;
     r.penetrations = d.penetrations;

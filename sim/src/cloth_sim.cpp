@@ -366,7 +366,9 @@ void ClothSimulator::add_self_contact_forces(double h, std::vector<double>& valu
     double mass = 0;
     for (int a = 0; a < 4; ++a) mass += 0.5 * std::abs(cw[a]) * m_model.mass(v[a]);
     const double k = mass * m_opt.self_contact_rate;
-    const Eigen::Vector3d g = -k * std::max(0.0, offset - separation) * sc.normal;
+    // ∂E/∂r of self_contact_energy (zero until the pair is in the band); its stiffness k·nnᵀ is
+    // kept for a pair only predicted to enter, where the penalty's own Hessian is still zero.
+    const Eigen::Vector3d g = contact_gradient(r, sc.normal, Eigen::Vector3d::Zero(), offset, k);
     const Eigen::Matrix3d H = k * sc.normal * sc.normal.transpose();
     const Eigen::Vector3d Hvr = H * vr;
     for (int a = 0; a < 4; ++a) {

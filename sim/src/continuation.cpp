@@ -103,14 +103,14 @@ DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& X,
   return ref;
 }
 
-DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const BodyShape& target, const DrapeOptions& opt,
+DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMesh& target, const DrapeOptions& opt,
                        const std::function<void(const char*, const ClothStepper&)>& frame) {
   const auto t0 = Clock::now();
   const Garment& c = ref.continued;
   if (ref.garment.rows() != c.welded_vertices())
     throw Error("reference drape has " + std::to_string(ref.garment.rows()) + " vertices; the continued (welded) garment " +
                 std::to_string(c.welded_vertices()));
-  if (ref.body.V.rows() != target.skin.V.rows() || ref.body.F.rows() != target.skin.F.rows())
+  if (ref.body.V.rows() != target.V.rows() || ref.body.F.rows() != target.F.rows())
     throw Error("reference body and target body have different topologies");
   const bool coarse_to_fine = c.rest.rows() != g.rest.rows();
   if (c.pattern.garment != g.pattern.garment || (!coarse_to_fine && c.faces != g.faces))
@@ -121,13 +121,13 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const BodySh
 
   // The simulation runs in the target's centroid frame, the reference centred on its own body's
   // centroid: the morph carries shape only, and a shifted body gets the same drape, shifted.
-  const Eigen::RowVector3d centre = target.skin.V.colwise().mean(), ref_centre = ref.body.V.colwise().mean();
+  const Eigen::RowVector3d centre = target.V.colwise().mean(), ref_centre = ref.body.V.colwise().mean();
   const RowMatrixX3d ref_body = ref.body.V.rowwise() - ref_centre, ref_garment = ref.garment.rowwise() - ref_centre;
-  const TriMesh target_skin{target.skin.V.rowwise() - centre, target.skin.F};
+  const TriMesh target_skin{target.V.rowwise() - centre, target.F};
   // Morph the body from the reference to the target with the cloth in contact.
   const ClothModel model = make_cloth_model(c.rest, c.faces, c.grain, c.fabric, c.stitches, opt.stitch_stiffness);
   const SewnModel sewn = sew_model(model, c.rest, c.fabric);
-  auto collider = std::make_unique<MeshCollider>(TriMesh{ref_body, target.skin.F});
+  auto collider = std::make_unique<MeshCollider>(TriMesh{ref_body, target.F});
   if (sewn.welding.count != c.welded_vertices() || sewn.welding.of != c.welding.of)
     throw Error("internal: the sewn model's welding differs from the garment's");
   ClothSimulator sim(sewn.model, ref_garment, {collider.get()}, stepper_options(opt, c.fabric));
@@ -136,7 +136,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const BodySh
   for (int k = 1; k <= stages; ++k) {
     const double t = static_cast<double>(k) / stages;
     auto next = k == stages ? std::make_unique<MeshCollider>(target_skin)
-                            : std::make_unique<MeshCollider>(TriMesh{(1 - t) * ref_body + t * target_skin.V, target.skin.F});
+                            : std::make_unique<MeshCollider>(TriMesh{(1 - t) * ref_body + t * target_skin.V, target.F});
     sim.set_colliders({next.get()});
     collider = std::move(next);
     for (int s = 0; s < opt.continuation.steps_per_stage; ++s) {

@@ -162,11 +162,12 @@ RowMatrixX3d place_garment(const Garment& g, const BodyShape& b, const Placement
     auto out = X.middleRows(offsets[p], P.rows());
     const patterns::Placement& where = panel.placement;
     try {
-      switch (placement_strategy(where.wrap)) {
+      const PlacementStrategy strategy = placement_strategy(where.wrap);
+      switch (strategy) {
         case PlacementStrategy::TorsoWrapFront:
         case PlacementStrategy::TorsoWrapBack:
-          place_torso_wrap(P, placement_strategy(where.wrap) == PlacementStrategy::TorsoWrapFront ? 1.0 : -1.0,
-                           panel_top(where, b, frame), frame, opt.torso, out);
+          place_torso_wrap(P, strategy == PlacementStrategy::TorsoWrapFront ? 1.0 : -1.0, panel_top(where, b, frame), frame,
+                           opt.torso, out);
           break;
         case PlacementStrategy::LimbTube: {
           const auto axis = opt.limb.axes.find(where.region);

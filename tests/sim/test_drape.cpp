@@ -180,7 +180,7 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   for (int k : {0, 2}) {
     const auto& rec = bodies().bodies[k];
     const BodyShape b = body::body_shape(body::BodyModel::shipped().build(rec.params));
-    const sim::DrapeResult r = sim::drape_from(g, ref, b, opt);
+    const sim::DrapeResult r = sim::drape_from(g, ref, b.skin, opt);
     EXPECT_TRUE(r.converged) << rec.id << ": net motion " << 1000 * r.draping.window_speed << " mm/s";
     EXPECT_EQ(r.max_seam_gap, 0.0);
     EXPECT_EQ(r.penetrations, 0) << rec.id;
@@ -195,7 +195,7 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
     EXPECT_GT((r.garment.V - ref.garment).rowwise().norm().mean(), 0.002);
     if (k == 2) {
       const Eigen::Vector3d d(0.02, 0.01, -0.03);
-      const sim::DrapeResult rs = sim::drape_from(g, ref, translated(b, d), opt);
+      const sim::DrapeResult rs = sim::drape_from(g, ref, translated(b, d).skin, opt);
       // Measured 2.7e-6 m: rounding differences of the shifted coordinates, amplified by the drape.
       EXPECT_LT(((rs.garment.V.rowwise() - d.transpose()) - r.garment.V).cwiseAbs().maxCoeff(), 1e-5);
     }
@@ -203,5 +203,5 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   // A reference of another garment or body topology is refused.
   sim::DrapeReference bad = ref;
   bad.garment = ref.garment.topRows(10);  // from ref: assigning a block of itself would read freed memory (ASan)
-  EXPECT_THROW(sim::drape_from(g, bad, body::body_shape(body::BodyModel::shipped().build({})), opt), Error);
+  EXPECT_THROW(sim::drape_from(g, bad, body::BodyModel::shipped().build({}).skin, opt), Error);
 }

@@ -49,9 +49,10 @@ DrapeReference make_drape_reference(const Garment& g, const BodyShape& reference
 DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& positions, const TriMesh& body,
                                         const DrapeOptions& options = {});
 
-/// Drapes `g` on `target` by continuation from `reference` (made for `g` with the same options).
+/// Drapes `g` on the body whose skin is `target` by continuation from `reference` (made for `g`
+/// with the same options). The continuation needs the skin only (no landmarks: nothing is placed).
 /// Throws Error when the reference does not fit the garment (vertex count) or the body (topology).
-DrapeResult drape_from(const Garment& g, const DrapeReference& reference, const BodyShape& target,
+DrapeResult drape_from(const Garment& g, const DrapeReference& reference, const TriMesh& target,
                        const DrapeOptions& options = {},
                        const std::function<void(const char*, const ClothStepper&)>& frame = {});
 
