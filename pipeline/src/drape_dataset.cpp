@@ -76,7 +76,7 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
           {"accept_seam_gap_mm", g.value("accept_seam_gap_mm", 2.0)}, {"accept_penetrating", g.value("accept_penetrating", 0)},
           {"rest", g.value("rest", nlohmann::json())}, {"mode", g.value("mode", std::string("from_scratch"))},
           {"continuation", g.value("continuation", nlohmann::json())}, {"welded", g.value("welded", false)},
-          {"self_contact", g.value("self_contact", false)}};
+          {"self_contact", g.value("self_contact", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())}};
 }
 
 void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
@@ -217,6 +217,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"faces", garment.welded_faces.rows()},
                       {"welded", true},
                       {"fabric", garment.fabric.name},
+                      {"fabric_parameters", sim::to_json(garment.fabric)},
                       {"bodies", opt.bodies.string()},
                       {"accept_seam_gap_mm", 1000 * opt.accept_seam_gap},
                       {"accept_penetrating", opt.accept_penetrating},

@@ -244,7 +244,7 @@ void ClothSimulator::add_internal_forces(double h, std::vector<double>& values, 
     const Vector6d gr = spring_gradient(xi, xj, s.rest, s.k, s.k2, s.limit, s.compression);
     f.row(s.i) -= gr.head<3>().transpose();
     f.row(s.j) -= gr.tail<3>().transpose();
-    const Eigen::Matrix3d H = spring_hessian_block(xi, xj, s.rest, s.k, true, s.k2, s.limit, s.compression);
+    const Eigen::Matrix3d H = spring_hessian_block(xi, xj, s.rest, s.k, true, s.k2, s.limit, s.compression, true);
     const Eigen::RowVector3d dv = (H * (m_v.row(s.i) - m_v.row(s.j)).transpose()).transpose();
     Hv.row(s.i) += dv;
     Hv.row(s.j) -= dv;

@@ -48,4 +48,14 @@ std::pair<double, double> ClothStepper::strain() const {
   return {mx, model().springs.empty() ? 0.0 : sum / model().springs.size()};
 }
 
+std::pair<double, double> ClothStepper::compression() const {
+  double mx = 0, sum = 0;
+  for (const auto& s : model().springs) {
+    const double e = std::max(0.0, s.rest - (positions().row(s.i) - positions().row(s.j)).norm()) / s.rest;
+    mx = std::max(mx, e);
+    sum += e;
+  }
+  return {mx, model().springs.empty() ? 0.0 : sum / model().springs.size()};
+}
+
 }  // namespace vfit::sim

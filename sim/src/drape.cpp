@@ -92,6 +92,7 @@ void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const
   r.edges_through = count_edges_through(r.garment, body);
   r.self_intersections = count_self_intersections(r.garment);
   std::tie(r.max_strain, r.mean_strain) = sim.strain();
+  std::tie(r.max_compression, r.mean_compression) = sim.compression();
 }
 
 std::optional<Garment> coarse_garment(const Garment& g, const DrapeOptions& opt) {
@@ -273,6 +274,8 @@ nlohmann::json to_json(const DrapeResult& r) {
                       {"self_intersecting_triangle_pairs", r.self_intersections},
                       {"max_strain", r.max_strain},
                       {"mean_strain", r.mean_strain},
+                      {"max_compression", r.max_compression},
+                      {"mean_compression", r.mean_compression},
                       {"wall_time_s", r.wall_time},
                       {"sewing", to_json(r.sewing)},
                       {"draping", to_json(r.draping)}};

@@ -33,17 +33,28 @@ Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, d
 }
 
 Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
-                                     bool project, double k2, double limit, double compression) {
+                                     bool project, double k2, double limit, double compression, bool bound_compression) {
   const Eigen::Vector3d d = xi - xj;
   const double l = d.norm();
   if (rest == 0.0 || l == 0.0) return k * Eigen::Matrix3d::Identity();
-  if (l < rest) k *= compression;
+  // The force of a compressed spring is compression·k·(l − L) (kf); with bound_compression its
+  // axial stiffness is the tensile k at the rest length, blending (smoothstep) down to the true
+  // compression·k at compression_bound_strain and beyond: an upper bound (energies.hpp).
+  const double kf = l < rest ? compression * k : k;
+  if (l < rest) {
+    double share = 0;
+    if (bound_compression) {
+      const double u = std::min(1.0, (rest - l) / (compression_bound_strain * rest));
+      share = 1 - u * u * (3 - 2 * u);
+    }
+    k *= compression + (1 - compression) * share;
+  }
   const Eigen::Vector3d u = d / l;
   const Eigen::Matrix3d uu = u * u.transpose();
   const double L2 = (1 + limit) * rest;
   const bool stiff = k2 > 0 && l > L2;
   double axial = k + (stiff ? k2 : 0.0);
-  double transverse = k * (1.0 - rest / l) + (stiff ? k2 * (1.0 - L2 / l) : 0.0);
+  double transverse = kf * (1.0 - rest / l) + (stiff ? k2 * (1.0 - L2 / l) : 0.0);
   if (project) transverse = std::max(0.0, transverse);
   return axial * uu + transverse * (Eigen::Matrix3d::Identity() - uu);
 }

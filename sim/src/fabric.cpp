@@ -32,4 +32,19 @@ Fabric load_fabric(const std::string& name) {
   return f;
 }
 
+nlohmann::json to_json(const Fabric& f) {
+  return {{"name", f.name},
+          {"density_kg_per_m2", f.density},
+          {"stretch_warp_N_per_m", f.stretch_warp},
+          {"stretch_weft_N_per_m", f.stretch_weft},
+          {"shear_N_per_m", f.shear},
+          {"bending_N_m", f.bending},
+          {"damping_per_s", f.damping},
+          {"friction", f.friction},
+          {"thickness_m", f.thickness},
+          {"stretch_limit", f.stretch_limit},
+          {"stiffening", f.stiffening},
+          {"compression", f.compression}};
+}
+
 }  // namespace vfit::sim

@@ -52,6 +52,22 @@ TEST(ClothSim, FreeFallMatchesTheAnalyticSolution) {
   EXPECT_LT(sim.strain().first, 1e-9);
 }
 
+// ClothStepper::compression: a sheet squeezed to 90 % along x has its x springs compressed by
+// 10 % (the largest) and none stretched; the mean lies between 0 and 10 %.
+TEST(ClothSim, ReportsTheCompressionOfItsSprings) {
+  const Sheet s = sheet(0.2, 0.04);
+  RowMatrixX3d x0 = s.V;
+  x0.col(0) *= 0.9;
+  SimOptions o;
+  o.gravity.setZero();
+  ClothSimulator sim(make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey")), x0, {}, o);
+  const auto [max_c, mean_c] = sim.compression();
+  EXPECT_NEAR(max_c, 0.1, 1e-9);
+  EXPECT_GT(mean_c, 0.01);
+  EXPECT_LT(mean_c, 0.1);
+  EXPECT_EQ(sim.strain().first, 0.0);
+}
+
 TEST(ClothSim, EnergyDoesNotIncreaseUnderDampingWithoutExternalForces) {
   const Sheet s = sheet(0.2, 0.04);
   RowMatrixX3d x0 = s.V;

@@ -216,3 +216,32 @@ TEST(Bending, SheetBentToACylinderStoresHalfBKappaSquaredPerArea) {
       EXPECT_NEAR(E / (0.5 * fab.bending * 0.36 / (R * R)), 1.0, 0.1) << "axis " << axis << ", R " << R;
     }
 }
+
+// The stepper's spring Hessian with a soft compression (bound_compression): along the spring
+// it keeps the tensile k at the rest length, blends down (continuously) to the true
+// compression·k at compression_bound_strain, and is the true one beyond; the force is the
+// true law throughout. Without the bound, a released sheet of the knit (compression 0.001)
+// gains energy in one step (ClothSim.EnergyDoesNotIncreaseUnderDampingWithoutExternalForces).
+TEST(SpringHessian, BoundedCompressionIsAnUpperBoundNearTheRestLength) {
+  const double k = 100, rest = 0.02, c = 0.001;
+  auto axial = [&](double strain, bool bound) {
+    const Eigen::Vector3d a(0, 0, 0), b((1 + strain) * rest, 0, 0);
+    return spring_hessian_block(a, b, rest, k, true, 0, 0, c, bound)(0, 0);
+  };
+  EXPECT_NEAR(axial(-1e-9, true), k, 1e-3);
+  EXPECT_NEAR(axial(-1e-9, false), c * k, 1e-9);
+  EXPECT_NEAR(axial(-compression_bound_strain, true), c * k, 1e-9);
+  EXPECT_NEAR(axial(-2 * compression_bound_strain, true), c * k, 1e-9);
+  EXPECT_NEAR(axial(0.01, true), k, 1e-9);  // tension: unchanged
+  double previous = axial(-1e-9, true);
+  for (int i = 1; i <= 30; ++i) {
+    const double s = -compression_bound_strain * i / 30.0, v = axial(s, true);
+    EXPECT_LE(v, previous + 1e-12) << s;    // falls monotonically…
+    EXPECT_GE(v, axial(s, false) - 1e-12);  // …staying above the true stiffness
+    EXPECT_LT(previous - v, 0.1 * k) << s;  // continuously (a step of at most a tenth of k per 0.1 % strain)
+    previous = v;
+  }
+  // The force stays the true compressive law c·k·(l − L).
+  const Eigen::Vector3d a(0, 0, 0), b(0.99 * rest, 0, 0);
+  EXPECT_NEAR(spring_gradient(a, b, rest, k, 0, 0, c).head<3>().norm(), c * k * 0.01 * rest, 1e-15);
+}

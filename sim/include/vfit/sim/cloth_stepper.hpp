@@ -40,6 +40,9 @@ public:
   double max_stitch_gap() const;        ///< m
   /// Largest and mean stretch max(0, l − L)/L over springs (compression is buckling, not strain).
   std::pair<double, double> strain() const;
+  /// Compression of the stretch and shear springs: the largest and the mean compressive strain
+  /// (1 − l/L where l < L, else 0), fractions.
+  std::pair<double, double> compression() const;
 
 protected:
   /// Write access to the state, for set_state.

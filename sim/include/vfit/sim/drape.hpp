@@ -142,6 +142,7 @@ struct DrapeResult {
   int edges_through = 0;    ///< garment edges that meet the body surface (count_edges_through)
   int self_intersections = 0;  ///< intersecting triangle pairs of the welded garment (self_intersections.hpp)
   double max_strain = 0, mean_strain = 0;
+  double max_compression = 0, mean_compression = 0;  ///< ClothStepper::compression, fractions
   double wall_time = 0;     ///< s
 };
 

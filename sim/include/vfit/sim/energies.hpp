@@ -6,7 +6,14 @@
 ///
 /// - Spring (stretch, shear, stitches): E = ½ k (|xi − xj| − L)², k in N/m, L in m. Its Hessian
 ///   can be projected to positive semi-definite by dropping the negative transverse term of a
-///   compressed spring (Choi & Ko 2002), which keeps the implicit system SPD.
+///   compressed spring (Choi & Ko 2002), which keeps the implicit system SPD. With a soft
+///   compression (below), the implicit stepper's Hessian also keeps the tensile k along a spring
+///   compressed by less than compression_bound_strain, blending to the true stiffness there
+///   (`bound_compression`; the static solve, which has a line search, uses the true one): an
+///   upper bound of its stiffness, so that one linearised implicit step cannot overshoot when
+///   a spring crosses its rest length and meets the 1000× stiffer tension
+///   (measured with the true compressive stiffness in the matrix: a released sheet's energy
+///   rose 3.6× in one step, ClothSim.EnergyDoesNotIncreaseUnderDampingWithoutExternalForces).
 /// - Quadratic bending (Bergou, Wardetzky, Harmon, Zorin & Grinspun 2006, "A quadratic bending
 ///   model for inextensible surfaces"): for each interior edge with vertices (x0, x1) and
 ///   opposite vertices x2, x3, E = ½ · B/c · 3/(A0 + A1) · |Σ_i K_i x_i|² with cotangent weights K
@@ -46,9 +53,17 @@ Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, d
 /// d²E/d(xi, xj)², optionally projected to positive semi-definite.
 Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, bool project,
                         double k2 = 0, double limit = 0, double compression = 1);
-/// The 3×3 block H such that the spring Hessian is [H −H; −H H].
+/// The 3×3 block H such that the spring Hessian is [H −H; −H H]. With `bound_compression` a
+/// compressed spring near its rest length keeps the tensile k along its axis, blending down to
+/// the true compression·k at compression_bound_strain (an upper bound of its stiffness where a
+/// step may carry it into tension, for the one-Newton-step integrator; see the file comment).
+/// (3 %: measured on the main job's 5 cm drapes with both fabrics at 0.001, the tensile k over all compressions left 2 of
+/// the 33 dress M drapes creeping at 1.5 mm/s after 20 s; 1 % gave a noisier T-shirt, slider
+/// nudge 0.75 / 6.1 mm mean / max against 0.59 / 3.5 mm at 3 %.)
+inline constexpr double compression_bound_strain = 0.03;
 Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
-                                     bool project, double k2 = 0, double limit = 0, double compression = 1);
+                                     bool project, double k2 = 0, double limit = 0, double compression = 1,
+                                     bool bound_compression = false);
 
 /// Quadratic-bending weights of an edge stencil from rest positions (2D material space or 3D):
 /// returns K (length 4) scaled so that E = ½ · |Σ K_i x_i|² already includes B/c·3/(A0+A1).

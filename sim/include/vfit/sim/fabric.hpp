@@ -3,6 +3,8 @@
 /// Fabric presets: measured physical parameters kept as data files (`data/fabrics/*.json`),
 /// after the cloth database of Wang, Ramamoorthi & O'Brien 2011 shipped with ARCSim.
 #include <filesystem>
+#include <nlohmann/json.hpp>
+
 #include <string>
 
 namespace vfit::sim {
@@ -25,5 +27,8 @@ struct Fabric {
 /// Loads `name` from data_dir()/fabrics/<name>.json, or a path to a JSON file. Throws
 /// InputError naming the file for a missing file, a missing key or a non-positive value.
 Fabric load_fabric(const std::string& name_or_path);
+
+/// The fabric's parameters under the keys of its file (units in the key names), for sidecars.
+nlohmann::json to_json(const Fabric& f);
 
 }  // namespace vfit::sim
