@@ -57,9 +57,9 @@ Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, do
 /// compressed spring near its rest length keeps the tensile k along its axis, blending down to
 /// the true compression·k at compression_bound_strain (an upper bound of its stiffness where a
 /// step may carry it into tension, for the one-Newton-step integrator; see the file comment).
-/// (3 %: measured on the main job's 5 cm drapes with both fabrics at 0.001, the tensile k over all compressions left 2 of
-/// the 33 dress M drapes creeping at 1.5 mm/s after 20 s; 1 % gave a noisier T-shirt, slider
-/// nudge 0.75 / 6.1 mm mean / max against 0.59 / 3.5 mm at 3 %.)
+/// (3 %: measured on the main job's 5 cm drapes with both fabrics at 0.001, the tensile k over
+/// all compressions left 2 of the 33 dress M drapes creeping at 1.5 mm/s after 20 s; 1 % gave a
+/// noisier T-shirt, slider nudge 0.75 / 6.1 mm mean / max against 0.59 / 3.5 mm at 3 %.)
 inline constexpr double compression_bound_strain = 0.03;
 Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
                                      bool project, double k2 = 0, double limit = 0, double compression = 1,
