@@ -145,12 +145,25 @@ PYBIND11_MODULE(vfit, m) {
       "Writes the rule as an .npz readable by numpy alone (docs/rule-npz.md has a reference predictor).");
 
   py::class_<refine::Refiner>(m, "Refiner", "DRAPE-style interpenetration removal for one garment topology.")
-      .def(py::init([](const RowMatrixX3i& faces, double clearance) {
+      .def(py::init([](const RowMatrixX3i& faces, double clearance, double w_penetration, double w_smoothness, double w_damping,
+                       int iterations, bool edge_points, double point_clearance) {
              refine::RefineOptions o;
              o.clearance = clearance;
+             o.w_penetration = w_penetration;
+             o.w_smoothness = w_smoothness;
+             o.w_damping = w_damping;
+             o.iterations = iterations;
+             o.edge_points = edge_points;
+             o.point_clearance = point_clearance;
              return refine::Refiner(faces, body::BodyModel::shipped().faces(), o);
            }),
-           py::arg("garment_faces"), py::arg("clearance") = refine::RefineOptions{}.clearance)
+           py::arg("garment_faces"), py::arg("clearance") = refine::RefineOptions{}.clearance,
+           py::arg("w_penetration") = refine::RefineOptions{}.w_penetration,
+           py::arg("w_smoothness") = refine::RefineOptions{}.w_smoothness, py::arg("w_damping") = refine::RefineOptions{}.w_damping,
+           py::arg("iterations") = refine::RefineOptions{}.iterations, py::arg("edge_points") = refine::RefineOptions{}.edge_points,
+           py::arg("point_clearance") = refine::RefineOptions{}.point_clearance,
+           "The refiner of one garment topology (RefineOptions: clearance in m, the three weights of DRAPE's energy, "
+           "least-squares solves, contact points on the edge midpoints too and their clearance in m).")
       .def(
           "refine",
           [](refine::Refiner& r, const CRef3d& body, const CRef3d& garment) {

@@ -148,8 +148,10 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
   if (!Yhat.allFinite()) throw InputError("refine: non-finite garment positions");
   if (!body.allFinite()) throw InputError("refine: non-finite body positions");
   const RefineOptions& o = m->opt;
-  const double reach = o.clearance;
+  const double reach = std::max(o.clearance, o.point_clearance);
   const int nq = static_cast<int>(m->S.rows());
+  // ε of contact point q: the vertices' clearance, or the edge and face points' own.
+  auto eps = [&](int q) { return q < m->nv ? o.clearance : o.point_clearance; };
   RefineResult r;
   r.garment = Yhat;
   auto tq = Clock::now();
@@ -210,7 +212,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     r.close_before += px.distance[i] < o.clearance;
   }
   int close_points = 0;
-  for (int q = 0; q < nq; ++q) close_points += px.distance[q] < o.clearance;
+  for (int q = 0; q < nq; ++q) close_points += px.distance[q] < eps(q);
   r.close_points_before = close_points;
   if (close_points == 0) {
     r.time = seconds_since(t0);
@@ -229,8 +231,8 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     bool changed = false, inside = false;
     for (int q = 0; q < nq; ++q) {
       inside |= px.distance[q] < 0;
-      if (px.distance[q] < o.clearance) {
-        T.row(q) = px.point.row(q) + o.clearance * px.normal.row(q);
+      if (px.distance[q] < eps(q)) {
+        T.row(q) = px.point.row(q) + eps(q) * px.normal.row(q);
         changed |= !active[q];
         active[q] = 1;
       } else if (active[q]) {
@@ -285,9 +287,9 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       Eigen::VectorXd length = Eigen::VectorXd::Zero(m->nv);
       bool any = false;
       for (int q = 0; q < nq; ++q) {
-        if (!(px.distance[q] < o.clearance)) continue;
+        if (!(px.distance[q] < eps(q))) continue;
         any = true;
-        const double d = o.clearance - px.distance[q];
+        const double d = eps(q) - px.distance[q];
         for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m->S, q); it; ++it)
           if (d > length(it.col())) {
             length(it.col()) = d;
@@ -319,14 +321,14 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       // Within rounding, a point just pushed out to ε reads as at ε: not moved again.
       for (size_t k = 0; k < moved.size(); ++k) {
         const int q = moved[k];
-        if (wanted[k] < o.clearance && px.distance[q] > o.clearance - 1e-9) px.distance[q] = std::max(px.distance[q], o.clearance);
+        if (wanted[k] < eps(q) && px.distance[q] > eps(q) - 1e-9) px.distance[q] = std::max(px.distance[q], eps(q));
       }
     }
   }
   for (int i = 0; i < m->nv; ++i) r.inside_after += px.distance[i] < 0;
   for (int q = 0; q < nq; ++q) {
     r.active += active[q];
-    r.close_points_after += px.distance[q] < o.clearance;
+    r.close_points_after += px.distance[q] < eps(q);
   }
   r.time = seconds_since(t0);
   return r;

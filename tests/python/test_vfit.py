@@ -92,6 +92,12 @@ def test_refiner_takes_the_garment_out_of_the_body(trained):
     refined, before, after = vfit.Refiner(rule.faces).refine(body.vertices, g_in)
     assert before > 0 and after < before
     assert refined.shape == g.shape
+    # The options reach the refiner: vertices alone, or a larger clearance, give another answer.
+    alone, _, after_alone = vfit.Refiner(rule.faces, edge_points=False).refine(body.vertices, g_in)
+    wider, _, _ = vfit.Refiner(rule.faces, clearance=0.006, point_clearance=0.006).refine(body.vertices, g_in)
+    assert after_alone <= after + 5
+    assert np.abs(alone - refined).max() > 1e-5
+    assert np.linalg.norm(wider - g_in, axis=1).sum() > np.linalg.norm(refined - g_in, axis=1).sum()
 
 
 def test_dataset_reads_as_arrays(trained):

@@ -148,6 +148,7 @@ TEST(Refiner, EachWeightPullsTowardsItsOwnTerm) {
   auto run = [&](double wp, double ws, double wd) {
     refine::RefineOptions o;
     o.iterations = 1;  // one solve: the same active set in every variant
+    o.edge_points = false;  // the residual below is the vertex term's (edge points have their own ε)
     o.w_penetration = wp;
     o.w_smoothness = ws;
     o.w_damping = wd;
@@ -167,6 +168,44 @@ TEST(Refiner, EachWeightPullsTowardsItsOwnTerm) {
     return r;
   };
   EXPECT_LT(residual(pen), residual(base));
+}
+
+// RefineOptions::point_clearance: the vertices end at least `clearance` from the body, the edge
+// midpoints at least `point_clearance` (exact distances from the AABB tree): a planted dent
+// refined with the midpoints' ε at 1.5 mm and at 3 mm.
+TEST(Refiner, EdgePointsKeepTheirOwnClearance) {
+  const auto& s = scene();
+  const RowMatrixX3d Y = s.dented();
+  const sim::MeshCollider collider(s.body.skin);
+  auto refine_with = [&](double point_clearance) {
+    refine::RefineOptions o;
+    o.point_clearance = point_clearance;
+    return refine::Refiner(s.garment.F, s.body.skin.F, o).refine(s.body.skin.V, Y).garment;
+  };
+  auto distance = [&](const Eigen::Vector3d& p) {
+    sim::Contact c;
+    return collider.query(p, 1.0, c) ? c.distance : 1.0;
+  };
+  auto min_distances = [&](const RowMatrixX3d& X) {
+    double dv = 1, de = 1;
+    for (int i = 0; i < X.rows(); ++i) dv = std::min(dv, distance(X.row(i).transpose()));
+    for (int f = 0; f < s.garment.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d m = 0.5 * (X.row(s.garment.F(f, k)) + X.row(s.garment.F(f, (k + 1) % 3))).transpose();
+        de = std::min(de, distance(m));
+      }
+    return std::make_pair(dv, de);
+  };
+  const RowMatrixX3d low = refine_with(0.0015), full = refine_with(0.003);
+  const auto [v_low, e_low] = min_distances(low);
+  const auto [v_full, e_full] = min_distances(full);
+  std::printf("closest vertex / edge midpoint: %.2f / %.2f mm (midpoint ε 1.5 mm), %.2f / %.2f mm (3 mm)\n", 1000 * v_low,
+              1000 * e_low, 1000 * v_full, 1000 * e_full);
+  EXPECT_GT(v_low, 0.003 - 1e-4);
+  EXPECT_GT(v_full, 0.003 - 1e-4);
+  EXPECT_GT(e_low, 0.0015 - 1e-4);
+  EXPECT_GT(e_full, 0.0025);  // the projection's ten rounds leave a few midpoints short of 3 mm
+  EXPECT_LT(e_low, e_full) << "the lower midpoint clearance is used";
 }
 
 TEST(Refiner, BadInputsAreRejected) {

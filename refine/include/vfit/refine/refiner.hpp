@@ -51,6 +51,12 @@ struct RefineOptions {
   /// carried to full resolution); with edge midpoints 7 / 9 / 0 / 0; with face centroids as well
   /// 5 / 9 / 0 / 0 at 1.5× the time. On today's edge-contact drapes: 4 / 11 / 0 / 0.
   bool edge_points = true;
+  /// ε of the edge midpoints and face centroids, m. Below the vertices' clearance: on a convex
+  /// body feature a straight garment edge's midpoint lies inside its vertices' offset surface by
+  /// the edge's sagitta (a 5 cm edge over a 6 cm radius: 5 mm), so holding it at the full ε lifts
+  /// the garment off the shoulders by that much (the simulator's softer contact lets a midpoint
+  /// sink into its band).
+  double point_clearance = 0.0015;
   bool face_points = false;  ///< the centroid of every face as well
 };
 
