@@ -18,6 +18,11 @@ void add_refine_options(CLI::App& cmd, refine::RefineOptions& o) {
   cmd.add_option("--clearance-mm", o.clearance, "clearance ε kept from the body, mm")
       ->transform(thousandths(0.0, 50.0))
       ->default_str(std::to_string(1000 * o.clearance).substr(0, 3));
+  cmd.add_option("--point-clearance-mm", o.point_clearance,
+                 "clearance kept by the edge midpoints and face centroids, mm (below the vertices' own: over a convex "
+                 "shoulder a straight edge's midpoint lies inside its vertices' offset surface)")
+      ->transform(thousandths(0.0, 50.0))
+      ->default_str(std::to_string(1000 * o.point_clearance).substr(0, 3));
   cmd.add_option("--w-penetration", o.w_penetration, "weight of the penetration term")->capture_default_str()->check(above(0.0, 1e12));
   cmd.add_option("--w-smoothness", o.w_smoothness, "weight of the smoothness term")->capture_default_str()->check(in_range(0.0, 1e12));
   cmd.add_option("--w-damping", o.w_damping, "weight of the damping term")->capture_default_str()->check(above(0.0, 1e12));
