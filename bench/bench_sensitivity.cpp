@@ -12,6 +12,9 @@
 // With --drapes (a `vfit dataset` folder of the same garment, size and meshing), the dataset's
 // cached reference drape and its drapes of the test bodies are the unperturbed drapes (as the
 // dataset's bodies, read from their meshes), so only the three variants are draped.
+// The model knobs (--compression, --friction, --dt, --slip-speed, --rest-speed,
+// --no-equilibrium, --eq-tol, --eq-iters) change the drape of every variant and of the
+// reference, to study where the noise comes from; --dump DIR keeps every drape (.npy) to look at.
 #include "vfit/body/body_shape.hpp"
 #include "vfit/body/body_dataset.hpp"
 #include "vfit/core/sidecar.hpp"
@@ -66,6 +69,24 @@ int main(int argc, char** argv) {
   app.add_option("--drapes", drapes,
                  "a vfit dataset folder of this garment, size and meshing: its reference and its drapes of the bodies "
                  "are the unperturbed drapes (continued drapes only)");
+  // Model knobs, to study where the noise comes from (defaults: the shipped settings).
+  double compression = -1, friction = -1;
+  double dt = sim::DrapeOptions{}.sim.dt, slip_speed = sim::DrapeOptions{}.sim.friction_slip_speed;
+  double rest_speed = sim::DrapeOptions{}.rest.rest_speed, eq_tol = sim::DrapeOptions{}.equilibrium_tolerance;
+  int eq_iters = sim::DrapeOptions{}.equilibrium_iterations;
+  bool no_equilibrium = false;
+  std::string dump;
+  app.add_option("--compression", compression,
+                 "override the fabric's compressive / tensile stiffness ratio (default: the fabric file's)");
+  app.add_option("--friction", friction, "override the fabric's Coulomb friction coefficient (default: the fabric file's)");
+  app.add_option("--dt", dt, "implicit step while continuing, s")->capture_default_str();
+  app.add_option("--slip-speed", slip_speed, "friction: tangential speed below which a vertex sticks, m/s")->capture_default_str();
+  app.add_option("--rest-speed", rest_speed, "rest rule speed once the fixed settle is over, m/s")->capture_default_str();
+  app.add_flag("--no-equilibrium", no_equilibrium, "skip the static-equilibrium finish");
+  app.add_option("--eq-tol", eq_tol, "static finish tolerance, share of a vertex's weight")->capture_default_str();
+  app.add_option("--eq-iters", eq_iters, "static finish: most Newton iterations")->capture_default_str();
+  app.add_option("--dump", dump,
+                 "write every drape's positions (m) to DIR/ID_K.npy, K = 0 unperturbed, 1 x + 0.01 mm, 2 x + 0.5 mm, 3 nudged");
   CLI11_PARSE(app, argc, argv);
   set_blas_threads(1);
 
@@ -74,12 +95,28 @@ int main(int argc, char** argv) {
   for (const auto& r : ds.bodies) {
     if (only.empty() ? r.split == "test" : ("," + only + ",").find("," + r.id + ",") != std::string::npos) recs.push_back(r);
   }
-  const sim::Garment g = sim::make_garment(pattern, size, edge_cm / 100);
+  sim::Garment g = sim::make_garment(pattern, size, edge_cm / 100);
+  if (friction >= 0) g.fabric.friction = friction;
+  if (compression >= 0) g.fabric.compression = compression;
   sim::DrapeOptions opt;
+  opt.sim.dt = dt;
+  opt.sim.friction_slip_speed = slip_speed;
+  opt.rest.rest_speed = rest_speed;
+  if (no_equilibrium) opt.equilibrium = false;
+  opt.equilibrium_tolerance = eq_tol;
+  opt.equilibrium_iterations = eq_iters;
   opt.continuation.settle_time = settle_s;
   opt.continuation.stages = stages;
   opt.continuation.steps_per_stage = steps;
   std::optional<sim::DrapeReference> ref;
+  const bool knobs = compression >= 0 || friction >= 0 || dt != sim::DrapeOptions{}.sim.dt ||
+                     slip_speed != sim::DrapeOptions{}.sim.friction_slip_speed || rest_speed != sim::DrapeOptions{}.rest.rest_speed ||
+                     no_equilibrium || eq_tol != sim::DrapeOptions{}.equilibrium_tolerance ||
+                     eq_iters != sim::DrapeOptions{}.equilibrium_iterations;
+  if (!drapes.empty() && knobs) {
+    std::fprintf(stderr, "bench_sensitivity: --drapes holds drapes made with the shipped settings; drop it to change the model\n");
+    return 2;
+  }
   if (!drapes.empty() && from_scratch) {
     std::fprintf(stderr, "bench_sensitivity: --drapes takes continued drapes; drop --from-scratch\n");
     return 2;
@@ -132,6 +169,14 @@ int main(int argc, char** argv) {
       const sim::DrapeResult variants[3] = {no_tiny_shift ? d0 : drape(body::translated(b, dx1)), drape(body::translated(b, dx2)),
                                             drape(body::BodyModel::shipped().build(nudged))};
       const Eigen::Vector3d shifts[3] = {dx1, dx2, Eigen::Vector3d::Zero()};
+      if (!dump.empty()) {
+        std::filesystem::create_directories(dump);
+        for (int v = 0; v < 4; ++v) {
+          const RowMatrixX3d& X = v == 0 ? d0.garment.V : variants[v - 1].garment.V;
+          write_npy(std::filesystem::path(dump) / (rec.id + "_" + std::to_string(v) + ".npy"), X.data(),
+                    {static_cast<std::size_t>(X.rows()), 3});
+        }
+      }
       Row& row = rows[k];
       row.id = rec.id;
       row.wall = d0.wall_time;
@@ -152,7 +197,8 @@ int main(int argc, char** argv) {
       if (const auto& eq = d0.equilibrium)
         std::printf("; equilibrium: %d Newton iterations, residual %.2g of the weight, moved %.2f / %.2f mm, %.2f s",
                     eq->iterations, eq->residual, 1000 * eq->mean_move, 1000 * eq->max_move, eq->wall_time);
-      std::printf("; %d inside, %d edges through", d0.penetrations, d0.edges_through);
+      std::printf("; %d inside, %d edges through; nudged drape's spring compression mean %.2f %%, max %.1f %%", d0.penetrations,
+                  d0.edges_through, 100 * variants[2].mean_compression, 100 * variants[2].max_compression);
       std::printf("\n");
       std::fflush(stdout);
     });
@@ -160,7 +206,10 @@ int main(int argc, char** argv) {
   std::printf("\n| body | %s mean / max mm | %s mean / max mm | %s mean / max mm |\n|---|---|---|---|\n", names[0], names[1], names[2]);
   double mean[3] = {0, 0, 0}, max[3] = {0, 0, 0};
   nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"vertices", g.welded_vertices()},
-                      {"mode", from_scratch ? "from_scratch" : "continuation"}, {"bodies", nlohmann::json::array()}};
+                      {"mode", from_scratch ? "from_scratch" : "continuation"}, {"bodies", nlohmann::json::array()},
+                      {"fabric", {{"compression", g.fabric.compression}, {"friction", g.fabric.friction}}},
+                      {"dt_s", dt}, {"friction_slip_speed_m_s", slip_speed}, {"rest_speed_m_s", rest_speed},
+                      {"equilibrium", !no_equilibrium}, {"equilibrium_tolerance", eq_tol}, {"nudge", nudge}};
   for (const auto& r : rows) {
     const std::string tiny = no_tiny_shift ? std::string("-") : fmt_pair(r.mean[0], r.max[0]);
     std::printf("| %s | %s | %s | %s |\n", r.id.c_str(), tiny.c_str(), fmt_pair(r.mean[1], r.max[1]).c_str(), fmt_pair(r.mean[2], r.max[2]).c_str());
