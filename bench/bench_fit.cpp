@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
     std::vector<std::vector<double>> ease_err(nr), stretch_err(nr), mean_err(nr), weft_err(nr);
     int agree = 0, chart_agree = 0, learned_chart = 0;
     std::vector<double> t_report, t_known;
+    std::vector<std::array<double, 4>> time_split;  // per report: predict, refine, measure, the rest (regions, labels, JSON), s
     pipeline::FitSizesOptions fo;
     fo.refine = !no_refine;
     pipeline::SizeFitter fitter(rules, thresholds, fo);
@@ -79,6 +80,15 @@ int main(int argc, char** argv) {
       const fit::FitReport learned = fitter.report(body, &known);
       const std::string json_text = fit::to_json(learned).dump();
       t_known.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      {
+        double tp = 0, tr = 0, tm = 0;
+        for (const auto& sf : learned.sizes) {
+          tp += sf.predict_s;
+          tr += sf.refine_s;
+          tm += sf.measure_s;
+        }
+        time_split.push_back({tp, tr, tm, t_known.back() - tp - tr - tm});
+      }
       // The PBS drapes measured the same way.
       fit::FitMeasurer m(fit::make_fit_body(body));
       std::vector<fit::SizeFit> pbs(rules.sizes.size());
@@ -197,6 +207,20 @@ int main(int argc, char** argv) {
     std::printf("cold fit report of %zu sizes (regions + predict + refine + measure + JSON, a new body each call, 1 thread): "
                 "median %.1f ms, max %.1f ms; with the body's measurement too: median %.1f ms, max %.1f ms\n",
                 rules.sizes.size(), 1000 * mk[mk.size() / 2], 1000 * mk.back(), 1000 * ms[ms.size() / 2], 1000 * ms.back());
+    {
+      std::array<std::vector<double>, 4> parts;
+      for (const auto& sp : time_split)
+        for (int k = 0; k < 4; ++k) parts[k].push_back(1000 * sp[k]);
+      const char* names[4] = {"prediction", "refinement", "measures", "body regions, labels and JSON"};
+      std::printf("  of which (median / max over the reports, ms):");
+      for (int k = 0; k < 4; ++k) {
+        std::vector<double> v = parts[k];
+        std::sort(v.begin(), v.end());
+        std::printf("%s %s %.1f / %.1f", k ? "," : "", names[k], v[v.size() / 2], v.back());
+        out["report_split_ms_median"][names[k]] = v[v.size() / 2];
+      }
+      std::printf("; the first report %.1f ms\n", 1000 * t_known.front());
+    }
     out["report_known_measurements_ms_median"] = 1000 * mk[mk.size() / 2];
     out["report_known_measurements_ms_max"] = 1000 * mk.back();
     out["ease_error_mm_mean"] = ease_all / n_all;

@@ -38,6 +38,8 @@ struct FitSizesOptions {
 
 /// Fit reports of one garment's sizes on any number of bodies: holds the rules, one refiner per
 /// size and the measurer (what a server keeps between requests); each report is for a new body.
+/// The constructor refines every size once on the model's default body, so that the refiners'
+/// nearest-point hints are seeded before the first report.
 class SizeFitter {
 public:
   SizeFitter(SizeRules rules, fit::FitThresholds thresholds, FitSizesOptions options = {});
