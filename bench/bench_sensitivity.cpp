@@ -71,9 +71,10 @@ int main(int argc, char** argv) {
                  "are the unperturbed drapes (continued drapes only)");
   // Model knobs, to study where the noise comes from (defaults: the shipped settings).
   double compression = -1, friction = -1;
-  double dt = sim::DrapeOptions{}.sim.dt, slip_speed = sim::DrapeOptions{}.sim.friction_slip_speed;
-  double rest_speed = sim::DrapeOptions{}.rest.rest_speed, eq_tol = sim::DrapeOptions{}.equilibrium_tolerance;
-  int eq_iters = sim::DrapeOptions{}.equilibrium_iterations;
+  const sim::DrapeOptions shipped;
+  double dt = shipped.sim.dt, slip_speed = shipped.sim.friction_slip_speed;
+  double rest_speed = shipped.rest.rest_speed, eq_tol = shipped.equilibrium_tolerance;
+  int eq_iters = shipped.equilibrium_iterations;
   bool no_equilibrium = false;
   std::string dump;
   app.add_option("--compression", compression,
@@ -109,10 +110,9 @@ int main(int argc, char** argv) {
   opt.continuation.stages = stages;
   opt.continuation.steps_per_stage = steps;
   std::optional<sim::DrapeReference> ref;
-  const bool knobs = compression >= 0 || friction >= 0 || dt != sim::DrapeOptions{}.sim.dt ||
-                     slip_speed != sim::DrapeOptions{}.sim.friction_slip_speed || rest_speed != sim::DrapeOptions{}.rest.rest_speed ||
-                     no_equilibrium || eq_tol != sim::DrapeOptions{}.equilibrium_tolerance ||
-                     eq_iters != sim::DrapeOptions{}.equilibrium_iterations;
+  const bool knobs = compression >= 0 || friction >= 0 || dt != shipped.sim.dt || slip_speed != shipped.sim.friction_slip_speed ||
+                     rest_speed != shipped.rest.rest_speed || no_equilibrium || eq_tol != shipped.equilibrium_tolerance ||
+                     eq_iters != shipped.equilibrium_iterations;
   if (!drapes.empty() && knobs) {
     std::fprintf(stderr, "bench_sensitivity: --drapes holds drapes made with the shipped settings; drop it to change the model\n");
     return 2;

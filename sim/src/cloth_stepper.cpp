@@ -38,24 +38,21 @@ double ClothStepper::max_stitch_gap() const {
   return g;
 }
 
-std::pair<double, double> ClothStepper::strain() const {
+namespace {
+/// Largest and mean of max(0, sign·(l − L)/L) over the stretch and shear springs.
+std::pair<double, double> spring_deformation(const ClothModel& model, const RowMatrixX3d& x, double sign) {
   double mx = 0, sum = 0;
-  for (const auto& s : model().springs) {
-    const double e = std::max(0.0, (positions().row(s.i) - positions().row(s.j)).norm() - s.rest) / s.rest;
+  for (const auto& s : model.springs) {
+    const double e = std::max(0.0, sign * ((x.row(s.i) - x.row(s.j)).norm() - s.rest)) / s.rest;
     mx = std::max(mx, e);
     sum += e;
   }
-  return {mx, model().springs.empty() ? 0.0 : sum / model().springs.size()};
+  return {mx, model.springs.empty() ? 0.0 : sum / model.springs.size()};
 }
+}  // namespace
 
-std::pair<double, double> ClothStepper::compression() const {
-  double mx = 0, sum = 0;
-  for (const auto& s : model().springs) {
-    const double e = std::max(0.0, s.rest - (positions().row(s.i) - positions().row(s.j)).norm()) / s.rest;
-    mx = std::max(mx, e);
-    sum += e;
-  }
-  return {mx, model().springs.empty() ? 0.0 : sum / model().springs.size()};
-}
+std::pair<double, double> ClothStepper::strain() const { return spring_deformation(model(), positions(), 1.0); }
+
+std::pair<double, double> ClothStepper::compression() const { return spring_deformation(model(), positions(), -1.0); }
 
 }  // namespace vfit::sim
