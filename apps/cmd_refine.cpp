@@ -31,6 +31,9 @@ void add_refine_options(CLI::App& cmd, refine::RefineOptions& o) {
                "penetration term on the garment vertices only (default: also on every edge midpoint, so that no "
                "body feature passes between two vertices)");
   cmd.add_flag("--face-points", o.face_points, "penetration term also on every face centroid");
+  cmd.add_flag("!--no-body-points", o.body_points,
+               "no contact seen from the body (default: every body vertex is held the edge points' clearance below "
+               "the garment's faces, so that no body feature pierces a face between its vertices)");
 }
 
 void add_refine_command(CLI::App& app) {

@@ -19,6 +19,7 @@ add_library(vfit_core
   src/mesh.cpp
   src/mesh_io.cpp
   src/npy.cpp
+  src/points_under_cloth.cpp
   src/paths.cpp
   src/progress.cpp
   src/revision.cpp

@@ -146,7 +146,7 @@ PYBIND11_MODULE(vfit, m) {
 
   py::class_<refine::Refiner>(m, "Refiner", "DRAPE-style interpenetration removal for one garment topology.")
       .def(py::init([](const RowMatrixX3i& faces, double clearance, double w_penetration, double w_smoothness, double w_damping,
-                       int iterations, bool edge_points, double point_clearance) {
+                       int iterations, bool edge_points, double point_clearance, bool body_points) {
              refine::RefineOptions o;
              o.clearance = clearance;
              o.w_penetration = w_penetration;
@@ -155,6 +155,7 @@ PYBIND11_MODULE(vfit, m) {
              o.iterations = iterations;
              o.edge_points = edge_points;
              o.point_clearance = point_clearance;
+             o.body_points = body_points;
              return refine::Refiner(faces, body::BodyModel::shipped().faces(), o);
            }),
            py::arg("garment_faces"), py::arg("clearance") = refine::RefineOptions{}.clearance,
@@ -162,8 +163,10 @@ PYBIND11_MODULE(vfit, m) {
            py::arg("w_smoothness") = refine::RefineOptions{}.w_smoothness, py::arg("w_damping") = refine::RefineOptions{}.w_damping,
            py::arg("iterations") = refine::RefineOptions{}.iterations, py::arg("edge_points") = refine::RefineOptions{}.edge_points,
            py::arg("point_clearance") = refine::RefineOptions{}.point_clearance,
+           py::arg("body_points") = refine::RefineOptions{}.body_points,
            "The refiner of one garment topology (RefineOptions: clearance in m, the three weights of DRAPE's energy, "
-           "least-squares solves, contact points on the edge midpoints too and their clearance in m).")
+           "least-squares solves, contact points on the edge midpoints too and their clearance in m, body vertices "
+           "held that clearance below the garment's faces).")
       .def(
           "refine",
           [](refine::Refiner& r, const CRef3d& body, const CRef3d& garment) {

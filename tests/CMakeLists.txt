@@ -19,7 +19,7 @@ function(vfit_add_test name)
   endif()
 endfunction()
 
-vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp core/test_folder_lock.cpp core/test_npy.cpp core/test_json_fields.cpp LIBS vfit::core)
+vfit_add_test(test_core SOURCES core/test_mesh.cpp core/test_mesh_io.cpp core/test_atomic_file.cpp core/test_folder_lock.cpp core/test_npy.cpp core/test_json_fields.cpp core/test_points_under_cloth.cpp LIBS vfit::core)
 vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp body/test_measurements.cpp
               body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render
               SLOW BodyFit.RefusesRequestsOutsideTheModel BodyDataset.DeterministicFromTheSeed)

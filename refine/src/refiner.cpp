@@ -4,10 +4,13 @@
 
 #include "vfit/core/error.hpp"
 
+#include "vfit/core/points_under_cloth.hpp"
 #include "vfit/linalg/spd_solver.hpp"
 
+#include <array>
 #include <chrono>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 
@@ -41,8 +44,8 @@ struct FixedPatternSolver {
 /// Lower triangle of a symmetric sparse matrix.
 Eigen::SparseMatrix<double> lower(const Eigen::SparseMatrix<double>& A) { return A.triangularView<Eigen::Lower>(); }
 
-/// The contact points of a garment: its vertices, then the midpoint of every edge (`edges`) and
-/// the centroid of every face (`faces`), each a fixed convex combination of vertices (the rows
+/// The contact points of a garment: its vertices, then the midpoint of every edge and the quarter
+/// points of every boundary edge (`edges`) and the centroid of every face (`faces`), each a fixed convex combination of vertices (the rows
 /// of S).
 Eigen::SparseMatrix<double, Eigen::RowMajor> contact_points(const RowMatrixX3i& F, int nv, bool edges, bool faces) {
   std::vector<Eigen::Triplet<double>> t;
@@ -54,6 +57,15 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> contact_points(const RowMatrixX3i& 
       t.emplace_back(rows, E(e, 0), 0.5);
       t.emplace_back(rows, E(e, 1), 0.5);
     }
+    // An open boundary (a hem, an armhole) has no face beyond it for a body point to meet: its
+    // edges get points at every eighth of their length.
+    const RowMatrixX2i Bd = boundary_edges(F);
+    for (Eigen::Index e = 0; e < Bd.rows(); ++e)
+      for (const double w : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) {
+        t.emplace_back(rows, Bd(e, 0), w);
+        t.emplace_back(rows, Bd(e, 1), 1 - w);
+        ++rows;
+      }
   }
   if (faces)
     for (Eigen::Index f = 0; f < F.rows(); ++f, ++rows)
@@ -88,10 +100,39 @@ struct Refiner::Impl {
   FixedPatternSolver coarse{linalg::SolverKind::CholmodSimplicial};
   /// For each contact point, the (value index, weight product) pairs its activation adds.
   std::vector<std::vector<std::pair<int, double>>> terms;
+  RowMatrixX3i F;  ///< garment faces (body points, RefineOptions::body_points)
+  /// Per face, the contact-point rows of its three edges' midpoints (edge points), else empty.
+  std::vector<std::array<int, 3>> face_edge_rows;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> P_rows;  ///< P by rows (two-level path)
+
+  /// A body point's weights over the system's unknowns: the face's vertices, or their coarse rows.
+  std::vector<std::pair<int, double>> body_point_weights(const PointUnderCloth& b) const {
+    std::vector<std::pair<int, double>> w;
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(b.face, k);
+      if (!P) {
+        w.emplace_back(v, b.weights[k]);
+        continue;
+      }
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(P_rows, v); it; ++it) {
+        const int c = static_cast<int>(it.col());
+        auto found = std::find_if(w.begin(), w.end(), [&](const auto& e) { return e.first == c; });
+        if (found == w.end())
+          w.emplace_back(c, b.weights[k] * it.value());
+        else
+          found->second += b.weights[k] * it.value();
+      }
+    }
+    return w;
+  }
 
   Impl(const RowMatrixX3i& gf, const RowMatrixX3i& bf, const RefineOptions& o, const Eigen::SparseMatrix<double>* cs)
-      : opt(o), proximity(bf) {
+      : opt(o), proximity(bf), F(gf) {
     nv = gf.size() ? gf.maxCoeff() + 1 : 0;
+    // A body point's vertices share a face; the pattern holds every such pair only through the
+    // edge midpoints' terms in the two-level path, so body points need them there.
+    if (o.body_points && cs && !o.edge_points)
+      throw InputError("refine: body points on the two-level path need the edge points (RefineOptions::edge_points)");
     const RowMatrixX2i E = unique_edges(gf);
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(E.rows() * 4 + nv);
@@ -107,6 +148,13 @@ struct Refiner::Impl {
     M0.resize(nv, nv);
     M0.setFromTriplets(t.begin(), t.end());
     S = contact_points(gf, nv, o.edge_points, o.face_points);
+    if (o.edge_points) {
+      std::map<std::pair<int, int>, int> row_of;
+      for (int e = 0; e < E.rows(); ++e) row_of[std::minmax(E(e, 0), E(e, 1))] = nv + e;
+      face_edge_rows.resize(static_cast<size_t>(gf.rows()));
+      for (int f = 0; f < gf.rows(); ++f)
+        for (int k = 0; k < 3; ++k) face_edge_rows[f][k] = row_of.at(std::minmax(gf(f, k), gf(f, (k + 1) % 3)));
+    }
     auto weights = [&](int q, const Eigen::SparseMatrix<double, Eigen::RowMajor>& A) {
       std::vector<std::pair<int, double>> w;
       for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(A, q); it; ++it)
@@ -122,6 +170,7 @@ struct Refiner::Impl {
     }
     if (cs->rows() != nv) throw InputError("refine: the coarse space has " + std::to_string(cs->rows()) + " rows, the garment " + std::to_string(nv) + " vertices");
     P = *cs;
+    P_rows = *cs;
     // (S P)ᵀ (S P) has the pattern of any Σ_A (s_q P)ᵀ (s_q P); adding it with weight 0 keeps
     // every entry the active set can touch in the analysed pattern.
     const Eigen::SparseMatrix<double, Eigen::RowMajor> SP = S * (*P);
@@ -200,6 +249,54 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     query_points(all);
   }
   r.time_proximity += seconds_since(tq);
+  // Body points (RefineOptions::body_points): body vertices the faces of Y do not clear.
+  const RowMatrixX3d& BN = m->proximity.body_normals();
+  // `moved` (per vertex): only the faces with a moved vertex are searched, the others' points
+  // (`kept`, found before on unmoved faces) carried over; the body does not move.
+  auto find_body_points = [&](const RowMatrixX3d& Y, const std::vector<char>* moved = nullptr,
+                              const std::vector<PointUnderCloth>* kept = nullptr) {
+    std::vector<PointUnderCloth> found;
+    if (!o.body_points) return found;
+    auto face_moved = [&](int f) {
+      return !moved || (*moved)[m->F(f, 0)] || (*moved)[m->F(f, 1)] || (*moved)[m->F(f, 2)];
+    };
+    const auto tb = Clock::now();
+    std::vector<int> faces, seeds;
+    const bool edge_seeds = !m->face_edge_rows.empty();
+    // A face can hide a body vertex only if one of its corners is within half its longest edge
+    // (plus the clearance and 1 cm of a feature's height) of the body; px.bound bounds that.
+    for (int f = 0; f < m->F.rows(); ++f) {
+      if (!face_moved(f)) continue;
+      double longest = 0, nearest = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 3; ++k) {
+        const int a = m->F(f, k), b = m->F(f, (k + 1) % 3);
+        longest = std::max(longest, (Y.row(a) - Y.row(b)).norm());
+        nearest = std::min(nearest, px.bound[a]);
+      }
+      if (!(nearest < 0.5 * longest + o.point_clearance + 0.01)) continue;
+      faces.push_back(f);
+      // The flood starts from the body vertices nearest the face's corners and edge midpoints.
+      for (int k = 0; k < 3; ++k) seeds.push_back(m->proximity.nearest_vertex(m->F(f, k)));
+      if (edge_seeds)
+        for (int k = 0; k < 3; ++k) seeds.push_back(m->proximity.nearest_vertex(m->face_edge_rows[f][k]));
+    }
+    PointsUnderClothOptions po;
+    po.clearance = o.point_clearance;
+    found = points_under_cloth(Y, m->F, faces, body, BN, m->proximity.vertex_neighbours(), seeds, edge_seeds ? 6 : 3, po);
+    if (kept)
+      for (const auto& b : *kept)
+        if (!face_moved(b.face)) found.push_back(b);
+    r.time_proximity += seconds_since(tb);
+    return found;
+  };
+  auto distinct_body_vertices = [](const std::vector<PointUnderCloth>& b) {
+    std::vector<int> v;
+    for (const auto& p : b) v.push_back(p.body_vertex);
+    std::sort(v.begin(), v.end());
+    return static_cast<int>(std::unique(v.begin(), v.end()) - v.begin());
+  };
+  std::vector<PointUnderCloth> bp = find_body_points(Yhat);
+  r.body_points_before = distinct_body_vertices(bp);
   // Re-queries after a solve only visit points that may now be within reach: those that were
   // inside or close, and those that moved by more than their margin (a lower bound of their
   // distance beyond reach) since their last query.
@@ -214,7 +311,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
   int close_points = 0;
   for (int q = 0; q < nq; ++q) close_points += px.distance[q] < eps(q);
   r.close_points_before = close_points;
-  if (close_points == 0) {
+  if (close_points == 0 && bp.empty()) {
     r.time = seconds_since(t0);
     return r;
   }
@@ -227,8 +324,38 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
   };
   std::vector<char> active(nq, 0);
   RowMatrixX3d T = Qhat;  // targets of the active points
+  // Active body points (weights frozen when first found, keyed by body vertex and face) and targets.
+  std::vector<PointUnderCloth> body_active;
+  std::vector<Eigen::Vector3d> body_target;
+  std::map<std::pair<int, int>, size_t> body_index;
+  auto body_point_position = [&](const PointUnderCloth& b, const RowMatrixX3d& Y) {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) x += b.weights[k] * Y.row(m->F(b.face, k)).transpose();
+    return x;
+  };
   for (int it = 0; it < o.iterations; ++it) {
     bool changed = false, inside = false;
+    // Body points: a new one is held point_clearance above its body vertex; one found before and
+    // clear now stays where it is.
+    std::vector<char> seen(body_active.size(), 0);
+    for (const auto& b : bp) {
+      const Eigen::Vector3d target = body.row(b.body_vertex).transpose() + o.point_clearance * BN.row(b.body_vertex).transpose();
+      inside |= b.height < 0;
+      const auto [slot, added] = body_index.try_emplace({b.body_vertex, b.face}, body_active.size());
+      if (added) {
+        body_active.push_back(b);
+        body_target.push_back(target);
+        seen.push_back(1);
+        changed = true;
+      } else {
+        // Move the held point along its frozen weights' line to the new target.
+        body_target[slot->second] = target + (body_point_position(body_active[slot->second], r.garment) -
+                                              body_point_position(b, r.garment));
+        seen[slot->second] = 1;
+      }
+    }
+    for (size_t k = 0; k < body_active.size(); ++k)
+      if (!seen[k]) body_target[k] = body_point_position(body_active[k], r.garment);
     for (int q = 0; q < nq; ++q) {
       inside |= px.distance[q] < 0;
       if (px.distance[q] < eps(q)) {
@@ -247,6 +374,8 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       for (int q = 0; q < nq; ++q)
         if (active[q])
           for (const auto& [k, w] : m->terms[q]) v[k] += o.w_penetration * w;
+      for (const auto& b : body_active)
+        for (const auto& [k, w] : point_terms(solver, m->body_point_weights(b))) v[k] += o.w_penetration * w;
       if (!solver.llt.factorize(solver.M)) throw Error("refine: the system is not positive definite");
     };
     if (m->P)
@@ -259,7 +388,12 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     RowMatrixX3d f = RowMatrixX3d::Zero(nq, 3);
     for (int q = 0; q < nq; ++q)
       if (active[q]) f.row(q) = o.w_penetration * (T.row(q) - Qhat.row(q));
-    const RowMatrixX3d pull = m->S.transpose() * f;
+    RowMatrixX3d pull = m->S.transpose() * f;
+    for (size_t k = 0; k < body_active.size(); ++k) {
+      const auto& b = body_active[k];
+      const Eigen::Vector3d g = o.w_penetration * (body_target[k] - body_point_position(b, Yhat));
+      for (int c = 0; c < 3; ++c) pull.row(m->F(b.face, c)) += b.weights[c] * g.transpose();
+    }
     if (m->P) {
       // Coarse displacement z: (Pᵀ M0 P + w_p Σ (s_q P)ᵀ(s_q P)) z = Pᵀ pull.
       const RowMatrixX3d z = m->coarse.llt.solve(Eigen::MatrixXd(m->P->transpose() * pull));
@@ -275,6 +409,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     for (int q = 0; q < nq; ++q)
       if (margin[q] < 0 || (Q.row(q) - last.row(q)).norm() >= margin[q]) rows.push_back(q);
     requery(rows);
+    bp = find_body_points(r.garment);
   }
   {
     // The fine residual: every point still closer than ε goes out to ε along the body normal by
@@ -282,10 +417,26 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
     // are queried again (a vertex deep inside may need a second push once its nearest body point
     // is found from outside, and in a fold such as the armpit a push out of one surface can land
     // in the other), at most ten rounds.
+    std::vector<char> moved_vertex(m->nv, 0);  // the vertices the last round moved
+    bool settled = false;
     for (int round = 0; round < 10; ++round) {
       RowMatrixX3d push = RowMatrixX3d::Zero(m->nv, 3);
       Eigen::VectorXd length = Eigen::VectorXd::Zero(m->nv);
       bool any = false;
+      if (round > 0) bp = find_body_points(r.garment, &moved_vertex, &bp);
+      // A body point moves out with its whole face (the face's vertices along the body normal).
+      for (const auto& b : bp) {
+        any = true;
+        // 1 µm beyond ε, so that rounding does not leave it reading as just under ε.
+        const double d = o.point_clearance + 1e-6 - b.height;
+        for (int c = 0; c < 3; ++c) {
+          const int v = m->F(b.face, c);
+          if (d > length(v)) {
+            length(v) = d;
+            push.row(v) = d * BN.row(b.body_vertex);
+          }
+        }
+      }
       for (int q = 0; q < nq; ++q) {
         if (!(px.distance[q] < eps(q))) continue;
         any = true;
@@ -296,8 +447,11 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
             push.row(it.col()) = d * px.normal.row(q);
           }
       }
-      if (!any) break;
-      std::vector<char> moved_vertex(m->nv, 0);
+      if (!any) {
+        settled = true;
+        break;
+      }
+      std::fill(moved_vertex.begin(), moved_vertex.end(), 0);
       for (int i = 0; i < m->nv; ++i)
         if (length(i) > 0) {
           r.garment.row(i) += push.row(i);
@@ -324,7 +478,9 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
         if (wanted[k] < eps(q) && px.distance[q] > eps(q) - 1e-9) px.distance[q] = std::max(px.distance[q], eps(q));
       }
     }
+    if (!settled) bp = find_body_points(r.garment, &moved_vertex, &bp);
   }
+  r.body_points_after = distinct_body_vertices(bp);
   for (int i = 0; i < m->nv; ++i) r.inside_after += px.distance[i] < 0;
   for (int q = 0; q < nq; ++q) {
     r.active += active[q];

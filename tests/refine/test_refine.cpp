@@ -8,9 +8,11 @@
 #include "vfit/sim/drape.hpp"
 #include "vfit/sim/placement.hpp"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 using namespace vfit;
@@ -236,13 +238,84 @@ TEST(Refiner, EdgeContactPointsTakeGarmentEdgesOutOfTheBody) {
   ASSERT_GT(sim::count_edges_through(TriMesh{Y, g.welded_faces}, collider), 100);
   refine::RefineOptions vertices_only;
   vertices_only.edge_points = false;
+  vertices_only.body_points = false;
   const auto r0 = refine::Refiner(g.welded_faces, b.skin.F, vertices_only).refine(b.skin.V, Y);
-  const auto r1 = refine::Refiner(g.welded_faces, b.skin.F).refine(b.skin.V, Y);
+  refine::RefineOptions no_body_points;
+  no_body_points.body_points = false;
+  const auto r1 = refine::Refiner(g.welded_faces, b.skin.F, no_body_points).refine(b.skin.V, Y);
+  const auto r2 = refine::Refiner(g.welded_faces, b.skin.F).refine(b.skin.V, Y);
   const int e0 = sim::count_edges_through(TriMesh{r0.garment, g.welded_faces}, collider);
   const int e1 = sim::count_edges_through(TriMesh{r1.garment, g.welded_faces}, collider);
+  const int e2 = sim::count_edges_through(TriMesh{r2.garment, g.welded_faces}, collider);
   EXPECT_EQ(sim::count_penetrations(r0.garment, collider), 0) << "r0";
   EXPECT_EQ(sim::count_penetrations(r1.garment, collider), 0) << "r1";
+  EXPECT_EQ(sim::count_penetrations(r2.garment, collider), 0) << "r2";
   EXPECT_GT(e0, 0);
   EXPECT_LE(e1, e0 / 5) << "edges through: vertices only " << e0 << ", with edge points " << e1;
-  std::printf("edges through the body: vertices only %d, with edge points %d\n", e0, e1);
+  // Body points (RefineOptions::body_points) leave almost no body vertex under-cleared (under a
+  // face less than the clearance above it), and they take most of the remaining edges out; what
+  // is left here are 7-15 cm edges of this squeezed mesh slicing through the shoulders far from
+  // any body vertex (BodyPointsTakeAFeatureOutOfALargeFace: the case they are for).
+  EXPECT_GT(r2.body_points_before, 0);
+  EXPECT_LE(r2.body_points_after, r2.body_points_before / 50);
+  EXPECT_LE(e2, e1 / 3) << "edges through: with edge points " << e1 << ", with body points too " << e2;
+  std::printf("edges through the body: vertices only %d, with edge points %d, with body points too %d (%d body vertices under faces before)\n",
+              e0, e1, e2, r2.body_points_before);
+}
+
+// Body points (RefineOptions::body_points): a body feature under the interior of a large face. A
+// 16 cm square sheet of two triangles lies in the tangent plane of the belly's most forward
+// point, 1.5 mm into the body there, that point 5.7 cm from the diagonal: every vertex and edge
+// midpoint is outside (the belly curves away), but the skin pierces the face. Independent
+// count: body edges that cross the sheet (an AABB segment–triangle test on the sheet).
+TEST(Refiner, BodyPointsTakeAFeatureOutOfALargeFace) {
+  const auto& s = scene();
+  const RowMatrixX3d& B = s.body.skin.V;
+  const RowMatrixX3d N = vertex_normals(B, s.body.skin.F);
+  const double h = B.col(1).maxCoeff();
+  int belly = 0;
+  for (int i = 0; i < B.rows(); ++i)
+    if (std::abs(B(i, 1) - 0.6 * h) < 0.02 && std::abs(B(i, 0)) < 0.05 && B(i, 2) > B(belly, 2)) belly = i;
+  const Eigen::Vector3d n = N.row(belly).transpose();
+  const Eigen::Vector3d u = n.cross(Eigen::Vector3d::UnitY()).normalized(), v = n.cross(u);
+  // Tangent coordinates of the corners; the belly point sits at (4, −4) cm in them.
+  const Eigen::Vector3d origin = B.row(belly).transpose() - 0.04 * u + 0.04 * v - 0.0015 * n;
+  RowMatrixX3d Y(4, 3);
+  const double c[4][2] = {{-0.08, -0.08}, {0.08, -0.08}, {0.08, 0.08}, {-0.08, 0.08}};
+  for (int k = 0; k < 4; ++k) Y.row(k) = (origin + c[k][0] * u + c[k][1] * v).transpose();
+  RowMatrixX3i F(2, 3);
+  F << 0, 1, 2, 0, 2, 3;
+  const sim::MeshCollider body(s.body.skin);
+  auto body_edges_through = [&](const RowMatrixX3d& X) {
+    return sim::count_edges_through(s.body.skin, sim::MeshCollider(TriMesh{X, F}));
+  };
+  ASSERT_EQ(sim::count_penetrations(Y, body), 0);
+  ASSERT_EQ(sim::count_edges_through(TriMesh{Y, F}, body), 0) << "no sheet edge meets the body";
+  ASSERT_GT(body_edges_through(Y), 0) << "the skin pierces the face";
+  refine::RefineOptions without;
+  without.body_points = false;
+  const auto r0 = refine::Refiner(F, s.body.skin.F, without).refine(B, Y);
+  const auto r1 = refine::Refiner(F, s.body.skin.F).refine(B, Y);
+  const int e0 = body_edges_through(r0.garment), e1 = body_edges_through(r1.garment);
+  std::printf("body edges through the sheet: %d before, %d refined without body points, %d with (%d body vertices under-cleared before)\n",
+              body_edges_through(Y), e0, e1, r1.body_points_before);
+  EXPECT_GT(e0, 0) << "vertices and edge points alone leave the skin through the face";
+  EXPECT_GT(r1.body_points_before, 0);
+  EXPECT_EQ(r1.body_points_after, 0);
+  EXPECT_EQ(e1, 0);
+  EXPECT_EQ(sim::count_penetrations(r1.garment, body), 0);
+  // The clearance along each body vertex's normal under the face: at least ε (less rounding).
+  for (int i = 0; i < B.rows(); ++i) {
+    const Eigen::Vector3d p = B.row(i).transpose(), nb = N.row(i).transpose();
+    for (int f = 0; f < 2; ++f) {
+      const Eigen::Vector3d a = r1.garment.row(F(f, 0)), b = r1.garment.row(F(f, 1)), cc = r1.garment.row(F(f, 2));
+      const Eigen::Vector3d nt = (b - a).cross(cc - a).normalized();
+      if (std::abs(nb.dot(nt)) < 0.5) continue;
+      const double t = (a - p).dot(nt) / nb.dot(nt);
+      const Eigen::Vector3d x = p + t * nb;
+      // Inside the face (same-side tests on its three edges).
+      const bool in = (b - a).cross(x - a).dot(nt) >= 0 && (cc - b).cross(x - b).dot(nt) >= 0 && (a - cc).cross(x - cc).dot(nt) >= 0;
+      if (in && std::abs(t) < 0.01) EXPECT_GT(t, without.point_clearance - 1e-6) << "body vertex " << i << " face " << f;
+    }
+  }
 }

@@ -11,7 +11,9 @@
 /// where q runs over contact points — the vertices and (RefineOptions::edge_points) the edge
 /// midpoints, s_q the row of weights that makes point q from the vertices — A holds the points
 /// inside the body or closer than the clearance ε to it, p_q is the nearest body point and n_q
-/// the body's outward normal there. E is quadratic; its normal equations
+/// the body's outward normal there (with RefineOptions::body_points, q also runs over the points
+/// where body vertices' normal lines meet garment faces too close above them: s_q the meeting
+/// point's barycentric row, its target above the body vertex). E is quadratic; its normal equations
 /// (w_s L + w_d I + w_p Σ_A s_qᵀ s_q) Y = w_s L Ŷ + w_d Ŷ + w_p Σ_A s_qᵀ T_q share one sparse SPD
 /// matrix for x, y and z (L: the garment's graph Laplacian, D_A: the active-set indicator), solved
 /// with CHOLMOD. The pattern is analysed once per garment topology (in the constructor); each
@@ -50,6 +52,9 @@ struct RefineOptions {
   /// vertex contact: vertices only 296 (T-shirt XL, 5 cm) / 287 (dress M, 5 cm) / 1 / 4 (both
   /// carried to full resolution); with edge midpoints 7 / 9 / 0 / 0; with face centroids as well
   /// 5 / 9 / 0 / 0 at 1.5× the time. On today's edge-contact drapes: 4 / 11 / 0 / 0.
+  /// Boundary edges (hems, armholes, the neckline) get contact points at every eighth of their
+  /// length: no face lies beyond them for a body point to meet, and a stretched 5 cm hem edge can
+  /// span 9 cm of thigh.
   bool edge_points = true;
   /// ε of the edge midpoints and face centroids, m. Below the vertices' clearance: on a convex
   /// body feature a straight garment edge's midpoint lies inside its vertices' offset surface by
@@ -58,6 +63,14 @@ struct RefineOptions {
   /// sink into its band).
   double point_clearance = 0.0015;
   bool face_points = false;  ///< the centroid of every face as well
+  /// Contact seen from the body as well (core/points_under_cloth.hpp): every body vertex whose
+  /// normal line meets a garment face less than `point_clearance` above it (or, up to 1 cm, behind
+  /// it: the feature has come through) makes the meeting point a contact point for that solve —
+  /// its barycentric weights on the face's three vertices, its target `point_clearance` above the
+  /// body vertex along the vertex's normal — and takes part in the final projection (the face's
+  /// vertices moved out along that normal). A nipple or a shoulder tip under a 5 cm garment face
+  /// can otherwise pass through the face between every vertex and midpoint.
+  bool body_points = true;
 };
 
 struct RefineResult {
@@ -67,6 +80,7 @@ struct RefineResult {
   int active = 0;                            ///< contact points in the final active set
   int close_points_before = 0, close_points_after = 0;  ///< contact points closer than ε (or inside)
   int projected = 0;                         ///< vertices moved by the final projection (two-level variant)
+  int body_points_before = 0, body_points_after = 0;  ///< body vertices the garment's faces do not clear (RefineOptions::body_points)
   int solves = 0;
   double time = 0;                           ///< s, wall
   double time_proximity = 0, time_factor = 0, time_solve = 0;  ///< s, the parts of `time`
