@@ -26,28 +26,6 @@ struct Barycentric {
   }
 };
 
-/// Squared distance from p to triangle (a, b, c) (Ericson 2005, §5.1.5, closest point by Voronoi regions).
-double squared_distance_to_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.squaredNorm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).squaredNorm();
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.squaredNorm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).squaredNorm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).squaredNorm();
-  const double denom = 1 / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).squaredNorm();
-}
 }  // namespace
 
 std::vector<PointUnderCloth> points_under_cloth(const RowMatrixX3d& Y, const RowMatrixX3i& F,
@@ -77,22 +55,8 @@ std::vector<PointUnderCloth> points_under_cloth(const RowMatrixX3d& Y, const Row
     const Barycentric bary(a, b, c);
     queue.clear();
     for (int k = 0; k < seeds_per_face; ++k) {
-      int s = seeds[t * static_cast<size_t>(seeds_per_face) + static_cast<size_t>(k)];
+      const int s = seeds[t * static_cast<size_t>(seeds_per_face) + static_cast<size_t>(k)];
       if (s < 0) continue;
-      // Walk from the seed down the distance to the face (a seed may be stale or on the far side
-      // of a feature): the flood starts where the body comes closest to the face.
-      double best = squared_distance_to_triangle(B.row(s), a, b, c);
-      for (bool moved = true; moved;) {
-        moved = false;
-        for (int w : body_neighbours[static_cast<size_t>(s)]) {
-          const double d2 = squared_distance_to_triangle(B.row(w), a, b, c);
-          if (d2 < best) {
-            best = d2;
-            s = w;
-            moved = true;
-          }
-        }
-      }
       if (stamp[static_cast<size_t>(s)] != f) {
         stamp[static_cast<size_t>(s)] = f;
         queue.push_back(s);
@@ -103,9 +67,9 @@ std::vector<PointUnderCloth> points_under_cloth(const RowMatrixX3d& Y, const Row
       const Eigen::Vector3d p = B.row(v);
       const double plane = (p - a).dot(nt);
       const Eigen::Vector3d wp = bary(p);
-      // Seeds always spread (they may lie just outside the face); others only from inside the grown face.
+      // The flood spreads from inside the grown face only.
       const bool in_region = std::abs(plane) < band && wp.minCoeff() > -kGrow;
-      if (in_region || head < static_cast<size_t>(seeds_per_face))
+      if (in_region)
         for (int w : body_neighbours[static_cast<size_t>(v)])
           if (stamp[static_cast<size_t>(w)] != f) {
             stamp[static_cast<size_t>(w)] = f;

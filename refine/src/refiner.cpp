@@ -261,10 +261,13 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       return !moved || (*moved)[m->F(f, 0)] || (*moved)[m->F(f, 1)] || (*moved)[m->F(f, 2)];
     };
     const auto tb = Clock::now();
+    PointsUnderClothOptions po;
+    po.clearance = o.point_clearance;
+    po.depth = 0.005;  // a feature through a face by more than 5 mm has pushed a vertex or midpoint in too
     std::vector<int> faces, seeds;
     const bool edge_seeds = !m->face_edge_rows.empty();
-    // A face can hide a body vertex only if one of its corners is within half its longest edge
-    // (plus the clearance and 1 cm of a feature's height) of the body; px.bound bounds that.
+    // A face can hide a body vertex only if one of its corners is within about half its longest
+    // edge (plus the clearance and the depth searched) of the body; px.bound bounds that.
     for (int f = 0; f < m->F.rows(); ++f) {
       if (!face_moved(f)) continue;
       double longest = 0, nearest = std::numeric_limits<double>::infinity();
@@ -273,15 +276,13 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
         longest = std::max(longest, (Y.row(a) - Y.row(b)).norm());
         nearest = std::min(nearest, px.bound[a]);
       }
-      if (!(nearest < 0.5 * longest + o.point_clearance + 0.01)) continue;
+      if (!(nearest < 0.5 * longest + o.point_clearance + po.depth)) continue;
       faces.push_back(f);
       // The flood starts from the body vertices nearest the face's corners and edge midpoints.
       for (int k = 0; k < 3; ++k) seeds.push_back(m->proximity.nearest_vertex(m->F(f, k)));
       if (edge_seeds)
         for (int k = 0; k < 3; ++k) seeds.push_back(m->proximity.nearest_vertex(m->face_edge_rows[f][k]));
     }
-    PointsUnderClothOptions po;
-    po.clearance = o.point_clearance;
     found = points_under_cloth(Y, m->F, faces, body, BN, m->proximity.vertex_neighbours(), seeds, edge_seeds ? 6 : 3, po);
     if (kept)
       for (const auto& b : *kept)

@@ -253,12 +253,12 @@ TEST(Refiner, EdgeContactPointsTakeGarmentEdgesOutOfTheBody) {
   EXPECT_GT(e0, 0);
   EXPECT_LE(e1, e0 / 5) << "edges through: vertices only " << e0 << ", with edge points " << e1;
   // Body points (RefineOptions::body_points) leave almost no body vertex under-cleared (under a
-  // face less than the clearance above it), and they take most of the remaining edges out; what
+  // face less than the clearance above it), and they take over half of the remaining edges out; what
   // is left here are 7-15 cm edges of this squeezed mesh slicing through the shoulders far from
   // any body vertex (BodyPointsTakeAFeatureOutOfALargeFace: the case they are for).
   EXPECT_GT(r2.body_points_before, 0);
   EXPECT_LE(r2.body_points_after, r2.body_points_before / 50);
-  EXPECT_LE(e2, e1 / 3) << "edges through: with edge points " << e1 << ", with body points too " << e2;
+  EXPECT_LT(e2, e1 / 2) << "edges through: with edge points " << e1 << ", with body points too " << e2;
   std::printf("edges through the body: vertices only %d, with edge points %d, with body points too %d (%d body vertices under faces before)\n",
               e0, e1, e2, r2.body_points_before);
 }

@@ -13,9 +13,10 @@
 /// it enters a penalty or a projection as any other contact point does.
 ///
 /// The search is local, for fixed topologies: each candidate cloth face starts from body vertices
-/// near it (`seeds`, e.g. BodyProximity's walk ends) and floods the body's
-/// vertex graph over the vertices whose projection on the face's plane lies in the face (grown by
-/// a margin), so no spatial tree is rebuilt per query.
+/// near it (`seeds`, e.g. BodyProximity's walk ends) and floods the body's vertex graph over the
+/// vertices whose projection on the face's plane lies in the face grown by 15 % and within
+/// depth + clearance + 5 mm of the plane (a seed outside that region starts nothing), so no spatial
+/// tree is rebuilt per query.
 #include "vfit/core/mesh.hpp"
 
 #include <Eigen/Core>
