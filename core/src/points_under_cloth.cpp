@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace vfit {
@@ -26,6 +27,30 @@ struct Barycentric {
   }
 };
 
+
+/// Squared distance from p to triangle (a, b, c) (Ericson 2005, §5.1.5: the closest point by the
+/// triangle's Voronoi regions).
+double squared_distance_to_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.squaredNorm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).squaredNorm();
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.squaredNorm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).squaredNorm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).squaredNorm();
+  const double denom = 1 / (va + vb + vc);
+  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).squaredNorm();
+}
 }  // namespace
 
 std::vector<PointUnderCloth> points_under_cloth(const RowMatrixX3d& Y, const RowMatrixX3i& F,
@@ -40,7 +65,7 @@ std::vector<PointUnderCloth> points_under_cloth(const RowMatrixX3d& Y, const Row
     throw Error("points_under_cloth: seeds_per_face seeds for each face expected");
   // The flood keeps to body vertices whose projection lies in the face grown by this share of
   // its size (barycentric), and within this distance of its plane (m).
-  constexpr double kGrow = 0.15;
+  const double kGrow = o.grow;
   const double band = o.depth + o.clearance + 0.005;
   std::vector<PointUnderCloth> out;
   std::vector<int> stamp(static_cast<size_t>(B.rows()), -1);
@@ -55,8 +80,27 @@ std::vector<PointUnderCloth> points_under_cloth(const RowMatrixX3d& Y, const Row
     const Barycentric bary(a, b, c);
     queue.clear();
     for (int k = 0; k < seeds_per_face; ++k) {
-      const int s = seeds[t * static_cast<size_t>(seeds_per_face) + static_cast<size_t>(k)];
+      int s = seeds[t * static_cast<size_t>(seeds_per_face) + static_cast<size_t>(k)];
       if (s < 0) continue;
+      if (o.walk_seeds) {
+        // A seed outside the face's region first walks down the distance to the face.
+        const Eigen::Vector3d ps = B.row(s);
+        if (!(std::abs((ps - a).dot(nt)) < band && bary(ps).minCoeff() > -kGrow)) {
+          double best = squared_distance_to_triangle(ps, a, b, c);
+          for (bool moved = true; moved;) {
+            moved = false;
+            const int from = s;
+            for (int w : body_neighbours[static_cast<size_t>(from)]) {
+              const double d2 = squared_distance_to_triangle(B.row(w), a, b, c);
+              if (d2 < best) {
+                best = d2;
+                s = w;
+                moved = true;
+              }
+            }
+          }
+        }
+      }
       if (stamp[static_cast<size_t>(s)] != f) {
         stamp[static_cast<size_t>(s)] = f;
         queue.push_back(s);
@@ -85,10 +129,18 @@ std::vector<PointUnderCloth> points_under_cloth(const RowMatrixX3d& Y, const Row
       const Eigen::Vector3d h = p + s * nb;
       const Eigen::Vector3d w = bary(h);
       if (w.minCoeff() < 0) continue;
-      out.push_back({v, f, w, s});
+      out.push_back({v, f, w, s, std::abs(cosine)});
     }
   }
   return out;
+}
+
+double points_under_cloth_taper(const PointUnderCloth& p, const PointsUnderClothOptions& o) {
+  auto smoothstep = [](double t) {
+    t = std::clamp(t, 0.0, 1.0);
+    return t * t * (3 - 2 * t);
+  };
+  return smoothstep((p.cosine - o.min_cosine) / 0.3) * smoothstep((p.height + o.depth) / (0.4 * o.depth));
 }
 
 }  // namespace vfit

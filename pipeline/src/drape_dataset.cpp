@@ -233,7 +233,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},
                          {"settle_time_s", c.settle_time}, {"fine_settle_time_s", c.fine_settle_time},
-                         {"contact_ramp_m", c.contact_ramp}, {"contact_rate_per_s2", c.contact_rate}, {"edge_contact", c.edge_contact}, {"reference_body", "BodyParams{} (the model's default)"},
+                         {"contact_ramp_m", c.contact_ramp}, {"contact_rate_per_s2", c.contact_rate}, {"edge_contact", c.edge_contact}, {"body_point_contact", c.body_point_contact}, {"reference_body", "BodyParams{} (the model's default)"},
                          {"equilibrium", opt.drape.equilibrium
                                              ? nlohmann::json{{"tolerance_of_weight", opt.drape.equilibrium_tolerance},
                                                               {"max_iterations", opt.drape.equilibrium_iterations},

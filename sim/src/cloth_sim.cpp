@@ -1,17 +1,23 @@
 #include "vfit/sim/cloth_sim.hpp"
 
+#include "vfit/core/points_under_cloth.hpp"
 #include "vfit/core/timer.hpp"
 
 #include "vfit/core/error.hpp"
 #include "vfit/sim/block_sparsity.hpp"
+#include "vfit/sim/body_point_search.hpp"
 #include "vfit/sim/energies.hpp"
 #include "vfit/sim/self_contact.hpp"
 #include "vfit/linalg/spd_solver.hpp"
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <set>
 
 namespace vfit::sim {
 
@@ -31,13 +37,25 @@ struct ClothSimulator::Assembly {
   // Contacts of the current step.
   std::vector<int> contact_vertex;
   std::vector<Contact> contact;
-  // Edge contact points (SimOptions::edge_contact): the edges, their (a,a), (b,b), (a,b) blocks,
-  // and the edges in contact this step.
+  // Edge contact points (SimOptions::edge_contact) x = (1 − t)·x_a + t·x_b: their edges and
+  // parameters t, their (a,a), (b,b), (a,b) blocks, and the points in contact this step.
   RowMatrixX2i edges;
+  std::vector<double> edge_t;
   std::vector<std::array<int, 3>> edge_blk;
   std::vector<int> contact_edge;
   std::vector<Contact> edge_contact;
   std::vector<double> safe;  // per vertex: lower bound of its distance to every obstacle
+  // Body points of the current step (SimOptions::body_point_contact): the meeting, the body
+  // vertex and its normal, the face's unit normal (oriented along the body normal) and the six
+  // blocks of the face's vertices ((a,a), (b,b), (c,c), (a,b), (a,c), (b,c)).
+  struct BodyPoint {
+    PointUnderCloth at;
+    Eigen::Vector3d body, body_normal, face_normal;
+    std::array<int, 6> blk;
+    double taper = 1;  // points_under_cloth_taper: the stiffness's share
+  };
+  std::vector<BodyPoint> body_points;
+  BodyPointSearch body_search;
   // Self-contacts of the current step, with their 10 blocks ((p,p), (i,i) ×3, (p,i) ×3, (i,j) ×3),
   // and the vertex pairs they added to the pattern.
   std::vector<SelfContact> self;
@@ -87,10 +105,23 @@ void ClothSimulator::build_pattern(const std::vector<std::pair<int, int>>& extra
     std::vector<int> keep;
     for (Eigen::Index e = 0; e < E.rows(); ++e)
       if (E(e, 0) != E(e, 1) && A.sparsity->block(E(e, 0), E(e, 1)) >= 0) keep.push_back(static_cast<int>(e));
-    A.edges.resize(static_cast<Eigen::Index>(keep.size()), 2);
+    // The midpoint of every edge; an open boundary's edges (a hem, an armhole: no face beyond
+    // them for a body point to meet) also at every eighth of their length.
+    std::set<std::pair<int, int>> boundary;
+    const RowMatrixX2i Bd = boundary_edges(m_model.faces);
+    for (Eigen::Index e = 0; e < Bd.rows(); ++e) boundary.insert(std::minmax(Bd(e, 0), Bd(e, 1)));
+    std::vector<std::pair<int, double>> points;  // (edge of keep, t)
     for (size_t k = 0; k < keep.size(); ++k) {
-      const int a = E(keep[k], 0), b = E(keep[k], 1);
+      points.emplace_back(static_cast<int>(k), 0.5);
+      if (boundary.count(std::minmax(E(keep[k], 0), E(keep[k], 1))))
+        for (const double t : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) points.emplace_back(static_cast<int>(k), t);
+    }
+    A.edges.resize(static_cast<Eigen::Index>(points.size()), 2);
+    A.edge_t.clear();
+    for (size_t k = 0; k < points.size(); ++k) {
+      const int a = E(keep[points[k].first], 0), b = E(keep[points[k].first], 1);
       A.edges.row(static_cast<Eigen::Index>(k)) << a, b;
+      A.edge_t.push_back(points[k].second);
       A.edge_blk.push_back({A.diag_blk[a], A.diag_blk[b], A.sparsity->block(a, b)});
     }
   }
@@ -129,23 +160,59 @@ void ClothSimulator::gather_contacts(double h) {
       A.contact.push_back(best);
     }
   }
-  // Edge midpoints: |m − p| ≥ d(x_a) − |m − x_a| bounds a midpoint's distance by its vertices'.
+  // Edge points: |m − p| ≥ d(x_a) − |m − x_a| bounds a point's distance by its vertices'.
   A.contact_edge.clear();
   A.edge_contact.clear();
   for (Eigen::Index e = 0; e < A.edges.rows(); ++e) {
     const int a = A.edges(e, 0), b = A.edges(e, 1);
+    const double te = A.edge_t[e];
     if (m_pinned[a] && m_pinned[b]) continue;
-    const double half = 0.5 * (m_x.row(a) - m_x.row(b)).norm();
-    const double travel = 0.5 * (m_v.row(a) + m_v.row(b)).norm() * h;
-    if (std::max(A.safe[a], A.safe[b]) - half > reach + travel) continue;
+    const double len = (m_x.row(a) - m_x.row(b)).norm();
+    const double travel = ((1 - te) * m_v.row(a) + te * m_v.row(b)).norm() * h;
+    if (std::max(A.safe[a] - te * len, A.safe[b] - (1 - te) * len) > reach + travel) continue;
     Contact best;
-    const Eigen::Vector3d xm = 0.5 * (m_x.row(a) + m_x.row(b)).transpose();
+    const Eigen::Vector3d xm = ((1 - te) * m_x.row(a) + te * m_x.row(b)).transpose();
     if (nearest_contact(m_colliders, xm, 1.0, best) && best.distance < m_opt.thickness + travel) {
       A.contact_edge.push_back(static_cast<int>(e));
       A.edge_contact.push_back(best);
     }
   }
+  if (m_opt.body_point_contact) gather_body_points(h);
   m_timers.collision += seconds_since(t0);
+}
+
+void ClothSimulator::gather_body_points(double h) {
+  auto& A = *m_asm;
+  A.body_points.clear();
+  const RowMatrixX3i& F = m_model.faces;
+  const int n = m_model.num_vertices;
+  const PointsUnderClothOptions po = BodyPointSearch::options(m_opt.thickness);
+  // Distance bounds less the step's travel; pinned vertices are never candidates.
+  std::vector<double> bound(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i)
+    bound[i] = m_pinned[i] ? std::numeric_limits<double>::infinity() : std::max(0.0, A.safe[i]) - m_v.row(i).norm() * h;
+  for (const Collider* c : m_colliders) {
+    const auto* body = dynamic_cast<const MeshCollider*>(c);
+    if (!body) continue;
+    const RowMatrixX3d& B = body->mesh().V;
+    const auto found = A.body_search.find(m_x, F, bound, *body, po);
+    for (const auto& p : found) {
+      ClothSimulator::Assembly::BodyPoint bp;
+      bp.at = p;
+      bp.taper = points_under_cloth_taper(p, po);
+      if (!(bp.taper > 0)) continue;
+      bp.body = B.row(p.body_vertex).transpose();
+      bp.body_normal = body->vertex_normals().row(p.body_vertex).transpose();
+      const Eigen::Vector3d xa = m_x.row(F(p.face, 0)), xb = m_x.row(F(p.face, 1)), xc = m_x.row(F(p.face, 2));
+      bp.face_normal = (xb - xa).cross(xc - xa).normalized();
+      if (bp.face_normal.dot(bp.body_normal) < 0) bp.face_normal = -bp.face_normal;
+      const int a = F(p.face, 0), b = F(p.face, 1), cc = F(p.face, 2);
+      bp.blk = {A.diag_blk[a], A.diag_blk[b], A.diag_blk[cc], A.sparsity->block(a, b), A.sparsity->block(a, cc),
+                A.sparsity->block(b, cc)};
+      if (*std::min_element(bp.blk.begin(), bp.blk.end()) < 0) continue;  // a degenerate face: no spring on an edge
+      A.body_points.push_back(bp);
+    }
+  }
 }
 
 void ClothSimulator::gather_self_contacts(double h) {
@@ -315,24 +382,70 @@ void ClothSimulator::add_contact_forces(double h, std::vector<double>& values, R
     f.row(i) -= t.cf * t.vt.transpose();
     A.sparsity->add(values, A.diag_blk[i], h * h * t.H + h * t.cf * t.T);
   }
-  // Edge midpoints m = ½(x_a + x_b): the same terms at m; ∂m/∂x_a = ½ I, so each vertex takes
-  // half the force and the blocks (a,a), (b,b), (a,b) a quarter of the point's Hessian and damping.
+  // Edge points m = (1 − t)·x_a + t·x_b (the midpoints: t = ½): the same terms at m; ∂m/∂x_a =
+  // (1 − t)·I, so vertex a takes (1 − t) of the force and the blocks (a,a), (b,b), (a,b) take
+  // (1 − t)², t², t(1 − t) of the point's Hessian and damping; stiffness contact_rate·((1 − t)²·m_a
+  // + t²·m_b) (a quarter of the two masses at the midpoint).
   for (size_t c = 0; c < A.contact_edge.size(); ++c) {
     const int e = A.contact_edge[c];
     const int a = A.edges(e, 0), b = A.edges(e, 1);
+    const double te = A.edge_t[e], ta = 1 - te;
     const Contact& ct = A.edge_contact[c];
-    const Eigen::Vector3d xm = 0.5 * (m_x.row(a) + m_x.row(b)).transpose();
-    const Eigen::Vector3d vm = 0.5 * (m_v.row(a) + m_v.row(b)).transpose();
-    const double k = 0.25 * (m_model.mass(a) + m_model.mass(b)) * m_opt.contact_rate;
+    const Eigen::Vector3d xm = (ta * m_x.row(a) + te * m_x.row(b)).transpose();
+    const Eigen::Vector3d vm = (ta * m_v.row(a) + te * m_v.row(b)).transpose();
+    const double k = (ta * ta * m_model.mass(a) + te * te * m_model.mass(b)) * m_opt.contact_rate;
     if (!point_terms(xm, vm, ct, (xm - ct.point).dot(ct.normal), k, t)) continue;
     const Eigen::RowVector3d fm = (-t.gradient - t.cf * t.vt).transpose();
-    const Eigen::RowVector3d hv = (0.5 * t.H * vm).transpose();
-    for (int v : {a, b}) {
-      f.row(v) += 0.5 * fm;
-      Hv.row(v) += hv;
+    const Eigen::RowVector3d hv = (t.H * vm).transpose();
+    f.row(a) += ta * fm;
+    f.row(b) += te * fm;
+    Hv.row(a) += ta * hv;
+    Hv.row(b) += te * hv;
+    const Eigen::Matrix3d blk = h * h * t.H + h * t.cf * t.T;
+    A.sparsity->add(values, A.edge_blk[e][0], ta * ta * blk);
+    A.sparsity->add(values, A.edge_blk[e][1], te * te * blk);
+    A.sparsity->add(values, A.edge_blk[e][2], ta * te * blk);
+  }
+  // Body points (SimOptions::body_point_contact): the penalty on the height s = n̂·(h − b) of the
+  // meeting point h = Σ w_k x_k above body vertex b, n̂ = n_t / (n_t·n_b), against the plane
+  // through b; ∂h/∂x_k = w_k I, so vertex k takes w_k of the force and block (k, l) w_k·w_l of the
+  // Hessian and damping. Friction in the face's tangent plane.
+  for (const auto& bp : A.body_points) {
+    const auto& w = bp.at.weights;
+    int vtx[3];
+    Eigen::Vector3d xh = Eigen::Vector3d::Zero(), vh = Eigen::Vector3d::Zero();
+    double mass = 0;
+    for (int k = 0; k < 3; ++k) {
+      vtx[k] = m_model.faces(bp.at.face, k);
+      xh += w[k] * m_x.row(vtx[k]).transpose();
+      vh += w[k] * m_v.row(vtx[k]).transpose();
+      mass += w[k] * m_model.mass(vtx[k]);
     }
-    const Eigen::Matrix3d blk = 0.25 * (h * h * t.H + h * t.cf * t.T);
-    for (int s = 0; s < 3; ++s) A.sparsity->add(values, A.edge_blk[e][s], blk);
+    const Eigen::Vector3d nhat = bp.face_normal / bp.face_normal.dot(bp.body_normal);
+    const double height = nhat.dot(xh - bp.body);
+    const double offset = std::min(m_opt.thickness, height + m_opt.max_push_speed * h);
+    const double depth = offset - height;
+    if (depth <= 0) continue;
+    const double k = bp.taper * mass * m_opt.contact_rate;
+    const double fn = contact_force(depth, k, m_opt.contact_ramp);
+    const Eigen::Vector3d grad = contact_gradient(xh, nhat, bp.body, offset, k, m_opt.contact_ramp);
+    const Eigen::Matrix3d H = contact_hessian(xh, nhat, bp.body, offset, k, m_opt.contact_ramp);
+    const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - bp.face_normal * bp.face_normal.transpose();
+    const Eigen::Vector3d vt = T * vh;
+    const double cf = m_opt.friction * fn * nhat.norm() / std::max(vt.norm(), m_opt.friction_slip_speed);
+    const Eigen::RowVector3d fm = (-grad - cf * vt).transpose();
+    const Eigen::RowVector3d hv = (H * vh).transpose();
+    for (int k2 = 0; k2 < 3; ++k2) {
+      f.row(vtx[k2]) += w[k2] * fm;
+      Hv.row(vtx[k2]) += w[k2] * hv;
+    }
+    const Eigen::Matrix3d M = h * h * H + h * cf * T;
+    A.sparsity->add(values, bp.blk[0], w[0] * w[0] * M);
+    A.sparsity->add(values, bp.blk[1], w[1] * w[1] * M);
+    A.sparsity->add(values, bp.blk[2], w[2] * w[2] * M);
+    A.sparsity->add(values, bp.blk[3], w[0] * w[1] * M);
+    A.sparsity->add(values, bp.blk[4], w[0] * w[2] * M);
+    A.sparsity->add(values, bp.blk[5], w[1] * w[2] * M);
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace vfit::sim {
@@ -70,6 +71,7 @@ struct MeshCollider::Impl {
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
   TriMesh mesh;
   RowMatrixX3d vertex_normals;
+  std::vector<std::vector<int>> neighbours;
   std::vector<Triangle> triangles;
   Tree tree;
 };
@@ -77,6 +79,17 @@ struct MeshCollider::Impl {
 MeshCollider::MeshCollider(const TriMesh& mesh) : m_impl(std::make_unique<Impl>()) {
   m_impl->mesh = mesh;
   m_impl->vertex_normals = vfit::vertex_normals(mesh.V, mesh.F);
+  m_impl->neighbours.resize(static_cast<size_t>(mesh.V.rows()));
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
+      m_impl->neighbours[static_cast<size_t>(a)].push_back(b);
+      m_impl->neighbours[static_cast<size_t>(b)].push_back(a);
+    }
+  for (auto& n : m_impl->neighbours) {
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+  }
   for (int f = 0; f < mesh.num_faces(); ++f) {
     auto P = [&](int k) { return Impl::K::Point_3(mesh.V(mesh.F(f, k), 0), mesh.V(mesh.F(f, k), 1), mesh.V(mesh.F(f, k), 2)); };
     m_impl->triangles.emplace_back(P(0), P(1), P(2));
@@ -100,6 +113,38 @@ MeshCollider::MeshCollider(const TriMesh& mesh) : m_impl(std::make_unique<Impl>(
 MeshCollider::~MeshCollider() = default;
 
 const TriMesh& MeshCollider::mesh() const { return m_impl->mesh; }
+const RowMatrixX3d& MeshCollider::vertex_normals() const { return m_impl->vertex_normals; }
+const std::vector<std::vector<int>>& MeshCollider::vertex_neighbours() const { return m_impl->neighbours; }
+
+int MeshCollider::nearest_vertex(const Eigen::Vector3d& p) const {
+  const Impl::K::Point_3 q(p.x(), p.y(), p.z());
+  const auto prim = m_impl->tree.closest_point_and_primitive(q).second;
+  const int f = static_cast<int>(prim - m_impl->triangles.begin());
+  int best = m_impl->mesh.F(f, 0);
+  for (int k = 1; k < 3; ++k) {
+    const int v = m_impl->mesh.F(f, k);
+    if ((m_impl->mesh.V.row(v).transpose() - p).squaredNorm() < (m_impl->mesh.V.row(best).transpose() - p).squaredNorm()) best = v;
+  }
+  return best;
+}
+
+int MeshCollider::walk_to_nearest_vertex(const Eigen::Vector3d& p, int v) const {
+  const auto& V = m_impl->mesh.V;
+  double best = (V.row(v).transpose() - p).squaredNorm();
+  for (bool moved = true; moved;) {
+    moved = false;
+    const int from = v;
+    for (int w : m_impl->neighbours[static_cast<size_t>(from)]) {
+      const double d2 = (V.row(w).transpose() - p).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        v = w;
+        moved = true;
+      }
+    }
+  }
+  return v;
+}
 
 bool MeshCollider::inside_by_parity(const Eigen::Vector3d& p) const {
   // Skew directions, so that a ray rarely runs exactly through an edge or a vertex.

@@ -50,6 +50,7 @@ SimOptions stepper_options(const DrapeOptions& opt, const Fabric& fabric) {
   so.friction = fabric.friction;
   so.contact_ramp = opt.continuation.contact_ramp;
   so.edge_contact = opt.continuation.edge_contact;
+  so.body_point_contact = opt.continuation.body_point_contact;
   so.contact_rate = std::max(opt.sim.contact_rate, opt.continuation.contact_rate);  // the fine relaxation has its own, stiffer
   return so;
 }

@@ -63,6 +63,7 @@ StaticOptions static_options(const SimOptions& so, double friction, const DrapeO
   o.contact_rate = so.contact_rate;
   o.contact_ramp = so.contact_ramp;
   o.edge_contact = so.edge_contact;
+  o.body_point_contact = so.body_point_contact;
   o.friction = friction;
   o.tolerance = opt.equilibrium_tolerance;
   o.max_iterations = opt.equilibrium_iterations;
@@ -202,6 +203,7 @@ nlohmann::json to_json(const SimOptions& o) {
           {"friction_slip_speed_m_s", o.friction_slip_speed},
           {"max_push_speed_m_s", o.max_push_speed},
           {"edge_contact", o.edge_contact},
+          {"body_point_contact", o.body_point_contact},
           {"self_contact", o.self_contact},
           {"self_thickness_m", o.self_thickness},
           {"self_contact_rate_per_s2", o.self_contact_rate},
@@ -258,7 +260,8 @@ nlohmann::json to_json(const DrapeOptions& o) {
             {"fine_settle_time_s", c.fine_settle_time},
             {"contact_ramp_m", c.contact_ramp},
             {"contact_rate_per_s2", c.contact_rate},
-            {"edge_contact", c.edge_contact}}},
+            {"edge_contact", c.edge_contact},
+            {"body_point_contact", c.body_point_contact}}},
           {"equilibrium", o.equilibrium},
           {"equilibrium_tolerance_of_weight", o.equilibrium_tolerance},
           {"equilibrium_iterations", o.equilibrium_iterations},

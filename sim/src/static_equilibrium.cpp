@@ -1,11 +1,18 @@
 #include "vfit/sim/static_equilibrium.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/points_under_cloth.hpp"
 #include "vfit/sim/block_sparsity.hpp"
+#include "vfit/sim/body_point_search.hpp"
 #include "vfit/sim/energies.hpp"
 #include "vfit/linalg/spd_solver.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
+#include <array>
+#include <limits>
+#include <set>
 #include <chrono>
 #include <cmath>
 
@@ -60,9 +67,22 @@ public:
       return H;
     }
   };
-  /// The vertices' contacts, and the edge midpoints' (StaticOptions::edge_contact; per edge of edges()).
+  /// A body point (StaticOptions::body_point_contact): face `face`'s point of weights w met by
+  /// the normal line of a body vertex, its depth δ − s in the band, n̂ = n_t / (n_t·n_b) (∂s/∂x_k =
+  /// w_k n̂) and its stiffness.
+  struct BodyPoint {
+    int face;
+    Eigen::Vector3d w, nhat;
+    double depth, k;
+    Eigen::Vector3d body, body_normal;  ///< the body vertex and its normal
+    double k0 = 0;                      ///< k before the taper (points_under_cloth_taper)
+  };
+  /// The vertices' contacts, and the edge midpoints' (StaticOptions::edge_contact; per edge of
+  /// edges()), and the body points with, per vertex, the body points on its faces.
   struct Contacts {
     PointContacts vertex, edge;
+    std::vector<BodyPoint> body;
+    std::vector<std::vector<std::pair<int, int>>> body_of_vertex;  // (body point, corner k)
   };
   Potential(const ClothModel& m, const std::vector<const Collider*>& colliders, const StaticOptions& o,
             const RowMatrixX3d& anchor)
@@ -79,11 +99,22 @@ public:
       std::vector<int> keep;
       for (Eigen::Index e = 0; e < E.rows(); ++e)
         if (E(e, 0) != E(e, 1)) keep.push_back(static_cast<int>(e));
-      edges_.resize(static_cast<Eigen::Index>(keep.size()), 2);
-      for (size_t k = 0; k < keep.size(); ++k) {
-        edges_.row(static_cast<Eigen::Index>(k)) = E.row(keep[k]);
-        vertex_edges_[E(keep[k], 0)].push_back(static_cast<int>(k));
-        vertex_edges_[E(keep[k], 1)].push_back(static_cast<int>(k));
+      // The midpoints, and the boundary edges' eighths (SimOptions::edge_contact).
+      std::set<std::pair<int, int>> boundary;
+      const RowMatrixX2i Bd = boundary_edges(m.faces);
+      for (Eigen::Index e = 0; e < Bd.rows(); ++e) boundary.insert(std::minmax(Bd(e, 0), Bd(e, 1)));
+      std::vector<std::pair<int, double>> points;
+      for (int k : keep) {
+        points.emplace_back(k, 0.5);
+        if (boundary.count(std::minmax(E(k, 0), E(k, 1))))
+          for (const double t : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) points.emplace_back(k, t);
+      }
+      edges_.resize(static_cast<Eigen::Index>(points.size()), 2);
+      for (size_t k = 0; k < points.size(); ++k) {
+        edges_.row(static_cast<Eigen::Index>(k)) = E.row(points[k].first);
+        t_.push_back(points[k].second);
+        vertex_edges_[E(points[k].first, 0)].push_back(static_cast<int>(k));
+        vertex_edges_[E(points[k].first, 1)].push_back(static_cast<int>(k));
       }
     }
     update_friction(contacts(anchor));
@@ -137,14 +168,84 @@ public:
       const Eigen::Vector3d xm = midpoint(x, e);
       gather(c.edge, near ? &near->edge : nullptr, static_cast<int>(e), xm, near ? (xm - midpoint(*base, e)).norm() : 0.0);
     }
+    if (o_.body_point_contact) {
+      if (near)
+        follow_body_points(x, *near, c);
+      else
+        gather_body_points(x, c);
+    }
     return c;
   }
 
-  Eigen::Vector3d midpoint(const RowMatrixX3d& x, Eigen::Index e) const {
-    return 0.5 * (x.row(edges_(e, 0)) + x.row(edges_(e, 1))).transpose();
+  /// The body points of `near` followed to state x (the line search's trial points): the same
+  /// (body vertex, face) pairs, their meeting with the face's plane moved with x (weights left
+  /// unclamped), so that Π is smooth along the search; new pairs are found at the next iterate.
+  void follow_body_points(const RowMatrixX3d& x, const Contacts& near, Contacts& c) const {
+    c.body_of_vertex.assign(static_cast<size_t>(n_), {});
+    const RowMatrixX3i& F = m_.faces;
+    for (BodyPoint bp : near.body) {
+      const Eigen::Vector3d xa = x.row(F(bp.face, 0)), xb = x.row(F(bp.face, 1)), xc = x.row(F(bp.face, 2));
+      const Eigen::Vector3d n = (xb - xa).cross(xc - xa);
+      Eigen::Vector3d nt = n.normalized();
+      if (nt.dot(bp.body_normal) < 0) nt = -nt;
+      const double cosine = nt.dot(bp.body_normal);
+      if (!(cosine > 1e-3)) continue;
+      const double height = (xa - bp.body).dot(nt) / cosine;
+      const Eigen::Vector3d h = bp.body + height * bp.body_normal;
+      const double area2 = n.squaredNorm();
+      bp.w[0] = (xb - h).cross(xc - h).dot(n) / area2;
+      bp.w[1] = (xc - h).cross(xa - h).dot(n) / area2;
+      bp.w[2] = 1 - bp.w[0] - bp.w[1];
+      bp.nhat = nt / cosine;
+      bp.depth = std::max(0.0, o_.thickness - height);
+      const PointsUnderClothOptions po = BodyPointSearch::options(o_.thickness);
+      PointUnderCloth p;
+      p.height = height;
+      p.cosine = cosine;
+      bp.k = bp.k0 * points_under_cloth_taper(p, po);
+      for (int k = 0; k < 3; ++k) c.body_of_vertex[F(bp.face, k)].push_back({static_cast<int>(c.body.size()), k});
+      c.body.push_back(bp);
+    }
   }
-  /// An edge midpoint's contact stiffness: a quarter of its two vertices' mass (SimOptions::edge_contact).
-  double edge_stiffness(Eigen::Index e) const { return 0.25 * (m_.mass(edges_(e, 0)) + m_.mass(edges_(e, 1))) * o_.contact_rate; }
+
+  /// The body points of state x, computed afresh (their weights follow x, so Π stays a function of x).
+  void gather_body_points(const RowMatrixX3d& x, Contacts& c) const {
+    c.body_of_vertex.assign(static_cast<size_t>(n_), {});
+    const RowMatrixX3i& F = m_.faces;
+    const PointsUnderClothOptions po = BodyPointSearch::options(o_.thickness);
+    for (const Collider* col : col_) {
+      const auto* body = dynamic_cast<const MeshCollider*>(col);
+      if (!body) continue;
+      const RowMatrixX3d& B = body->mesh().V;
+      for (const auto& p : search_.find(x, F, c.vertex.bound, *body, po)) {
+        const Eigen::Vector3d xa = x.row(F(p.face, 0)), xb = x.row(F(p.face, 1)), xc = x.row(F(p.face, 2));
+        const Eigen::Vector3d nb = body->vertex_normals().row(p.body_vertex).transpose();
+        Eigen::Vector3d nt = (xb - xa).cross(xc - xa).normalized();
+        if (nt.dot(nb) < 0) nt = -nt;
+        BodyPoint bp{p.face, p.weights, nt / nt.dot(nb), o_.thickness - p.height, 0.0, B.row(p.body_vertex).transpose(), nb, 0.0};
+        for (int k = 0; k < 3; ++k) bp.k += p.weights[k] * m_.mass(F(p.face, k));
+        bp.k0 = bp.k * o_.contact_rate;
+        bp.k = bp.k0 * points_under_cloth_taper(p, po);
+        if (bp.depth <= 0) continue;
+        for (int k = 0; k < 3; ++k) c.body_of_vertex[F(p.face, k)].push_back({static_cast<int>(c.body.size()), k});
+        c.body.push_back(bp);
+      }
+    }
+  }
+
+  /// Edge point e: (1 − t)·x_a + t·x_b (t = ½ at the midpoints).
+  Eigen::Vector3d midpoint(const RowMatrixX3d& x, Eigen::Index e) const {
+    return ((1 - t_[e]) * x.row(edges_(e, 0)) + t_[e] * x.row(edges_(e, 1))).transpose();
+  }
+  /// An edge point's contact stiffness: (1 − t)²·m_a + t²·m_b times the rate (a quarter of the two
+  /// masses at a midpoint; SimOptions::edge_contact).
+  double edge_stiffness(Eigen::Index e) const {
+    const double t = t_[e];
+    return ((1 - t) * (1 - t) * m_.mass(edges_(e, 0)) + t * t * m_.mass(edges_(e, 1))) * o_.contact_rate;
+  }
+  /// ∂(edge point e)/∂x_i: 1 − t for its first vertex, t for its second.
+  double edge_weight(Eigen::Index e, int i) const { return edges_(e, 0) == i ? 1 - t_[e] : t_[e]; }
+  double edge_t(Eigen::Index e) const { return t_[e]; }
   /// The contact force on edge e's midpoint (N); each of its vertices takes half.
   Eigen::Vector3d edge_force(const Contacts& c, Eigen::Index e) const {
     return c.edge.force(static_cast<int>(e), edge_stiffness(e), o_.contact_ramp);
@@ -159,8 +260,16 @@ public:
   /// The total contact force on vertex i (N): its own and half of each of its edges' midpoints'.
   Eigen::Vector3d contact_force_of(const Contacts& c, int i) const {
     Eigen::Vector3d f = c.vertex.force(i, stiffness(i), o_.contact_ramp);
-    for (int e : vertex_edges_[i]) f += 0.5 * edge_force(c, e);
+    for (int e : vertex_edges_[i]) f += edge_weight(e, i) * edge_force(c, e);
+    if (!c.body_of_vertex.empty())
+      for (const auto& [b, k] : c.body_of_vertex[i]) f += c.body[b].w[k] * body_point_force(c.body[b]);
     return f;
+  }
+  /// The contact force on a body point's meeting point (N): ψ'(δ − s)·n̂.
+  Eigen::Vector3d body_point_force(const BodyPoint& b) const { return contact_force(b.depth, b.k, o_.contact_ramp) * b.nhat; }
+  /// Its Hessian w.r.t. the meeting point (positive semi-definite): ψ''·n̂n̂ᵀ.
+  Eigen::Matrix3d body_point_hessian(const BodyPoint& b) const {
+    return contact_stiffness(b.depth, b.k, o_.contact_ramp) * b.nhat * b.nhat.transpose();
   }
   /// The positive semi-definite contact Hessian of vertex i's own contacts (the normal parts).
   Eigen::Matrix3d contact_hessian_of(const Contacts& c, int i) const {
@@ -178,6 +287,7 @@ public:
       if (lambda_[i] > 0) e += o_.friction * lambda_[i] * slip(tangential(x, i).norm(), o_.slip).f0;
     }
     for (Eigen::Index ed = 0; ed < edges_.rows(); ++ed) e += c.edge.penalty(static_cast<int>(ed), edge_stiffness(ed), o_.contact_ramp);
+    for (const auto& b : c.body) e += contact_penalty(b.depth, b.k, o_.contact_ramp);
     return e;
   }
 
@@ -262,7 +372,9 @@ private:
   std::vector<Eigen::Vector3d> anchor_normal_;
   std::vector<double> lambda_;
   RowMatrixX2i edges_;
+  std::vector<double> t_;  ///< per edge point, its parameter along its edge
   std::vector<std::vector<int>> vertex_edges_;
+  mutable BodyPointSearch search_;  ///< body points' search (its hints follow the solve)
 };
 
 std::pair<double, double> max_mean(const std::vector<double>& r) {
@@ -339,13 +451,24 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
       if (P.anchored(i)) H += P.friction_hessian(x, i);
       sparsity.add(values, diag_blk[i], H);
     }
-    // Edge midpoints: ∂m/∂x_a = ½ I, a quarter of the point's Hessian in (a,a), (b,b) and (a,b).
+    // Edge points: ∂m/∂x_a = (1 − t)·I, ∂m/∂x_b = t·I: (1 − t)², t² and t(1 − t) of the point's
+    // Hessian in (a,a), (b,b) and (a,b) (a quarter each at the midpoints).
     for (Eigen::Index e = 0; e < P.edges().rows(); ++e) {
-      const Eigen::Matrix3d He = 0.25 * P.edge_hessian(contacts, e);
+      const Eigen::Matrix3d He = P.edge_hessian(contacts, e);
       if (He.isZero(0.0)) continue;
-      sparsity.add(values, diag_blk[P.edges()(e, 0)], He);
-      sparsity.add(values, diag_blk[P.edges()(e, 1)], He);
-      if (edge_blk[e] >= 0) sparsity.add(values, edge_blk[e], He);
+      const double t = P.edge_t(e);
+      sparsity.add(values, diag_blk[P.edges()(e, 0)], (1 - t) * (1 - t) * He);
+      sparsity.add(values, diag_blk[P.edges()(e, 1)], t * t * He);
+      if (edge_blk[e] >= 0) sparsity.add(values, edge_blk[e], t * (1 - t) * He);
+    }
+    // Body points: ∂h/∂x_k = w_k I, so block (k, l) takes w_k·w_l of the point's Hessian.
+    for (const auto& b : contacts.body) {
+      const Eigen::Matrix3d Hb = P.body_point_hessian(b);
+      for (int k = 0; k < 3; ++k)
+        for (int l = k; l < 3; ++l) {
+          const int blk = sparsity.block(m.faces(b.face, k), m.faces(b.face, l));
+          if (blk >= 0) sparsity.add(values, blk, b.w[k] * b.w[l] * Hb);
+        }
     }
     // Pinned vertices: their rows and columns replaced by the identity, their step zero.
     for (int v : o.pinned)

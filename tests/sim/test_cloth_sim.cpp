@@ -288,21 +288,28 @@ TEST(ClothSim, PotentialEnergyCountsStitchesAtTheirCurrentScale) {
 
 namespace {
 /// A coarse sheet (15 cm triangles) pinned at its four corners over a 4 cm ball whose top is
-/// 1 cm below them, under the midpoint of the edge nearest the centre (`edge`).
+/// 1 cm below them, under the midpoint of the edge nearest the centre (`edge`), or
+/// (`under_face`) under the centroid of the face nearest the centre (`face`).
 struct BallScene {
   Sheet s = sheet(0.45, 0.15);
   RowMatrixX2i E;
-  Eigen::Index edge = 0;
+  Eigen::Index edge = 0, face = 0;
   double r = 0.04, top = -0.01;
+  TriMesh ball;
   std::unique_ptr<MeshCollider> collider;
   std::vector<int> corners;
-  BallScene() {
+  explicit BallScene(bool under_face = false) {
     s.V.rowwise() -= s.V.colwise().mean();
     E = unique_edges(s.F);
     for (Eigen::Index e = 0; e < E.rows(); ++e)
       if ((s.V.row(E(e, 0)) + s.V.row(E(e, 1))).norm() < (s.V.row(E(edge, 0)) + s.V.row(E(edge, 1))).norm()) edge = e;
-    const Eigen::RowVector3d mid = 0.5 * (s.V.row(E(edge, 0)) + s.V.row(E(edge, 1)));
-    TriMesh ball = unit_icosphere(3);
+    auto centroid = [&](Eigen::Index f) {
+      return Eigen::RowVector3d((s.V.row(s.F(f, 0)) + s.V.row(s.F(f, 1)) + s.V.row(s.F(f, 2))) / 3.0);
+    };
+    for (Eigen::Index f = 0; f < s.F.rows(); ++f)
+      if (centroid(f).norm() < centroid(face).norm()) face = f;
+    const Eigen::RowVector3d mid = under_face ? centroid(face) : Eigen::RowVector3d(0.5 * (s.V.row(E(edge, 0)) + s.V.row(E(edge, 1))));
+    ball = unit_icosphere(3);
     ball.V *= r;
     ball.V.rowwise() += Eigen::RowVector3d(mid.x(), top - r, mid.z());
     collider = std::make_unique<MeshCollider>(ball);
@@ -317,13 +324,33 @@ struct BallScene {
   /// Height of the edge's midpoint above the ball's top, m.
   double mid_height(const RowMatrixX3d& X) const { return 0.5 * (X(E(edge, 0), 1) + X(E(edge, 1), 1)) - top; }
   int edges_through(const RowMatrixX3d& X) const { return count_edges_through(TriMesh{X, s.F}, *collider); }
+  /// The static equilibrium with the dynamics' contact model (rate 1e7, no ramp), frictionless
+  /// (so that the rest state is unique), corners pinned, edge contact on.
+  StaticOptions static_options() const {
+    StaticOptions so;
+    so.contact_rate = 1e7;
+    so.contact_ramp = 0.0;
+    so.friction = 0.0;
+    so.tolerance = 0.01;
+    so.max_iterations = 100;
+    so.pinned = corners;
+    so.edge_contact = true;
+    return so;
+  }
+  /// Height of the face's centroid above the ball's top, m.
+  double face_height(const RowMatrixX3d& X) const {
+    return (X(s.F(face, 0), 1) + X(s.F(face, 1), 1) + X(s.F(face, 2), 1)) / 3.0 - top;
+  }
+  /// Ball edges through the sheet (an independent segment–triangle count from the ball's side).
+  int ball_edges_through(const RowMatrixX3d& X) const { return count_edges_through(ball, MeshCollider(TriMesh{X, s.F})); }
   /// The sheet dropped from flat, corners pinned, stepped for `time` s (0.02 s steps, damping 2/s).
-  RowMatrixX3d drop(bool edge_contact, double friction, double time) const {
+  RowMatrixX3d drop(bool edge_contact, double friction, double time, bool body_points = false) const {
     SimOptions o;
     o.dt = 0.02;
     o.damping = 2.0;
     o.friction = friction;
     o.edge_contact = edge_contact;
+    o.body_point_contact = body_points;
     ClothSimulator sim(model(), s.V, {collider.get()}, o);
     for (int c : corners) sim.pin(c);
     while (sim.time() < time) sim.step();
@@ -357,14 +384,7 @@ TEST(ClothSim, EdgeContactHoldsAnEdgeOnAnObstacleNarrowerThanTheTriangles) {
 TEST(StaticEquilibrium, EdgeContactHoldsTheSameEdgeAsTheDynamics) {
   const BallScene b;
   const RowMatrixX3d rest = b.drop(true, 0.0, 6.0);
-  StaticOptions so;
-  so.contact_rate = 1e7;
-  so.contact_ramp = 0.0;
-  so.friction = 0.0;
-  so.tolerance = 0.01;
-  so.max_iterations = 100;
-  so.pinned = b.corners;
-  so.edge_contact = true;
+  StaticOptions so = b.static_options();
   RowMatrixX3d x = rest;
   const StaticResult r = static_equilibrium(b.model(), x, {b.collider.get()}, so);
   EXPECT_TRUE(r.converged) << "residual " << r.residual << " after " << r.iterations;
@@ -376,6 +396,40 @@ TEST(StaticEquilibrium, EdgeContactHoldsTheSameEdgeAsTheDynamics) {
   RowMatrixX3d y = rest;
   static_equilibrium(b.model(), y, {b.collider.get()}, so);
   EXPECT_LT(b.mid_height(y), 0.0);
+}
+
+// Body-point contact (SimOptions::body_point_contact): the ball under the centroid of a face,
+// where neither a vertex nor an edge midpoint comes near it. With vertex and edge contact alone
+// the ball comes through the face (ball edges cross the sheet: an independent segment–triangle
+// count from the ball's side); with body points the face rests on the ball, its centroid within
+// the contact band above the top. The static equilibrium from that rest state, with body points,
+// converges and keeps the face on the ball (the two assemblies agree); without them it falls through.
+TEST(ClothSim, BodyPointContactHoldsAFaceOnAnObstacleUnderItsInterior) {
+  const BallScene b(true);
+  const double friction = SimOptions{}.friction;
+  const RowMatrixX3d without = b.drop(true, friction, 2.0, false), with = b.drop(true, friction, 2.0, true);
+  std::printf("face centroid above the ball's top: %.2f mm without body points, %.2f mm with; ball edges through: %d / %d\n",
+              1000 * b.face_height(without), 1000 * b.face_height(with), b.ball_edges_through(without), b.ball_edges_through(with));
+  EXPECT_LT(b.face_height(without), 0.0) << "the ball passes through the face";
+  EXPECT_GT(b.ball_edges_through(without), 0);
+  EXPECT_GT(b.face_height(with), 0.0);
+  EXPECT_LT(b.face_height(with), 0.004);
+  EXPECT_EQ(b.ball_edges_through(with), 0);
+  EXPECT_EQ(b.edges_through(with), 0);
+
+  const RowMatrixX3d rest = b.drop(true, 0.0, 6.0, true);
+  StaticOptions so = b.static_options();
+  so.body_point_contact = true;
+  RowMatrixX3d x = rest;
+  const StaticResult r = static_equilibrium(b.model(), x, {b.collider.get()}, so);
+  EXPECT_TRUE(r.converged) << "residual " << r.residual << " after " << r.iterations;
+  EXPECT_LT(r.max_move, 0.001);
+  EXPECT_GT(b.face_height(x), 0.0);
+  EXPECT_EQ(b.ball_edges_through(x), 0);
+  so.body_point_contact = false;
+  RowMatrixX3d y = rest;
+  static_equilibrium(b.model(), y, {b.collider.get()}, so);
+  EXPECT_LT(b.face_height(y), 0.0);
 }
 
 // Self-contact (sim/self_contact.hpp): a 1 cm jersey strip folded onto itself — a 25 cm lower

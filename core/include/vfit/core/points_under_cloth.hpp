@@ -30,7 +30,14 @@ struct PointUnderCloth {
   int face = -1;                                  ///< cloth face met by the body vertex's normal line
   Eigen::Vector3d weights = Eigen::Vector3d::Zero();  ///< barycentric weights of the meeting point on the face
   double height = 0;                              ///< s, m: the meeting point's height above the body vertex along its normal
+  double cosine = 1;                              ///< |n_b · n_t|: the body vertex's normal against the face's
 };
+
+/// A weight in [0, 1] that takes a body point's contact smoothly to 0 towards the search's cuts
+/// (its cosine down to `min_cosine`, its height down to −depth), so that a contact force does not
+/// jump when a point leaves the search: smoothstep over the last 0.3 of cosine and the last 40 %
+/// of the depth.
+double points_under_cloth_taper(const PointUnderCloth& p, const struct PointsUnderClothOptions& options);
 
 struct PointsUnderClothOptions {
   double clearance = 0.0015;  ///< m: body vertices with the cloth closer than this above them are reported
@@ -38,6 +45,14 @@ struct PointsUnderClothOptions {
   /// Smallest |n_b · n_t| (body vertex normal against the face normal) for a meeting to count:
   /// a face seen edge-on from the body vertex is another contact's business (its own vertices').
   double min_cosine = 0.3;
+  /// The flood keeps to body vertices whose projection on the face's plane lies in the face grown
+  /// by this share of its size (barycentric): wider finds body vertices under oblique faces.
+  double grow = 0.15;
+  /// A seed outside a face's region first walks down the body's vertex graph to the vertex
+  /// closest to the face (Ericson's point–triangle distance): robust to seeds far from where the
+  /// body comes under the face (a 15 cm face over a 4 cm ball, whose corners' nearest body
+  /// vertices lie on the ball's sides), at the price of the walks.
+  bool walk_seeds = false;
 };
 
 /// Every (body vertex, cloth face) pair among `faces_to_test` (indices into `F`) with the face met

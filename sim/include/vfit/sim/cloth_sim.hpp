@@ -54,9 +54,23 @@ struct SimOptions {
   /// Contact at the midpoint of every cloth edge as well as at the vertices (the same penalty
   /// and friction at the point ½(x_a + x_b), stiffness contact_rate·(m_a + m_b)/4, its force
   /// split between the two vertices): a body feature narrower than a triangle (a shoulder tip,
-  /// the bust) can no longer pass between two vertices unopposed. Off by default (scenes,
-  /// from-scratch drapes); the shape continuation turns it on (ContinuationOptions::edge_contact).
+  /// the bust) can no longer pass between two vertices unopposed. The edges of an open boundary
+  /// (a hem, an armhole: no face beyond them for a body point to meet) also at every eighth of
+  /// their length, x = (1 − t)·x_a + t·x_b with stiffness contact_rate·((1 − t)²·m_a + t²·m_b):
+  /// on the 5 cm dress M the armholes' edges were most of what crossed the body once body points
+  /// were in. Off by default (scenes, from-scratch drapes); the shape continuation turns it on
+  /// (ContinuationOptions::edge_contact).
   bool edge_contact = false;
+  /// Contact seen from the body as well (core/points_under_cloth.hpp): every body vertex (of a
+  /// MeshCollider) whose normal line meets a cloth face less than `thickness` above it, or up to
+  /// 5 mm behind it, pushes on the meeting point h = Σ w_k x_k (barycentric weights frozen for the
+  /// step) with the same penalty and friction as a vertex, on its height s = n̂·(h − b) above the
+  /// body vertex b, n̂ = n_t / (n_t·n_b) (n_t the face normal, n_b the body vertex's): ∂s/∂x_k =
+  /// w_k·n̂ exactly (the derivative of a ray–triangle hit). Stiffness contact_rate·Σ w_k m_k. A
+  /// nipple or a shoulder tip narrower than a cloth triangle can otherwise pass through the face
+  /// between its vertices and midpoints. Off by default; the shape continuation turns it on
+  /// (ContinuationOptions::body_point_contact).
+  bool body_point_contact = false;
   /// Cloth self-contact (self_contact.hpp; Bridson, Fedkiw & Anderson 2002, section 7.1, as an
   /// implicit penalty): a vertex closer than self_thickness (+ how far the pair may move this
   /// step) to a triangle it is not a corner of, and an edge that close to an edge it shares no
@@ -124,6 +138,8 @@ private:
   // internal forces, contact and friction, pin filtering, the solve, then accept or roll back.
   bool try_step(double h);
   void gather_contacts(double h);
+  /// Body vertices the faces do not clear (SimOptions::body_point_contact), part of gather_contacts.
+  void gather_body_points(double h);
   /// Vertex–triangle self-contacts of this step (SimOptions::self_contact), growing the sparsity
   /// pattern when a pair couples vertices it does not hold yet.
   void gather_self_contacts(double h);

@@ -78,6 +78,15 @@ public:
   /// Whether segment [a, b] meets the surface (an AABB segment query against every triangle).
   bool crossed_by(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   const TriMesh& mesh() const;
+  /// Outward unit vertex normals (area-weighted) and the vertex adjacency (sorted neighbours) of
+  /// the mesh: what a search over its vertices needs (points_under_cloth).
+  const RowMatrixX3d& vertex_normals() const;
+  const std::vector<std::vector<int>>& vertex_neighbours() const;
+  /// A mesh vertex near p: the corner nearest p of the triangle closest to p (an AABB query).
+  int nearest_vertex(const Eigen::Vector3d& p) const;
+  /// From `hint`, down the mesh's vertex graph to a vertex nearer p than all its neighbours
+  /// (a local minimum of the distance: cheap when p moved little since `hint` was found).
+  int walk_to_nearest_vertex(const Eigen::Vector3d& p, int hint) const;
 
 private:
   struct Impl;

@@ -41,6 +41,9 @@ struct ContinuationOptions {
   /// Contact at the cloth edges' midpoints too (SimOptions::edge_contact), in the morph, the
   /// settle and the static finish.
   bool edge_contact = true;
+  /// Contact seen from the body too (SimOptions::body_point_contact), in the morph, the settle
+  /// and the static finish.
+  bool body_point_contact = true;
 };
 
 /// How the stitches' stiffness grows while sewing: ×gap_scale / largest gap (up to

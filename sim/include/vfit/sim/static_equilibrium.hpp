@@ -47,9 +47,15 @@ struct StaticOptions {
   /// falls tenfold after a full Newton step and rises tenfold when the line search fails.
   double regularization = 100;
   std::vector<int> pinned;      ///< vertices held where they start
-  /// Contact at every cloth edge's midpoint as well (SimOptions::edge_contact): its penalty in Π,
-  /// half its force on each vertex (and so in each vertex's friction capacity and residual).
+  /// Contact at every cloth edge's midpoint (and the boundary edges' eighths) as well
+  /// (SimOptions::edge_contact): its penalty in Π, its force shared by the edge's two vertices
+  /// as the point's weights (1 − t, t) (and so in each vertex's friction capacity and residual).
   bool edge_contact = false;
+  /// Contact seen from the body as well (SimOptions::body_point_contact): each body point's
+  /// penalty ψ(δ − s) on the height s of the face above the body vertex, its force w_k·ψ'·n̂ on
+  /// the face's vertices (and in their friction capacity and residual); found afresh at every
+  /// state the line search tries, so Π remains a function of x.
+  bool body_point_contact = false;
 };
 
 struct StaticResult {
