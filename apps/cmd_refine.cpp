@@ -27,9 +27,14 @@ void add_refine_options(CLI::App& cmd, refine::RefineOptions& o) {
   cmd.add_option("--w-smoothness", o.w_smoothness, "weight of the smoothness term")->capture_default_str()->check(in_range(0.0, 1e12));
   cmd.add_option("--w-damping", o.w_damping, "weight of the damping term")->capture_default_str()->check(above(0.0, 1e12));
   cmd.add_option("--refine-iterations", o.iterations, "least-squares solves at most")->capture_default_str()->check(in_range(1, 100));
-  cmd.add_flag("!--vertex-contact-only", o.edge_points,
-               "penetration term on the garment vertices only (default: also on every edge midpoint, so that no "
-               "body feature passes between two vertices)");
+  cmd.add_flag_callback(
+      "--vertex-contact-only",
+      [&o] {
+        o.edge_points = false;
+        o.body_points = false;
+      },
+      "penetration term on the garment vertices only (default: also on every edge midpoint and boundary-edge "
+      "eighth, so that no body feature passes between two vertices, and seen from the body)");
   cmd.add_flag("--face-points", o.face_points, "penetration term also on every face centroid");
   cmd.add_flag("!--no-body-points", o.body_points,
                "no contact seen from the body (default: every body vertex is held the edge points' clearance below "
