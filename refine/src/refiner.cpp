@@ -20,8 +20,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// A sparse SPD matrix (lower triangle stored) whose values change between solves but whose
-/// pattern does not: analysed once, factorised per solve (linalg::SpdSolver). Supernodal CHOLMOD
-/// for the fine system, simplicial CHOLMOD (no BLAS calls, less overhead) for the small coarse one.
+/// pattern does not: analysed once, factorised per solve (linalg::SpdSolver). Simplicial CHOLMOD
+/// (no BLAS calls, less overhead) for both systems: they have one unknown per vertex, so even the
+/// fine one is small and sparse. Measured (`build/bench/bench_predict`, T-shirt XL): the two
+/// factorisations of a 5 cm refinement take 0.52 ms simplicial against 2.46 ms supernodal, of a
+/// direct 34,840-vertex one 111 against 126 ms.
 struct FixedPatternSolver {
   explicit FixedPatternSolver(linalg::SolverKind kind) : llt(kind) {}
   Eigen::SparseMatrix<double> base;  ///< the constant part
@@ -94,7 +97,7 @@ struct Refiner::Impl {
   Eigen::SparseMatrix<double, Eigen::RowMajor> S;  ///< contact points × vertices (contact_points)
   BodyProximity proximity;
   // Fine (direct) path: M = M0 + w_p Σ_{q∈A} s_qᵀ s_q.
-  FixedPatternSolver fine{linalg::SolverKind::Cholmod};
+  FixedPatternSolver fine{linalg::SolverKind::CholmodSimplicial};
   // Two-level path: K = Pᵀ M0 P + w_p Σ_{q∈A} (s_q P)ᵀ (s_q P).
   std::optional<Eigen::SparseMatrix<double>> P;
   FixedPatternSolver coarse{linalg::SolverKind::CholmodSimplicial};
