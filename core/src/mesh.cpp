@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <set>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -79,6 +80,19 @@ RowMatrixX2i boundary_edges(const RowMatrixX3i& F) {
   RowMatrixX2i B(out.size(), 2);
   for (size_t i = 0; i < out.size(); ++i) B.row(i) << out[i].first, out[i].second;
   return B;
+}
+
+std::vector<std::pair<Eigen::Index, double>> edge_contact_points(const RowMatrixX2i& E, const RowMatrixX3i& F) {
+  std::set<std::pair<int, int>> boundary;
+  const RowMatrixX2i Bd = boundary_edges(F);
+  for (Eigen::Index e = 0; e < Bd.rows(); ++e) boundary.insert(std::minmax(Bd(e, 0), Bd(e, 1)));
+  std::vector<std::pair<Eigen::Index, double>> points;
+  for (Eigen::Index e = 0; e < E.rows(); ++e) {
+    points.emplace_back(e, 0.5);
+    if (boundary.count(std::minmax(E(e, 0), E(e, 1))))
+      for (const double t : kBoundaryEdgeFractions) points.emplace_back(e, t);
+  }
+  return points;
 }
 
 std::vector<std::vector<int>> vertex_adjacency(const RowMatrixX3i& F, int num_vertices) {

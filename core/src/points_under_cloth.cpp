@@ -129,7 +129,7 @@ std::vector<PointUnderCloth> points_under_cloth(const RowMatrixX3d& Y, const Row
       const Eigen::Vector3d h = p + s * nb;
       const Eigen::Vector3d w = bary(h);
       if (w.minCoeff() < 0) continue;
-      out.push_back({v, f, w, s, std::abs(cosine)});
+      out.push_back({v, f, w, s, std::abs(cosine), cosine < 0 ? Eigen::Vector3d(-nt) : nt});
     }
   }
   return out;

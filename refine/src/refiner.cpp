@@ -47,9 +47,9 @@ struct FixedPatternSolver {
 /// Lower triangle of a symmetric sparse matrix.
 Eigen::SparseMatrix<double> lower(const Eigen::SparseMatrix<double>& A) { return A.triangularView<Eigen::Lower>(); }
 
-/// The contact points of a garment: its vertices, then the midpoint of every edge and the quarter
-/// points of every boundary edge (`edges`) and the centroid of every face (`faces`), each a fixed convex combination of vertices (the rows
-/// of S).
+/// The contact points of a garment: its vertices, then the midpoint of every edge and the eighths
+/// of every boundary edge (`edges`; kBoundaryEdgeFractions) and the centroid of every face
+/// (`faces`), each a fixed convex combination of vertices (the rows of S).
 Eigen::SparseMatrix<double, Eigen::RowMajor> contact_points(const RowMatrixX3i& F, int nv, bool edges, bool faces) {
   std::vector<Eigen::Triplet<double>> t;
   for (int i = 0; i < nv; ++i) t.emplace_back(i, i, 1.0);
@@ -61,10 +61,11 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> contact_points(const RowMatrixX3i& 
       t.emplace_back(rows, E(e, 1), 0.5);
     }
     // An open boundary (a hem, an armhole) has no face beyond it for a body point to meet: its
-    // edges get points at every eighth of their length.
+    // edges get points at every eighth of their length (after all the midpoints: row nv + e is
+    // edge e's midpoint).
     const RowMatrixX2i Bd = boundary_edges(F);
     for (Eigen::Index e = 0; e < Bd.rows(); ++e)
-      for (const double w : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) {
+      for (const double w : kBoundaryEdgeFractions) {
         t.emplace_back(rows, Bd(e, 0), w);
         t.emplace_back(rows, Bd(e, 1), 1 - w);
         ++rows;
@@ -328,9 +329,11 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
   };
   std::vector<char> active(nq, 0);
   RowMatrixX3d T = Qhat;  // targets of the active points
-  // Active body points (weights frozen when first found, keyed by body vertex and face) and targets.
+  // Active body points (weights frozen when first found, keyed by body vertex and face), their
+  // targets, and the matrix entries each adds (point_terms, found once when it becomes active).
   std::vector<PointUnderCloth> body_active;
   std::vector<Eigen::Vector3d> body_target;
+  std::vector<std::vector<std::pair<int, double>>> body_terms;
   std::map<std::pair<int, int>, size_t> body_index;
   auto body_point_position = [&](const PointUnderCloth& b, const RowMatrixX3d& Y) {
     Eigen::Vector3d x = Eigen::Vector3d::Zero();
@@ -349,6 +352,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       if (added) {
         body_active.push_back(b);
         body_target.push_back(target);
+        body_terms.push_back(m->P ? point_terms(m->coarse, m->body_point_weights(b)) : point_terms(m->fine, m->body_point_weights(b)));
         seen.push_back(1);
         changed = true;
       } else {
@@ -378,8 +382,8 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
       for (int q = 0; q < nq; ++q)
         if (active[q])
           for (const auto& [k, w] : m->terms[q]) v[k] += o.w_penetration * w;
-      for (const auto& b : body_active)
-        for (const auto& [k, w] : point_terms(solver, m->body_point_weights(b))) v[k] += o.w_penetration * w;
+      for (const auto& terms : body_terms)
+        for (const auto& [k, w] : terms) v[k] += o.w_penetration * w;
       if (!solver.llt.factorize(solver.M)) throw Error("refine: the system is not positive definite");
     };
     if (m->P)

@@ -17,7 +17,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <set>
 
 namespace vfit::sim {
 
@@ -105,21 +104,14 @@ void ClothSimulator::build_pattern(const std::vector<std::pair<int, int>>& extra
     std::vector<int> keep;
     for (Eigen::Index e = 0; e < E.rows(); ++e)
       if (E(e, 0) != E(e, 1) && A.sparsity->block(E(e, 0), E(e, 1)) >= 0) keep.push_back(static_cast<int>(e));
-    // The midpoint of every edge; an open boundary's edges (a hem, an armhole: no face beyond
-    // them for a body point to meet) also at every eighth of their length.
-    std::set<std::pair<int, int>> boundary;
-    const RowMatrixX2i Bd = boundary_edges(m_model.faces);
-    for (Eigen::Index e = 0; e < Bd.rows(); ++e) boundary.insert(std::minmax(Bd(e, 0), Bd(e, 1)));
-    std::vector<std::pair<int, double>> points;  // (edge of keep, t)
-    for (size_t k = 0; k < keep.size(); ++k) {
-      points.emplace_back(static_cast<int>(k), 0.5);
-      if (boundary.count(std::minmax(E(keep[k], 0), E(keep[k], 1))))
-        for (const double t : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) points.emplace_back(static_cast<int>(k), t);
-    }
+    // The midpoint of every edge, and the open boundary's eighths (edge_contact_points).
+    RowMatrixX2i K(static_cast<Eigen::Index>(keep.size()), 2);
+    for (size_t k = 0; k < keep.size(); ++k) K.row(static_cast<Eigen::Index>(k)) = E.row(keep[k]);
+    const auto points = edge_contact_points(K, m_model.faces);
     A.edges.resize(static_cast<Eigen::Index>(points.size()), 2);
     A.edge_t.clear();
     for (size_t k = 0; k < points.size(); ++k) {
-      const int a = E(keep[points[k].first], 0), b = E(keep[points[k].first], 1);
+      const int a = K(points[k].first, 0), b = K(points[k].first, 1);
       A.edges.row(static_cast<Eigen::Index>(k)) << a, b;
       A.edge_t.push_back(points[k].second);
       A.edge_blk.push_back({A.diag_blk[a], A.diag_blk[b], A.sparsity->block(a, b)});
@@ -203,9 +195,7 @@ void ClothSimulator::gather_body_points(double h) {
       if (!(bp.taper > 0)) continue;
       bp.body = B.row(p.body_vertex).transpose();
       bp.body_normal = body->vertex_normals().row(p.body_vertex).transpose();
-      const Eigen::Vector3d xa = m_x.row(F(p.face, 0)), xb = m_x.row(F(p.face, 1)), xc = m_x.row(F(p.face, 2));
-      bp.face_normal = (xb - xa).cross(xc - xa).normalized();
-      if (bp.face_normal.dot(bp.body_normal) < 0) bp.face_normal = -bp.face_normal;
+      bp.face_normal = p.face_normal;
       const int a = F(p.face, 0), b = F(p.face, 1), cc = F(p.face, 2);
       bp.blk = {A.diag_blk[a], A.diag_blk[b], A.diag_blk[cc], A.sparsity->block(a, b), A.sparsity->block(a, cc),
                 A.sparsity->block(b, cc)};

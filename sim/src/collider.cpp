@@ -7,7 +7,6 @@
 
 #include <Eigen/Geometry>
 
-#include <algorithm>
 #include <cmath>
 
 namespace vfit::sim {
@@ -79,17 +78,7 @@ struct MeshCollider::Impl {
 MeshCollider::MeshCollider(const TriMesh& mesh) : m_impl(std::make_unique<Impl>()) {
   m_impl->mesh = mesh;
   m_impl->vertex_normals = vfit::vertex_normals(mesh.V, mesh.F);
-  m_impl->neighbours.resize(static_cast<size_t>(mesh.V.rows()));
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
-      m_impl->neighbours[static_cast<size_t>(a)].push_back(b);
-      m_impl->neighbours[static_cast<size_t>(b)].push_back(a);
-    }
-  for (auto& n : m_impl->neighbours) {
-    std::sort(n.begin(), n.end());
-    n.erase(std::unique(n.begin(), n.end()), n.end());
-  }
+  m_impl->neighbours = vertex_adjacency(mesh.F, static_cast<int>(mesh.V.rows()));
   for (int f = 0; f < mesh.num_faces(); ++f) {
     auto P = [&](int k) { return Impl::K::Point_3(mesh.V(mesh.F(f, k), 0), mesh.V(mesh.F(f, k), 1), mesh.V(mesh.F(f, k), 2)); };
     m_impl->triangles.emplace_back(P(0), P(1), P(2));

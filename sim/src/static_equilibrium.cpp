@@ -10,9 +10,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <array>
-#include <limits>
-#include <set>
 #include <chrono>
 #include <cmath>
 
@@ -99,22 +96,16 @@ public:
       std::vector<int> keep;
       for (Eigen::Index e = 0; e < E.rows(); ++e)
         if (E(e, 0) != E(e, 1)) keep.push_back(static_cast<int>(e));
+      RowMatrixX2i K(static_cast<Eigen::Index>(keep.size()), 2);
+      for (size_t k = 0; k < keep.size(); ++k) K.row(static_cast<Eigen::Index>(k)) = E.row(keep[k]);
       // The midpoints, and the boundary edges' eighths (SimOptions::edge_contact).
-      std::set<std::pair<int, int>> boundary;
-      const RowMatrixX2i Bd = boundary_edges(m.faces);
-      for (Eigen::Index e = 0; e < Bd.rows(); ++e) boundary.insert(std::minmax(Bd(e, 0), Bd(e, 1)));
-      std::vector<std::pair<int, double>> points;
-      for (int k : keep) {
-        points.emplace_back(k, 0.5);
-        if (boundary.count(std::minmax(E(k, 0), E(k, 1))))
-          for (const double t : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) points.emplace_back(k, t);
-      }
+      const auto points = edge_contact_points(K, m.faces);
       edges_.resize(static_cast<Eigen::Index>(points.size()), 2);
       for (size_t k = 0; k < points.size(); ++k) {
-        edges_.row(static_cast<Eigen::Index>(k)) = E.row(points[k].first);
+        edges_.row(static_cast<Eigen::Index>(k)) = K.row(points[k].first);
         t_.push_back(points[k].second);
-        vertex_edges_[E(points[k].first, 0)].push_back(static_cast<int>(k));
-        vertex_edges_[E(points[k].first, 1)].push_back(static_cast<int>(k));
+        vertex_edges_[K(points[k].first, 0)].push_back(static_cast<int>(k));
+        vertex_edges_[K(points[k].first, 1)].push_back(static_cast<int>(k));
       }
     }
     update_friction(contacts(anchor));
@@ -183,6 +174,7 @@ public:
   void follow_body_points(const RowMatrixX3d& x, const Contacts& near, Contacts& c) const {
     c.body_of_vertex.assign(static_cast<size_t>(n_), {});
     const RowMatrixX3i& F = m_.faces;
+    const PointsUnderClothOptions po = BodyPointSearch::options(o_.thickness);
     for (BodyPoint bp : near.body) {
       const Eigen::Vector3d xa = x.row(F(bp.face, 0)), xb = x.row(F(bp.face, 1)), xc = x.row(F(bp.face, 2));
       const Eigen::Vector3d n = (xb - xa).cross(xc - xa);
@@ -198,7 +190,6 @@ public:
       bp.w[2] = 1 - bp.w[0] - bp.w[1];
       bp.nhat = nt / cosine;
       bp.depth = std::max(0.0, o_.thickness - height);
-      const PointsUnderClothOptions po = BodyPointSearch::options(o_.thickness);
       PointUnderCloth p;
       p.height = height;
       p.cosine = cosine;
@@ -218,14 +209,12 @@ public:
       if (!body) continue;
       const RowMatrixX3d& B = body->mesh().V;
       for (const auto& p : search_.find(x, F, c.vertex.bound, *body, po)) {
-        const Eigen::Vector3d xa = x.row(F(p.face, 0)), xb = x.row(F(p.face, 1)), xc = x.row(F(p.face, 2));
         const Eigen::Vector3d nb = body->vertex_normals().row(p.body_vertex).transpose();
-        Eigen::Vector3d nt = (xb - xa).cross(xc - xa).normalized();
-        if (nt.dot(nb) < 0) nt = -nt;
-        BodyPoint bp{p.face, p.weights, nt / nt.dot(nb), o_.thickness - p.height, 0.0, B.row(p.body_vertex).transpose(), nb, 0.0};
-        for (int k = 0; k < 3; ++k) bp.k += p.weights[k] * m_.mass(F(p.face, k));
-        bp.k0 = bp.k * o_.contact_rate;
-        bp.k = bp.k0 * points_under_cloth_taper(p, po);
+        double mass = 0;
+        for (int k = 0; k < 3; ++k) mass += p.weights[k] * m_.mass(F(p.face, k));
+        const double k0 = mass * o_.contact_rate;
+        const BodyPoint bp{p.face, p.weights, p.face_normal / p.face_normal.dot(nb), o_.thickness - p.height,
+                           k0 * points_under_cloth_taper(p, po), B.row(p.body_vertex).transpose(), nb, k0};
         if (bp.depth <= 0) continue;
         for (int k = 0; k < 3; ++k) c.body_of_vertex[F(p.face, k)].push_back({static_cast<int>(c.body.size()), k});
         c.body.push_back(bp);

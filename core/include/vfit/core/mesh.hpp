@@ -41,6 +41,14 @@ double surface_area(const RowMatrixX3d& V, const RowMatrixX3i& F);
 RowMatrixX2i unique_edges(const RowMatrixX3i& F);
 /// Edges used by exactly one face (the open boundary), #B×2 as they appear in the faces.
 RowMatrixX2i boundary_edges(const RowMatrixX3i& F);
+/// Where contact points sit along an open boundary edge besides its midpoint (shares t of the
+/// edge from its first vertex): a hem or an armhole has no face beyond it for a body point to
+/// meet, so its edges get a point at every eighth of their length.
+inline constexpr double kBoundaryEdgeFractions[] = {0.125, 0.25, 0.375, 0.625, 0.75, 0.875};
+/// Contact points on the edges E (rows of vertex pairs) of mesh F, as (row of E, t) for the point
+/// (1 − t)·x_a + t·x_b: each edge's midpoint (t = ½), followed, for an edge on the open boundary of
+/// F, by kBoundaryEdgeFractions.
+std::vector<std::pair<Eigen::Index, double>> edge_contact_points(const RowMatrixX2i& E, const RowMatrixX3i& F);
 /// For every vertex, its neighbouring vertices (sorted, unique). Size #V.
 std::vector<std::vector<int>> vertex_adjacency(const RowMatrixX3i& F, int num_vertices);
 /// Axis-aligned bounds: (min, max) corners.

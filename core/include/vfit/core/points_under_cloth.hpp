@@ -31,6 +31,7 @@ struct PointUnderCloth {
   Eigen::Vector3d weights = Eigen::Vector3d::Zero();  ///< barycentric weights of the meeting point on the face
   double height = 0;                              ///< s, m: the meeting point's height above the body vertex along its normal
   double cosine = 1;                              ///< |n_b · n_t|: the body vertex's normal against the face's
+  Eigen::Vector3d face_normal = Eigen::Vector3d::UnitZ();  ///< n_t, the face's unit normal, turned to the body vertex's side (n_t · n_b > 0)
 };
 
 /// A weight in [0, 1] that takes a body point's contact smoothly to 0 towards the search's cuts
