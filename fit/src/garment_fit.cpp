@@ -104,21 +104,35 @@ void FitMeasurer::set_body(FitBody body) {
     m_arms = build(true);
     if (!m_torso.prox) throw InputError("fit body: no skin outside the arms");
   }
+  // Each part's surface is the skin's own restricted to it (its normals and cull radii are the
+  // skin's: a part vertex off the cut has all its faces in the part, and the ones on the cut are
+  // measured against the whole skin).
+  const refine::BodySurface& whole = *m_prox.body();
   for (Part* part : {&m_torso, &m_arms}) {
     if (!part->prox) continue;
-    RowMatrixX3d V(part->to_body.size(), 3);
-    for (size_t k = 0; k < part->to_body.size(); ++k) V.row(k) = m_body.skin.V.row(part->to_body[k]);
-    part->prox->set_body(V);
+    auto s = std::make_shared<refine::BodySurface>();
+    const auto n = static_cast<Eigen::Index>(part->to_body.size());
+    s->V.resize(n, 3);
+    s->N.resize(n, 3);
+    s->radius.resize(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const int b = part->to_body[k];
+      s->V.row(k) = whole.V.row(b);
+      s->N.row(k) = whole.N.row(b);
+      s->radius[k] = whole.radius[b];
+    }
+    part->prox->set_body(std::move(s));
   }
   m_curvature.resize(m_body.skin.num_vertices());
   m_has_curvature.assign(m_body.skin.num_vertices(), 0);  // a new body: its curvature is estimated afresh
 }
 
-GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3i& F, const GarmentRest& rest) {
-  return measure(X, X, F, rest);
+GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3i& F, const GarmentRest& rest, MeasureHints* hints) {
+  return measure(X, X, F, rest, hints);
 }
 
-GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, const RowMatrixX3i& F, const GarmentRest& rest) {
+GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, const RowMatrixX3i& F, const GarmentRest& rest,
+                                MeasureHints* hints) {
   const int nv = static_cast<int>(X.rows());
   if (m_body.region.empty()) throw Error("fit measurer: no body set");
   if (rest.empty()) throw InputError("the garment has no rest shape (a rule of version 1 or 2: train it again with this vfit)");
@@ -130,7 +144,7 @@ GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, c
   GarmentFit out;
   // Ease: sleeve vertices against the arms, the others against the rest of the skin.
   Eigen::VectorXd distance(nv);
-  std::vector<int> nearest(nv, -1);
+  std::vector<int> nearest(nv, -1), seed(nv, -1);
   for (bool sleeves : {false, true}) {
     Part& part = sleeves && m_arms.prox ? m_arms : m_torso;
     std::vector<int> rows;
@@ -139,22 +153,33 @@ GarmentFit FitMeasurer::measure(const RowMatrixX3d& X, const RowMatrixX3d& Xs, c
     if (rows.empty()) continue;
     RowMatrixX3d Y(rows.size(), 3);
     for (size_t k = 0; k < rows.size(); ++k) Y.row(k) = X.row(rows[k]);
-    part.prox->reset();
+    std::vector<int>* kept = hints ? (&part == &m_arms ? &hints->arms : &hints->torso) : nullptr;
+    if (kept && kept->size() == rows.size())
+      part.prox->set_hints(*kept);
+    else
+      part.prox->reset();
     const refine::Proximity p = part.prox->query(Y, std::numeric_limits<double>::infinity());
+    if (kept) *kept = part.prox->hints();
     for (size_t k = 0; k < rows.size(); ++k) {
       const int v = part.prox->nearest_vertex(static_cast<int>(k));
       distance[rows[k]] = p.distance[k];
       nearest[rows[k]] = part.to_body[v];
-      if (part.cut[v]) nearest[rows[k]] = -1;  // measured against the whole skin below
+      if (part.cut[v]) {
+        seed[rows[k]] = part.to_body[v];
+        nearest[rows[k]] = -1;  // measured against the whole skin below, from there
+      }
     }
   }
-  std::vector<int> whole;
+  std::vector<int> whole, whole_seeds;
   for (int i = 0; i < nv; ++i)
-    if (nearest[i] < 0) whole.push_back(i);
+    if (nearest[i] < 0) {
+      whole.push_back(i);
+      whole_seeds.push_back(seed[i]);
+    }
   if (!whole.empty()) {
     RowMatrixX3d Y(whole.size(), 3);
     for (size_t k = 0; k < whole.size(); ++k) Y.row(k) = X.row(whole[k]);
-    m_prox.reset();
+    m_prox.set_hints(std::move(whole_seeds));
     const refine::Proximity p = m_prox.query(Y, std::numeric_limits<double>::infinity());
     for (size_t k = 0; k < whole.size(); ++k) {
       distance[whole[k]] = p.distance[k];

@@ -44,15 +44,15 @@ SizeFitter::SizeFitter(SizeRules rules, fit::FitThresholds thresholds, FitSizesO
       m_thresholds(std::move(thresholds)),
       m_opt(options),
       m_measurer(body::BodyModel::shipped().faces(), options.fit) {
-  if (m_opt.refine) {
+  if (m_opt.refine)
     for (const learn::Rule& rule : m_rules.rules)
       m_refiners.emplace_back(rule.garment_faces, body::BodyModel::shipped().faces(), m_opt.refine_options);
-    // Each refiner's first call seeds its nearest-point hints from a k-d tree search (BodyProximity):
-    // done here, on the model's default body, so that every report — the first one too — walks
-    // from hints of an earlier body (measured: the first report took 52 ms, the others 32 ms).
-    const body::Body warm = body::BodyModel::shipped().build(body::BodyParams{});
-    for (size_t i = 0; i < m_rules.rules.size(); ++i) m_refiners[i].refine(warm.skin.V, m_rules.rules[i].predict(warm.skin.V));
-  }
+  m_hints.resize(m_rules.rules.size());
+  // Each refiner's and each size's measure's first call seeds its nearest-point hints from a k-d
+  // tree search (BodyProximity): done here, on the model's default body, so that every report —
+  // the first one too — walks from hints of an earlier body (measured: the first report took
+  // 52 ms, the others 32 ms).
+  report(body::BodyModel::shipped().build(body::BodyParams{}));
 }
 
 fit::FitReport SizeFitter::report(const body::Body& body, const body::Measurements* measurements, std::vector<TriMesh>* garments,
@@ -78,11 +78,11 @@ fit::FitReport SizeFitter::report(const body::Body& body, const body::Measuremen
     s.predict_s = seconds_since(t0);
     if (m_opt.refine) {
       t0 = std::chrono::steady_clock::now();
-      g.V = m_refiners[i].refine(body.skin.V, g.V).garment;
+      g.V = m_refiners[i].refine(m_measurer.body_surface(), g.V).garment;
       s.refine_s = seconds_since(t0);
     }
     t0 = std::chrono::steady_clock::now();
-    s.fit = m_measurer.measure(g.V, predicted, g.F, rule.garment_rest);
+    s.fit = m_measurer.measure(g.V, predicted, g.F, rule.garment_rest, &m_hints[i]);
     s.measure_s = seconds_since(t0);
     sizes.push_back(rule.size);
     charts.push_back(rule.garment_rest.size_chart);

@@ -26,13 +26,13 @@ struct RowCloud {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, RowCloud>, RowCloud, 3>;
 }  // namespace
 
-/// Holds its own copy of the positions, so that copies and moves of a BodyProximity may share it.
+/// Holds the surface it was built on, so that copies and moves of a BodyProximity may share it.
 struct BodyProximity::SeedTree {
-  RowMatrixX3d B;
+  std::shared_ptr<const BodySurface> surface;
   RowCloud cloud;
   KdTree tree;
-  explicit SeedTree(const RowMatrixX3d& positions)
-      : B(positions), cloud{B}, tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
+  explicit SeedTree(std::shared_ptr<const BodySurface> s)
+      : surface(std::move(s)), cloud{surface->V}, tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
     tree.buildIndex();
   }
 };
@@ -52,21 +52,59 @@ BodyProximity::BodyProximity(const RowMatrixX3i& F) : m_faces(F) {
     std::sort(n.begin(), n.end());
     n.erase(std::unique(n.begin(), n.end()), n.end());
   }
+  // The walk's rings as flat arrays: the 1-ring, then the vertices two edges away (each once,
+  // neither the vertex nor its 1-ring), so that a walk reads two contiguous runs per vertex.
+  m_ring_start.assign(static_cast<size_t>(nv) + 1, 0);
+  m_ring_mid.assign(static_cast<size_t>(nv), 0);
+  std::vector<int> two;
+  for (int v = 0; v < nv; ++v) {
+    const auto& one = m_vertex_neighbours[v];
+    two.clear();
+    for (int u : one)
+      for (int w : m_vertex_neighbours[u])
+        if (w != v && !std::binary_search(one.begin(), one.end(), w)) two.push_back(w);
+    std::sort(two.begin(), two.end());
+    two.erase(std::unique(two.begin(), two.end()), two.end());
+    m_ring.insert(m_ring.end(), one.begin(), one.end());
+    m_ring_mid[v] = static_cast<int>(m_ring.size());
+    m_ring.insert(m_ring.end(), two.begin(), two.end());
+    m_ring_start[v + 1] = static_cast<int>(m_ring.size());
+  }
 }
 
-void BodyProximity::set_body(const RowMatrixX3d& B) {
+std::shared_ptr<const BodySurface> BodyProximity::surface(const RowMatrixX3d& B) const {
   if (B.rows() != static_cast<Eigen::Index>(m_vertex_faces.size()))
     throw InputError("body proximity: the body has " + std::to_string(B.rows()) + " vertices, the topology " +
                      std::to_string(m_vertex_faces.size()));
-  m_B = B;
-  m_tree.reset();
-  m_N = vertex_normals(B, m_faces);
+  auto s = std::make_shared<BodySurface>();
+  s->V = B;
+  s->N = vertex_normals(B, m_faces);
   // How far the triangles around each vertex rise above or sink below its tangent plane.
-  m_radius = Eigen::VectorXd::Zero(B.rows());
-  for (int v = 0; v < B.rows(); ++v)
+  s->radius = Eigen::VectorXd::Zero(B.rows());
+  for (int v = 0; v < B.rows(); ++v) {
+    const Eigen::RowVector3d b = B.row(v), n = s->N.row(v);
+    double r = 0;
     for (int f : m_vertex_faces[v])
-      for (int k = 0; k < 3; ++k)
-        m_radius[v] = std::max(m_radius[v], std::abs((B.row(m_faces(f, k)) - B.row(v)).dot(m_N.row(v))));
+      for (int k = 0; k < 3; ++k) r = std::max(r, std::abs((B.row(m_faces(f, k)) - b).dot(n)));
+    s->radius[v] = r;
+  }
+  return s;
+}
+
+void BodyProximity::set_body(std::shared_ptr<const BodySurface> s) {
+  const auto nv = static_cast<Eigen::Index>(m_vertex_faces.size());
+  if (!s || s->V.rows() != nv || s->N.rows() != nv || s->radius.size() != nv)
+    throw InputError("body proximity: the body has " + std::to_string(s ? s->V.rows() : 0) + " vertices, the topology " +
+                     std::to_string(nv));
+  m_surface = std::move(s);
+  m_tree.reset();
+}
+
+void BodyProximity::set_hints(std::vector<int> hints) {
+  const int nv = static_cast<int>(m_vertex_faces.size());
+  for (int h : hints)
+    if (h < 0 || h >= nv) throw Error("body proximity: hint " + std::to_string(h) + " is not a body vertex");
+  m_hint = std::move(hints);
 }
 
 Proximity BodyProximity::query(const RowMatrixX3d& Y, double reach) {
@@ -83,10 +121,10 @@ Proximity BodyProximity::query(const RowMatrixX3d& Y, double reach) {
 }
 
 void BodyProximity::update(const RowMatrixX3d& Y, double reach, const std::vector<int>& rows, Proximity& out) {
-  if (m_B.rows() == 0) throw Error("body proximity: no body set");
+  if (!m_surface) throw Error("body proximity: no body set");
   const int n = static_cast<int>(Y.rows());
   if (static_cast<int>(m_hint.size()) != n) {
-    if (!m_tree) m_tree = std::make_shared<SeedTree>(m_B);
+    if (!m_tree) m_tree = std::make_shared<SeedTree>(m_surface);
     const KdTree& tree = m_tree->tree;
     m_hint.resize(n);
     for (int i = 0; i < n; ++i) {
@@ -100,8 +138,9 @@ void BodyProximity::update(const RowMatrixX3d& Y, double reach, const std::vecto
 }
 
 void BodyProximity::query_row(const RowMatrixX3d& Y, int i, double reach, Proximity& out) {
-  const RowMatrixX3d& B = m_B;
-  const RowMatrixX3d& N = m_N;
+  const RowMatrixX3d& B = m_surface->V;
+  const RowMatrixX3d& N = m_surface->N;
+  const Eigen::VectorXd& radius = m_surface->radius;
   const Eigen::Vector3d y = Y.row(i).transpose();
   int v = m_hint[i];
   double best = (B.row(v).transpose() - y).squaredNorm();
@@ -117,19 +156,19 @@ void BodyProximity::query_row(const RowMatrixX3d& Y, int i, double reach, Proxim
         moved = true;
       }
     };
-    for (int w : m_vertex_neighbours[v]) consider(w);
+    const int* ring = m_ring.data();
+    for (int k = m_ring_start[v]; k < m_ring_mid[v]; ++k) consider(ring[k]);
     // At a local minimum over the 1-ring, look one ring further before stopping: in folds (under
     // the bust) the 1-ring minimum is often on the wrong side.
     if (!moved)
-      for (int u : m_vertex_neighbours[v])
-        for (int w : m_vertex_neighbours[u]) consider(w);
+      for (int k = m_ring_mid[v]; k < m_ring_start[v + 1]; ++k) consider(ring[k]);
     v = next;
   }
   m_hint[i] = v;
   out.distance[i] = std::numeric_limits<double>::infinity();
-  // Every point p of the triangles around v has (p − v)·n_v ≤ m_radius[v], so |y − p| ≥
-  // (y − v)·n_v − m_radius[v]: when that exceeds `reach`, none of them is within reach.
-  const double above = (y - B.row(v).transpose()).dot(N.row(v).transpose()) - m_radius[v];
+  // Every point p of the triangles around v has (p − v)·n_v ≤ radius[v], so |y − p| ≥
+  // (y − v)·n_v − radius[v]: when that exceeds `reach`, none of them is within reach.
+  const double above = (y - B.row(v).transpose()).dot(N.row(v).transpose()) - radius[v];
   if (above > reach) {
     out.bound[i] = above;
     return;

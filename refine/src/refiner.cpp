@@ -195,6 +195,18 @@ const RefineOptions& Refiner::options() const { return m->opt; }
 
 RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat) {
   const auto t0 = Clock::now();
+  std::shared_ptr<const BodySurface> surface = m->proximity.surface(body);
+  const double t_surface = seconds_since(t0);
+  RefineResult r = refine(surface, Yhat);
+  r.time += t_surface;
+  r.time_proximity += t_surface;
+  return r;
+}
+
+RefineResult Refiner::refine(const std::shared_ptr<const BodySurface>& surface, const RowMatrixX3d& Yhat) {
+  const auto t0 = Clock::now();
+  if (!surface) throw Error("refine: no body surface");
+  const RowMatrixX3d& body = surface->V;
   if (Yhat.rows() != m->nv)
     throw InputError("refine: the garment has " + std::to_string(Yhat.rows()) + " vertices, the refiner's topology " +
                      std::to_string(m->nv));
@@ -208,7 +220,7 @@ RefineResult Refiner::refine(const RowMatrixX3d& body, const RowMatrixX3d& Yhat)
   RefineResult r;
   r.garment = Yhat;
   auto tq = Clock::now();
-  m->proximity.set_body(body);
+  m->proximity.set_body(surface);
   const RowMatrixX3d Qhat = m->S * Yhat;  // the contact points of the prediction
   RowMatrixX3d Q = Qhat;
   Proximity px;

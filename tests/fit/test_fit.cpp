@@ -199,6 +199,16 @@ TEST(GarmentFit, CylinderGarmentHasItsGapAsEaseAndLaplacePressure) {
     EXPECT_EQ(f.regions[0]->contact_fraction, 0.0);
     for (int r = 1; r < fit::kFitRegions; ++r) EXPECT_FALSE(f.regions[r].has_value()) << r;
   }
+  // Hints kept from another garment of the same topology (1 mm off the body) give the same measures.
+  {
+    fit::MeasureHints hints;
+    const Sheet near = cylinder_garment(R + 0.001, 0, 0), g = cylinder_garment(R + 0.010, 0, 0);
+    m.measure(near.X, near.F, near.rest, &hints);
+    EXPECT_EQ(static_cast<Eigen::Index>(hints.torso.size()), near.X.rows());
+    const fit::GarmentFit a = m.measure(g.X, g.F, g.rest, &hints), b = m.measure(g.X, g.F, g.rest);
+    EXPECT_EQ(a.ease_mm, b.ease_mm);
+    EXPECT_EQ(a.pressure_kpa, b.pressure_kpa);
+  }
   // In contact (1 mm gap) and stretched 4 % around: hoop tension T = k_weft·0.04, pressure
   // T/R (Laplace) — 90 N/m × 0.04 / 0.15 m = 24 Pa.
   {

@@ -113,6 +113,40 @@ TEST(BodyProximity, MatchesTheExactAabbTreeDistance) {
   EXPECT_LT(worst, 0.003);
 }
 
+TEST(BodyProximity, HintsFromAnotherBodyAndASharedSurfaceGiveTheFreshQuerysAnswer) {
+  const auto& s = scene();
+  const RowMatrixX3d& Y = s.garment.V;
+  refine::BodyProximity fresh(s.body.skin.F);
+  const auto expected = fresh.query(s.body.skin.V, Y, 0.01);
+  // Another body (the skin shifted by 2 cm and scaled by 3 %) queried first, its hints kept; then
+  // the body's surface computed once by a third proximity and set on this one.
+  refine::BodyProximity prox(s.body.skin.F);
+  RowMatrixX3d other = 1.03 * s.body.skin.V;
+  other.col(0).array() += 0.02;
+  prox.query(other, Y, 0.01);
+  const std::vector<int> kept = prox.hints();
+  ASSERT_EQ(static_cast<Eigen::Index>(kept.size()), Y.rows());
+  refine::BodyProximity third(s.body.skin.F);
+  const auto surface = third.surface(s.body.skin.V);
+  prox.set_body(surface);
+  prox.set_hints(kept);
+  const auto p = prox.query(Y, 0.01);
+  int same = 0;
+  for (int i = 0; i < Y.rows(); ++i)
+    same += (std::isinf(p.distance[i]) && std::isinf(expected.distance[i])) || std::abs(p.distance[i] - expected.distance[i]) < 1e-12;
+  EXPECT_GE(same, Y.rows() - Y.rows() / 100) << "of " << Y.rows();
+  EXPECT_EQ(prox.body_normals(), fresh.body_normals());
+  // A refiner on the shared surface gives what it gives on the positions.
+  refine::Refiner a(s.garment.F, s.body.skin.F), b(s.garment.F, s.body.skin.F);
+  const RowMatrixX3d dented = s.dented();
+  EXPECT_EQ(a.refine(surface, dented).garment, b.refine(s.body.skin.V, dented).garment);
+  // Bad input.
+  EXPECT_THROW(prox.set_hints({-1}), Error);
+  EXPECT_THROW(prox.set_hints({static_cast<int>(s.body.skin.V.rows())}), Error);
+  EXPECT_THROW(prox.surface(s.body.skin.V.topRows(10)), InputError);
+  EXPECT_THROW(prox.set_body(std::shared_ptr<const refine::BodySurface>()), InputError);
+}
+
 TEST(Refiner, APlantedPenetrationIsRemoved) {
   const auto& s = scene();
   const RowMatrixX3d Y = s.dented();

@@ -74,6 +74,13 @@ struct FitOptions {
   int min_region_vertices = 5;  ///< fewer garment vertices in a region: the region is not reported
 };
 
+/// One garment's nearest-skin-vertex hints, kept by the caller from one body to the next (one per
+/// garment size): a measure walks from them over the skin instead of seeding every vertex with a
+/// k-d tree search (which also builds the trees, once per body).
+struct MeasureHints {
+  std::vector<int> torso, arms;  ///< per garment vertex off / on the sleeves, in vertex order
+};
+
 /// Measures garments on bodies of one topology: build once, `set_body` per body, `measure` per
 /// garment size (the body's curvature is estimated once per skin vertex that a garment touches).
 class FitMeasurer {
@@ -85,12 +92,18 @@ public:
   void set_body(FitBody body);
   /// Throws InputError when X has another vertex count than `rest` or is not finite, or when
   /// the rest shape is missing (a rule of an older version).
-  GarmentFit measure(const RowMatrixX3d& X, const RowMatrixX3i& F, const GarmentRest& rest);
+  /// `hints` (optional, per garment): read and updated, see MeasureHints; the result can differ only
+  /// where a walk from them ends in another local minimum of the vertex distance.
+  GarmentFit measure(const RowMatrixX3d& X, const RowMatrixX3i& F, const GarmentRest& rest, MeasureHints* hints = nullptr);
   /// The same with the strain (and so the tension and pressure) taken from `X_strain`, the
   /// garment before its interpenetration removal: the removal pushes single vertices out of the
   /// body, a local correction whose added stretch the cloth would not carry (it would slide).
-  GarmentFit measure(const RowMatrixX3d& X, const RowMatrixX3d& X_strain, const RowMatrixX3i& F, const GarmentRest& rest);
+  GarmentFit measure(const RowMatrixX3d& X, const RowMatrixX3d& X_strain, const RowMatrixX3i& F, const GarmentRest& rest,
+                     MeasureHints* hints = nullptr);
   const FitBody& body() const { return m_body; }
+  /// The skin's surface quantities of the body set last (normals, cull radii), for refiners of
+  /// the same topology to share (refine::Refiner::refine), or null before the first set_body.
+  const std::shared_ptr<const refine::BodySurface>& body_surface() const { return m_prox.body(); }
 
 private:
   /// A part of the skin (the arms, or the rest) as its own surface, for the ease.

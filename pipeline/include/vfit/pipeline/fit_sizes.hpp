@@ -56,7 +56,8 @@ private:
   fit::FitThresholds m_thresholds;
   FitSizesOptions m_opt;
   std::vector<refine::Refiner> m_refiners;
-  fit::FitMeasurer m_measurer;
+  fit::FitMeasurer m_measurer;  ///< its body's surface is shared by the refiners
+  std::vector<fit::MeasureHints> m_hints;  ///< per size, kept from the previous body
 };
 
 }  // namespace vfit::pipeline

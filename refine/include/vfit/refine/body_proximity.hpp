@@ -30,12 +30,29 @@ struct Proximity {
   Eigen::VectorXd bound;     ///< a lower bound of the unsigned distance, m (|distance| where not culled)
 };
 
+/// What the queries need of one body pose, computed once per body (BodyProximity::surface) and
+/// shared, read-only, by every BodyProximity of the topology it was made for — the refiners of
+/// a garment's sizes and the fit measurer of one report compute it once, not once each.
+struct BodySurface {
+  RowMatrixX3d V;            ///< positions, m
+  RowMatrixX3d N;            ///< outward unit vertex normals
+  Eigen::VectorXd radius;    ///< per vertex: how far its triangles leave its tangent plane, m
+};
+
 class BodyProximity {
 public:
   /// The body topology (faces); the body's vertex positions come with each query.
   explicit BodyProximity(const RowMatrixX3i& body_faces);
-  /// Sets the body positions (#Vb×3, m): normals and cull radii, once per body.
-  void set_body(const RowMatrixX3d& B);
+  /// The surface quantities of the body positions `B` (#Vb×3, m) on this topology. Throws
+  /// InputError for another vertex count.
+  std::shared_ptr<const BodySurface> surface(const RowMatrixX3d& B) const;
+  /// Sets the body (normals and cull radii), once per body.
+  void set_body(const RowMatrixX3d& B) { set_body(surface(B)); }
+  /// Sets a body whose surface was computed before (by any BodyProximity of this topology).
+  /// Throws InputError for another vertex count.
+  void set_body(std::shared_ptr<const BodySurface> surface);
+  /// The body set last (null before the first set_body).
+  const std::shared_ptr<const BodySurface>& body() const { return m_surface; }
   /// Queries every row of `Y` (garment positions, m) against the body set last. Exact for
   /// vertices inside the body or within `reach` (m) of it; the others may be culled as far.
   Proximity query(const RowMatrixX3d& Y, double reach);
@@ -54,18 +71,26 @@ public:
   /// The body's vertex adjacency (sorted neighbours of each vertex).
   const std::vector<std::vector<int>>& vertex_neighbours() const { return m_vertex_neighbours; }
   /// Outward unit vertex normals of the body set last.
-  const RowMatrixX3d& body_normals() const { return m_N; }
+  const RowMatrixX3d& body_normals() const { return m_surface->N; }
   /// Forgets the hints (the next query seeds them again).
   void reset() { m_hint.clear(); }
+  /// The hints (one body vertex per queried row), to keep for a later query of the same rows.
+  const std::vector<int>& hints() const { return m_hint; }
+  /// Starts the next query's walks from `hints` (one body vertex per row of that query, e.g.
+  /// the hints() of an earlier query of the same garment on another body); empty: seed afresh.
+  /// Throws Error for a vertex outside the body.
+  void set_hints(std::vector<int> hints);
 
 private:
   RowMatrixX3i m_faces;
   std::vector<std::vector<int>> m_vertex_neighbours, m_vertex_faces;
+  /// Per vertex v, m_ring[m_ring_start[v] .. m_ring_mid[v]) is its 1-ring and
+  /// m_ring[m_ring_mid[v] .. m_ring_start[v+1]) the rest of its 2-ring (the walk's candidates).
+  std::vector<int> m_ring, m_ring_start, m_ring_mid;
   std::vector<int> m_hint;
   struct SeedTree;                     ///< nanoflann k-d tree over the body set last, built on first need
   std::shared_ptr<SeedTree> m_tree;
-  RowMatrixX3d m_B, m_N;
-  Eigen::VectorXd m_radius;  ///< per body vertex: how far its triangles leave its tangent plane, m
+  std::shared_ptr<const BodySurface> m_surface;
   void query_row(const RowMatrixX3d& Y, int i, double reach, Proximity& out);
 };
 

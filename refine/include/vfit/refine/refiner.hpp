@@ -98,6 +98,9 @@ public:
   /// Refines `predicted` (#Vg×3, m) against `body` (#Vb×3, m). Throws InputError for a
   /// mismatched vertex count or non-finite positions.
   RefineResult refine(const RowMatrixX3d& body, const RowMatrixX3d& predicted);
+  /// The same on a body whose surface was computed before (BodyProximity::surface, e.g. once
+  /// for all the sizes of a fit report); its positions must be finite.
+  RefineResult refine(const std::shared_ptr<const BodySurface>& body, const RowMatrixX3d& predicted);
   const RefineOptions& options() const;
 
 private:
