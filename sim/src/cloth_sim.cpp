@@ -44,6 +44,9 @@ struct ClothSimulator::Assembly {
   std::vector<int> contact_edge;
   std::vector<Contact> edge_contact;
   std::vector<double> safe;  // per vertex: lower bound of its distance to every obstacle
+  // Per vertex and per edge point: the obstacle feature of its last query (Contact::face), where
+  // the next query's search starts.
+  std::vector<int> hint, edge_hint;
   // Body points of the current step (SimOptions::body_point_contact): the meeting, the body
   // vertex and its normal, the face's unit normal (oriented along the body normal) and the six
   // blocks of the face's vertices ((a,a), (b,b), (c,c), (a,b), (a,c), (b,c)).
@@ -140,13 +143,16 @@ void ClothSimulator::gather_contacts(double h) {
   A.contact_vertex.clear();
   A.contact.clear();
   const double reach = m_opt.thickness + 0.01;  // query vertices within 1 cm of the contact band
+  if (static_cast<int>(A.hint.size()) != m_model.num_vertices) A.hint.assign(m_model.num_vertices, -1);
+  if (static_cast<Eigen::Index>(A.edge_hint.size()) != A.edges.rows()) A.edge_hint.assign(A.edges.rows(), -1);
   for (int i = 0; i < m_model.num_vertices; ++i) {
     if (m_pinned[i]) continue;
     const double travel = m_v.row(i).norm() * h;
     if (A.safe[i] > reach + travel) continue;
     Contact best;
-    const bool found = nearest_contact(m_colliders, m_x.row(i).transpose(), 1.0, best);  // 1 m: far enough to remember
+    const bool found = nearest_contact(m_colliders, m_x.row(i).transpose(), 1.0, best, A.hint[i]);  // 1 m: far enough to remember
     A.safe[i] = found ? best.distance : 1.0;
+    A.hint[i] = found ? best.face : -1;
     if (found && best.distance < m_opt.thickness + travel) {
       A.contact_vertex.push_back(i);
       A.contact.push_back(best);
@@ -164,7 +170,10 @@ void ClothSimulator::gather_contacts(double h) {
     if (std::max(A.safe[a] - te * len, A.safe[b] - (1 - te) * len) > reach + travel) continue;
     Contact best;
     const Eigen::Vector3d xm = ((1 - te) * m_x.row(a) + te * m_x.row(b)).transpose();
-    if (nearest_contact(m_colliders, xm, 1.0, best) && best.distance < m_opt.thickness + travel) {
+    int& hint = A.edge_hint[static_cast<size_t>(e)];
+    const bool found = nearest_contact(m_colliders, xm, 1.0, best, hint >= 0 ? hint : A.hint[te < 0.5 ? a : b]);
+    hint = found ? best.face : -1;
+    if (found && best.distance < m_opt.thickness + travel) {
       A.contact_edge.push_back(static_cast<int>(e));
       A.edge_contact.push_back(best);
     }

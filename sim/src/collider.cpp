@@ -25,6 +25,15 @@ bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen:
   return found;
 }
 
+bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
+                     Contact& out, int hint) {
+  if (colliders.size() != 1) return nearest_contact(colliders, p, max_distance, out);
+  Contact ct;
+  if (!colliders.front()->query_from(p, max_distance, ct, hint) || !(ct.distance < max_distance)) return false;
+  out = ct;
+  return true;
+}
+
 void Collider::query_all(const Eigen::Vector3d&, double max_distance, const Contact& nearest,
                          std::vector<Contact>& out) const {
   out.clear();
@@ -153,8 +162,20 @@ bool MeshCollider::crossed_by(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 }
 
 bool MeshCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
+  return query_from(p, max_distance, out, -1);
+}
+
+bool MeshCollider::query_from(const Eigen::Vector3d& p, double max_distance, Contact& out, int hint) const {
   const Impl::K::Point_3 q(p.x(), p.y(), p.z());
-  const auto [cp, prim] = m_impl->tree.closest_point_and_primitive(q);
+  Impl::Tree::Point_and_primitive_id found;
+  if (hint >= 0 && hint < static_cast<int>(m_impl->triangles.size())) {
+    const auto t = m_impl->triangles.cbegin() + hint;
+    found = m_impl->tree.closest_point_and_primitive(q, Impl::Tree::Point_and_primitive_id(
+                                                            Impl::K::Construct_projected_point_3()(*t, q), t));
+  } else {
+    found = m_impl->tree.closest_point_and_primitive(q);
+  }
+  const auto& [cp, prim] = found;
   const Eigen::Vector3d c(cp.x(), cp.y(), cp.z());
   const double dist = (p - c).norm();
   if (dist > max_distance) return false;
@@ -176,6 +197,7 @@ bool MeshCollider::query(const Eigen::Vector3d& p, double max_distance, Contact&
   n.normalize();
   out.point = c;
   out.normal = n;
+  out.face = f;
   const double side = (p - c).dot(n);
   out.distance = side < 0 ? -dist : dist;
   // When p is off the surface, the direction to p is the better normal on the outside.

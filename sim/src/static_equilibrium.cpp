@@ -131,8 +131,10 @@ public:
   Contacts contacts(const RowMatrixX3d& x, const Contacts* near = nullptr, const RowMatrixX3d* base = nullptr) const {
     Contacts c;
     std::vector<Contact> found;
-    // Point i at p, having moved `moved` since `prev` (its contacts near the base state, or null).
-    auto gather = [&](PointContacts& out, const PointContacts* prev, int i, const Eigen::Vector3d& p, double moved) {
+    if (hint_.size() != static_cast<size_t>(n_ + edges_.rows())) hint_.assign(static_cast<size_t>(n_ + edges_.rows()), -1);
+    // Point i at p, having moved `moved` since `prev` (its contacts near the base state, or null);
+    // `hint`: where its last query found its nearest feature (one obstacle only).
+    auto gather = [&](PointContacts& out, const PointContacts* prev, int i, const Eigen::Vector3d& p, double moved, int& hint) {
       const double reach = o_.thickness + 0.02;
       if (prev && prev->bound[i] - moved > o_.thickness) {
         out.bound.push_back(prev->bound[i] - moved);
@@ -140,7 +142,9 @@ public:
         double bound = reach;
         for (const Collider* col : col_) {
           Contact nearest;
-          if (!col->query(p, reach, nearest)) continue;
+          const bool hit = col_.size() == 1 ? col->query_from(p, reach, nearest, hint) : col->query(p, reach, nearest);
+          if (col_.size() == 1 && hit) hint = nearest.face;
+          if (!hit) continue;
           bound = std::min(bound, nearest.distance);
           if (nearest.distance >= o_.thickness) continue;
           col->query_all(p, o_.thickness, nearest, found);
@@ -154,10 +158,12 @@ public:
       out.first.push_back(static_cast<int>(out.depth.size()));
     };
     for (int i = 0; i < n_; ++i)
-      gather(c.vertex, near ? &near->vertex : nullptr, i, x.row(i).transpose(), near ? (x.row(i) - base->row(i)).norm() : 0.0);
+      gather(c.vertex, near ? &near->vertex : nullptr, i, x.row(i).transpose(), near ? (x.row(i) - base->row(i)).norm() : 0.0,
+             hint_[static_cast<size_t>(i)]);
     for (Eigen::Index e = 0; e < edges_.rows(); ++e) {
       const Eigen::Vector3d xm = midpoint(x, e);
-      gather(c.edge, near ? &near->edge : nullptr, static_cast<int>(e), xm, near ? (xm - midpoint(*base, e)).norm() : 0.0);
+      gather(c.edge, near ? &near->edge : nullptr, static_cast<int>(e), xm, near ? (xm - midpoint(*base, e)).norm() : 0.0,
+             hint_[static_cast<size_t>(n_ + e)]);
     }
     if (o_.body_point_contact) {
       if (near)
@@ -354,6 +360,8 @@ public:
 private:
   const ClothModel& m_;
   const std::vector<const Collider*>& col_;
+  /// Per vertex, then per edge point: the obstacle feature its last query found (Collider::query_from).
+  mutable std::vector<int> hint_;
   const StaticOptions& o_;
   RowMatrixX3d anchor_;
   int n_;

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <map>
 #include <memory>
 
@@ -210,6 +211,37 @@ TEST(Collider, SphereAndMeshSignedDistancesAgree) {
     EXPECT_GT(a.normal.dot(b.normal), 0.99);
     EXPECT_NEAR(mesh.winding_number(p), p.norm() < 1 ? 1.0 : 0.0, 1e-6);
   }
+}
+
+TEST(Collider, AHintedQueryFindsTheSameClosestPointWhateverTheHint) {
+  const TriMesh m = unit_icosphere(4);
+  const MeshCollider mesh(m);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::uniform_int_distribution<int> face(0, m.num_faces() - 1);
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    Contact plain, near, far, bad;
+    ASSERT_TRUE(mesh.query(p, 10, plain));
+    ASSERT_GE(plain.face, 0);
+    // Hints: the answer's own triangle, a random one, and an out-of-range index (ignored).
+    ASSERT_TRUE(mesh.query_from(p, 10, near, plain.face));
+    ASSERT_TRUE(mesh.query_from(p, 10, far, face(rng)));
+    ASSERT_TRUE(mesh.query_from(p, 10, bad, m.num_faces() + 5));
+    for (const Contact* c : {&near, &far, &bad}) {
+      EXPECT_NEAR(c->distance, plain.distance, 1e-12) << k;
+      EXPECT_LT((c->point - plain.point).norm(), 1e-9) << k;
+    }
+  }
+  // Through nearest_contact: hinted with one collider; with two the hint is not used.
+  const SphereCollider sphere(Eigen::Vector3d(3, 0, 0), 0.5);
+  const Eigen::Vector3d p(0.2, 1.3, 0.1);
+  Contact a, b, c;
+  ASSERT_TRUE(nearest_contact({&mesh}, p, 10, a, 7));
+  ASSERT_TRUE(mesh.query(p, 10, b));
+  EXPECT_NEAR(a.distance, b.distance, 1e-12);
+  ASSERT_TRUE(nearest_contact({&mesh, &sphere}, p, 10, c, 7));
+  EXPECT_NEAR(c.distance, b.distance, 1e-12);
 }
 
 TEST(Scene, MalformedSceneNamesTheFile) {

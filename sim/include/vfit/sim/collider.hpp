@@ -18,6 +18,7 @@ struct Contact {
   double distance = 0;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitY();
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  int face = -1;  ///< the mesh triangle of `point` (MeshCollider), else -1: a hint for the next query
 };
 
 class Collider {
@@ -26,6 +27,11 @@ public:
   /// The contact of point p; implementations may return false when p is farther than
   /// `max_distance` from the obstacle (no contact reported).
   virtual bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const = 0;
+  /// The same, the search started from feature `hint` (Contact::face of an earlier query of a
+  /// point near p, or -1): the answer is the same, found faster. The default ignores the hint.
+  virtual bool query_from(const Eigen::Vector3d& p, double max_distance, Contact& out, int /*hint*/) const {
+    return query(p, max_distance, out);
+  }
   /// Every obstacle feature within `max_distance` of p, each with its own closest point, distance
   /// and normal (a point in a crease gets one per side, so a penalty summed over them is smooth
   /// where the nearest point jumps), given p's `nearest` contact from query(). The default: the
@@ -57,6 +63,10 @@ private:
 /// The nearest contact among several obstacles within `max_distance` of p; false if none.
 bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
                      Contact& out);
+/// The same, each query started from `hint` (Collider::query_from) when there is one collider
+/// (a feature index means nothing to another obstacle).
+bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
+                     Contact& out, int hint);
 
 /// A closed triangle mesh (the body).
 class MeshCollider : public Collider {
@@ -64,6 +74,10 @@ public:
   explicit MeshCollider(const TriMesh& mesh);
   ~MeshCollider() override;
   bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const override;
+  /// The exact closest point as query(), CGAL's AABB traversal bounded from the start by the
+  /// distance to triangle `hint` (its closest point on this mesh's positions): a point that moved
+  /// little since its last query prunes nearly every node at once. An out-of-range hint is ignored.
+  bool query_from(const Eigen::Vector3d& p, double max_distance, Contact& out, int hint) const override;
   /// One contact per triangle within `max_distance` (unsigned distance, normal from the closest
   /// point to p); a point inside the body gets its nearest signed contact only.
   void query_all(const Eigen::Vector3d& p, double max_distance, const Contact& nearest,
