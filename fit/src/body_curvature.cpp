@@ -1,15 +1,37 @@
 #include "vfit/fit/body_curvature.hpp"
 
+#include <CGAL/Eigen_matrix.h>
+#include <CGAL/Eigen_vector.h>
 #include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/Simple_cartesian.h>
+#include <Eigen/QR>
 
 #include <algorithm>
+#include <limits>
 
 namespace vfit::fit {
 
 namespace {
 using K = CGAL::Simple_cartesian<double>;
-using Monge = CGAL::Monge_via_jet_fitting<K>;
+
+/// CGAL's SvdTraits for the jet's least-squares fit, by Eigen's column-pivoting Householder QR
+/// instead of CGAL's default Jacobi SVD (Eigen_svd): the same least-squares solution of the
+/// small full-rank system (a 2-ring's 10–20 points, 6 unknowns), at a fraction of the cost (the
+/// SVD was 30 % of a fit report's measures). The condition number returned, which the Monge form
+/// only stores, is estimated from R's diagonal.
+struct QrLeastSquares {
+  using FT = double;
+  using Vector = CGAL::Eigen_vector<FT>;
+  using Matrix = CGAL::Eigen_matrix<FT>;
+  static FT solve(const Matrix& M, Vector& B) {
+    const Eigen::ColPivHouseholderQR<Matrix::EigenType> qr(M.eigen_object());
+    B.eigen_object() = qr.solve(Vector::EigenType(B.eigen_object()));
+    const auto d = qr.matrixR().diagonal().cwiseAbs();
+    return d.minCoeff() > 0 ? d.maxCoeff() / d.minCoeff() : std::numeric_limits<FT>::infinity();
+  }
+};
+
+using Monge = CGAL::Monge_via_jet_fitting<K, K, QrLeastSquares>;
 }  // namespace
 
 Eigen::Matrix3d curvature_tensor(const RowMatrixX3d& V, const RowMatrixX3d& N, const std::vector<std::vector<int>>& adj,
