@@ -12,26 +12,18 @@
 namespace vfit::sim {
 
 bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
-                     Contact& out) {
+                     Contact& out, int hint) {
+  if (colliders.size() != 1) hint = -1;
   bool found = false;
   for (const Collider* c : colliders) {
     Contact ct;
-    if (c->query(p, max_distance, ct) && ct.distance < max_distance) {
+    if (c->query_from(p, max_distance, ct, hint) && ct.distance < max_distance) {
       max_distance = ct.distance;
       out = ct;
       found = true;
     }
   }
   return found;
-}
-
-bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
-                     Contact& out, int hint) {
-  if (colliders.size() != 1) return nearest_contact(colliders, p, max_distance, out);
-  Contact ct;
-  if (!colliders.front()->query_from(p, max_distance, ct, hint) || !(ct.distance < max_distance)) return false;
-  out = ct;
-  return true;
 }
 
 void Collider::query_all(const Eigen::Vector3d&, double max_distance, const Contact& nearest,

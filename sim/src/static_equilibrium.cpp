@@ -142,9 +142,8 @@ public:
         double bound = reach;
         for (const Collider* col : col_) {
           Contact nearest;
-          const bool hit = col_.size() == 1 ? col->query_from(p, reach, nearest, hint) : col->query(p, reach, nearest);
-          if (col_.size() == 1 && hit) hint = nearest.face;
-          if (!hit) continue;
+          if (!col->query_from(p, reach, nearest, col_.size() == 1 ? hint : -1)) continue;
+          if (col_.size() == 1) hint = nearest.face;
           bound = std::min(bound, nearest.distance);
           if (nearest.distance >= o_.thickness) continue;
           col->query_all(p, o_.thickness, nearest, found);

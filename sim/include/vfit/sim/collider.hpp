@@ -60,13 +60,11 @@ private:
   Eigen::Vector3d m_lo, m_hi;
 };
 
-/// The nearest contact among several obstacles within `max_distance` of p; false if none.
+/// The nearest contact among several obstacles within `max_distance` of p; false if none. With
+/// one collider its query starts from `hint` (Collider::query_from; a feature index means nothing
+/// to another obstacle).
 bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
-                     Contact& out);
-/// The same, each query started from `hint` (Collider::query_from) when there is one collider
-/// (a feature index means nothing to another obstacle).
-bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
-                     Contact& out, int hint);
+                     Contact& out, int hint = -1);
 
 /// A closed triangle mesh (the body).
 class MeshCollider : public Collider {
