@@ -237,6 +237,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                          {"equilibrium", opt.drape.equilibrium
                                              ? nlohmann::json{{"tolerance_of_weight", opt.drape.equilibrium_tolerance},
                                                               {"max_iterations", opt.drape.equilibrium_iterations},
+                                                              {"contact_scale", opt.drape.equilibrium_contact_scale},
                                                               {"max_vertices", opt.drape.equilibrium_max_vertices}}
                                              : nlohmann::json(false)}};
   }

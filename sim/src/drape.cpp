@@ -60,7 +60,7 @@ StaticOptions static_options(const SimOptions& so, double friction, const DrapeO
   StaticOptions o;
   o.gravity = so.gravity;
   o.thickness = so.thickness;
-  o.contact_rate = so.contact_rate;
+  o.contact_rate = so.contact_rate * opt.equilibrium_contact_scale;
   o.contact_ramp = so.contact_ramp;
   o.edge_contact = so.edge_contact;
   o.body_point_contact = so.body_point_contact;
@@ -265,6 +265,7 @@ nlohmann::json to_json(const DrapeOptions& o) {
           {"equilibrium", o.equilibrium},
           {"equilibrium_tolerance_of_weight", o.equilibrium_tolerance},
           {"equilibrium_iterations", o.equilibrium_iterations},
+          {"equilibrium_contact_scale", o.equilibrium_contact_scale},
           {"equilibrium_max_vertices", o.equilibrium_max_vertices}};
 }
 

@@ -1,4 +1,6 @@
+#include "vfit/sim/cloth_sim.hpp"
 #include "vfit/sim/collider.hpp"
+#include "vfit/sim/drape.hpp"
 #include "vfit/sim/energies.hpp"
 #include "vfit/sim/static_equilibrium.hpp"
 
@@ -99,4 +101,32 @@ TEST(StaticEquilibrium, ResidualOfAStateAwayFromEquilibriumIsItsWeight) {
   const auto [mx, mean] = static_residual(point(0.3), x, {});
   EXPECT_NEAR(mx, 1.0, 1e-12);
   EXPECT_NEAR(mean, 1.0, 1e-12);
+}
+
+TEST(StaticEquilibrium, TheDrapeFinishUsesItsOwnStifferContact) {
+  // settle_to_equilibrium (the drapes' finish) solves with the stepper's contact rate times
+  // DrapeOptions::equilibrium_contact_scale: a point on a mesh floor at y = 0 rests at
+  // δ − √(2·w·g / (rate·scale)) (the closed form of RestingPointSinksToTheClosedFormDepth), and
+  // the scale moves it by the factor √scale; the stepper's own state is set to that rest.
+  const TriMesh floor{(RowMatrixX3d(4, 3) << -1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1).finished(),
+                      (RowMatrixX3i(2, 3) << 0, 2, 1, 0, 3, 2).finished()};
+  const MeshCollider body(floor);
+  SimOptions so;
+  so.contact_rate = 3e7;
+  so.contact_ramp = 0.003;
+  for (const double scale : {1.0, 10.0}) {
+    RowMatrixX3d x(1, 3);
+    x << 0.1, 0.002, 0.2;
+    ClothSimulator sim(point(1e-3), x, {&body}, so);
+    DrapeOptions opt;
+    opt.equilibrium_contact_scale = scale;
+    opt.equilibrium_tolerance = 1e-6;
+    const StaticResult r = settle_to_equilibrium(sim, so, 0.0, opt, body);
+    ASSERT_TRUE(r.converged) << r.residual;
+    ASSERT_TRUE(r.kept);
+    const double p = std::sqrt(2 * so.contact_ramp * 9.81 / (so.contact_rate * scale));
+    ASSERT_LT(p, so.contact_ramp);
+    EXPECT_NEAR(sim.positions()(0, 1), so.thickness - p, 1e-3 * p) << "scale " << scale;
+    EXPECT_NEAR(sim.positions()(0, 0), 0.1, 1e-9);
+  }
 }

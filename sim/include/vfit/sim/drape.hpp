@@ -123,7 +123,17 @@ struct DrapeOptions {
   /// stops, as a share of each vertex's weight. Measured on the continued 5 cm dress M (body_010,
   /// body_038, body_075): 1 % is reached in 35–49 iterations on two, the third stalls at 2–3 %.
   double equilibrium_tolerance = 0.05;
-  int equilibrium_iterations = 60;
+  /// Most Newton iterations of the finish. Measured on the main job's 5 cm drapes (33 bodies,
+  /// with the stiffer contact below): the dress S / M reach the tolerance in 32 / 30 of 33 within
+  /// 150 iterations (at most 60: 21 of 33 for the S); a converged finish stops where it converges.
+  int equilibrium_iterations = 150;
+  /// The finish's contact stiffness, × the last stepper's (SimOptions::contact_rate): a static
+  /// solve needs no stable step, so its penalty can be stiffer than the dynamics'. A penalty
+  /// yields by the depth that balances the cloth's tension: a dress S on a large body is stretched
+  /// 24–57 % and its shoulder straps held body features 1–2 mm through the faces, so that 22 of
+  /// its 33 drapes had garment edges through the body (61 edges; dress M: 17 on 9 drapes, strained
+  /// 17–34 %). At 10× none has (dress S and M, 33 bodies each); at 3×, 10 edges (dress S).
+  double equilibrium_contact_scale = 10;
   /// The finish runs on meshes of at most this many (merged) vertices. Measured on the
   /// full-resolution T-shirt XL (34,840 vertices), edge contact on: 60 iterations took 51 s of a
   /// 62 s drape and left 8–60 vertex weights unbalanced (not converged), so the fine drapes stop
