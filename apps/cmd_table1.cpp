@@ -286,8 +286,10 @@ void add_table1_command(CLI::App& app) {
         if (!e.train["methods"].contains(m)) continue;
         const auto& mj = e.train["methods"][m];
         md << "| " << e.label << " | " << e.train.value("n_train", 0) << " | " << fmt("%.2f%%", 100 * e.train.value("body_explained", 0.0))
-           << " | " << fmt("%.2f%%", 100 * e.train.value("garment_explained", 0.0)) << " | " << e.train.value("hidden", 0) << ", "
-           << fmt("%g", e.train.value("decay", 0.0)) << " | " << m << " | " << fmt("%.2f", mj.value("shape_error_mm", 0.0)) << " | "
+           << " | " << fmt("%.2f%%", 100 * e.train.value("garment_explained", 0.0)) << " | "
+           << (e.train.value("hidden_silent", false) ? std::string("silent (ridge by CV)")
+                                                     : std::to_string(e.train.value("hidden", 0)) + ", " + fmt("%g", e.train.value("decay", 0.0)))
+           << " | " << m << " | " << fmt("%.2f", mj.value("shape_error_mm", 0.0)) << " | "
            << fmt("%.2f", mj.value("position_error_mm", 0.0)) << " |\n";
       }
     }

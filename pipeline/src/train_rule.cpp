@@ -200,10 +200,13 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
         rep.decay = lam;
       }
     }
-  // The final network on every training body.
+  // The final network on every training body; with the skip layer, only if some network beat the
+  // ridge map (its own starting point) in cross-validation, else the hidden layer stays silent.
+  rep.ridge_cv_mm = 1000 * best_ridge;
+  rep.hidden_silent = o.skip_layer && !(best < best_ridge);
   mo.decay = rep.decay;
   rule.net = make_net(X, Y, rep.hidden);
-  rep.epochs = learn::train_mlp(rule.net, X, Y, mo).epochs;
+  rep.epochs = rep.hidden_silent ? 0 : learn::train_mlp(rule.net, X, Y, mo).epochs;
   Ridge ridge;
   ridge.fit(X, Y, rep.ridge);
   rule.validate("train");
@@ -251,6 +254,8 @@ nlohmann::json to_json(const TrainReport& r) {
                       {"hidden", r.hidden},
                       {"decay", r.decay},
                       {"ridge_lambda", r.ridge},
+                      {"ridge_cv_shape_error_mm", r.ridge_cv_mm},
+                      {"hidden_silent", r.hidden_silent},
                       {"epochs", r.epochs},
                       {"train_time_s", r.train_time}};
   for (const auto& c : r.cv) j["cv"].push_back({{"hidden", c.hidden}, {"decay", c.decay}, {"shape_error_mm", c.shape_mm}});
@@ -281,7 +286,12 @@ std::string format_report(const TrainReport& r) {
     std::snprintf(line, sizeof line, " H=%d,λ=%g: %.2f;", c.hidden, c.decay, c.shape_mm);
     s << line;
   }
-  std::snprintf(line, sizeof line, "\nchosen H=%d, weight decay %g (%d epochs); ridge λ=%g\n", r.hidden, r.decay, r.epochs, r.ridge);
+  std::snprintf(line, sizeof line, " ridge λ=%g: %.2f", r.ridge, r.ridge_cv_mm);
+  s << line;
+  if (r.hidden_silent)
+    std::snprintf(line, sizeof line, "\nchosen: the ridge map (λ=%g), hidden layer silent: no network beat it in cross-validation\n", r.ridge);
+  else
+    std::snprintf(line, sizeof line, "\nchosen H=%d, weight decay %g (%d epochs); ridge λ=%g\n", r.hidden, r.decay, r.epochs, r.ridge);
   s << line;
   if (r.n_test > 0) {
     s << "test bodies       shape mm   position mm   (S / M / L shape mm)\n";

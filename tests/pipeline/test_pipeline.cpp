@@ -86,6 +86,40 @@ TEST(TrainRule, TheMlpLearnsAPlantedMapAndTheBaselinesAreOrdered) {
   EXPECT_EQ(t.rule.net.parameters(), t2.rule.net.parameters());
 }
 
+TEST(TrainRule, TheHiddenLayerStaysSilentWhenNoNetworkBeatsRidgeInCrossValidation) {
+  // Garments a linear function of the bodies plus noise: the hidden layer can only fit the noise,
+  // so the cross-validation keeps the ridge map, and the rule then predicts exactly what ridge does.
+  auto d = planted();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  const Eigen::MatrixXd A = Eigen::MatrixXd::NullaryExpr(d.bodies.cols(), d.garments.cols(), [&] { return 0.05 * n(rng); });
+  d.garments = (d.bodies.rowwise() - d.bodies.colwise().mean()) * A;
+  for (Eigen::Index i = 0; i < d.garments.size(); ++i) d.garments.data()[i] += 0.5 + 1e-5 * n(rng);
+  pipeline::TrainRuleOptions o;
+  o.body_components = 5;
+  o.garment_components = 4;
+  o.hidden = {8, 16};
+  o.decay = {1e-3, 1e-2};
+  const auto t = pipeline::train_rule(d, o);
+  double best_net = 1e9;
+  for (const auto& c : t.report.cv) best_net = std::min(best_net, c.shape_mm);
+  ASSERT_GT(t.report.ridge_cv_mm, 0.0);
+  EXPECT_EQ(t.report.hidden_silent, !(best_net < t.report.ridge_cv_mm));
+  ASSERT_TRUE(t.report.hidden_silent) << "networks " << best_net << " mm, ridge " << t.report.ridge_cv_mm << " mm";
+  EXPECT_EQ(t.report.epochs, 0);
+  EXPECT_TRUE(t.rule.net.W2.isZero());
+  double mlp = -1, ridge = -2;
+  for (const auto& e : t.report.methods) {
+    if (e.method == "mlp") mlp = e.mean_shape();
+    if (e.method == "ridge") ridge = e.mean_shape();
+  }
+  EXPECT_NEAR(mlp, ridge, 1e-4 * ridge);  // the rule evaluates in single precision (Rule::prepare)
+  // The planted nonlinear map of the test above: a network beats ridge there and is trained.
+  const auto nl = pipeline::train_rule(planted(), o);
+  EXPECT_FALSE(nl.report.hidden_silent);
+  EXPECT_GT(nl.report.epochs, 0);
+}
+
 TEST(TrainRule, TooFewTrainingDrapesAreRefused) {
   auto d = planted();
   for (auto& r : d.rows) r.split = "test";

@@ -5,7 +5,11 @@
 /// single-hidden-layer MLP from body coefficients to garment coefficients (each side centred and
 /// scaled by one common factor, so that the training loss is the squared vertex error). The
 /// hidden size H and the weight decay λ are chosen by k-fold cross-validation on the training bodies (error measured in mm on reconstructed garments; the PCA bases are fitted
-/// once on all training bodies). Baselines evaluated on the same test bodies:
+/// once on all training bodies). With skip-layer connections the network starts as the
+/// cross-validated ridge map with a silent hidden layer; when no (H, λ) beats that ridge map's
+/// cross-validation error, the hidden layer stays silent (not trained: the rule is the ridge map,
+/// TrainReport::hidden_silent), so that the chosen model is the best of both by cross-validation.
+/// Baselines evaluated on the same test bodies:
 ///  - mean: the mean training drape, whatever the body;
 ///  - ridge: ridge regression body → garment coefficients (λ by the same cross-validation);
 ///  - nearest: the drape of the nearest training body (Euclidean in body PCA coefficients);
@@ -62,6 +66,10 @@ struct TrainReport {
   std::vector<double> garment_explained_curve;       ///< explained share with 1…k components
   int hidden = 0;
   double decay = 0, ridge = 0;
+  double ridge_cv_mm = 0;      ///< the ridge map's cross-validation error (mean shape error, mm)
+  /// No network beat the ridge map in cross-validation: the hidden layer was left silent
+  /// (skip-layer networks only; the rule then predicts the ridge map).
+  bool hidden_silent = false;
   struct CvRow { int hidden; double decay, shape_mm; };
   std::vector<CvRow> cv;
   int epochs = 0;
