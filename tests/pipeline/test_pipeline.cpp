@@ -57,15 +57,20 @@ pipeline::DrapeDataset planted() {
   d.faces << 0, 1, 2;
   return d;
 }
-}  // namespace
-
-TEST(TrainRule, TheMlpLearnsAPlantedMapAndTheBaselinesAreOrdered) {
-  const auto d = planted();
+/// Components and a cross-validation grid for the planted datasets' 3 latent parameters.
+pipeline::TrainRuleOptions small_training() {
   pipeline::TrainRuleOptions o;
   o.body_components = 5;
   o.garment_components = 4;
   o.hidden = {8, 16};
   o.decay = {1e-3, 1e-2};
+  return o;
+}
+}  // namespace
+
+TEST(TrainRule, TheMlpLearnsAPlantedMapAndTheBaselinesAreOrdered) {
+  const auto d = planted();
+  const pipeline::TrainRuleOptions o = small_training();
   const auto t = pipeline::train_rule(d, o);
   const auto& m = t.report.methods;
   ASSERT_EQ(m.size(), 5u);
@@ -95,11 +100,7 @@ TEST(TrainRule, TheHiddenLayerStaysSilentWhenNoNetworkBeatsRidgeInCrossValidatio
   const Eigen::MatrixXd A = Eigen::MatrixXd::NullaryExpr(d.bodies.cols(), d.garments.cols(), [&] { return 0.05 * n(rng); });
   d.garments = (d.bodies.rowwise() - d.bodies.colwise().mean()) * A;
   for (Eigen::Index i = 0; i < d.garments.size(); ++i) d.garments.data()[i] += 0.5 + 1e-5 * n(rng);
-  pipeline::TrainRuleOptions o;
-  o.body_components = 5;
-  o.garment_components = 4;
-  o.hidden = {8, 16};
-  o.decay = {1e-3, 1e-2};
+  const pipeline::TrainRuleOptions o = small_training();
   const auto t = pipeline::train_rule(d, o);
   double best_net = 1e9;
   for (const auto& c : t.report.cv) best_net = std::min(best_net, c.shape_mm);
