@@ -124,8 +124,8 @@ struct DrapeOptions {
   /// body_038, body_075): 1 % is reached in 35–49 iterations on two, the third stalls at 2–3 %.
   double equilibrium_tolerance = 0.05;
   /// Most Newton iterations of the finish. Measured on the main job's 5 cm drapes (33 bodies,
-  /// with the stiffer contact below): the dress S / M reach the tolerance in 32 / 30 of 33 within
-  /// 150 iterations (at most 60: 21 of 33 for the S); a converged finish stops where it converges.
+  /// with the stiffer contact below): the dress S / M reach the tolerance in 31 / 29 of 33 within
+  /// 150 iterations (at most 60: 20 of 33 for the S); a converged finish stops where it converges.
   int equilibrium_iterations = 150;
   /// The finish's contact stiffness, × the last stepper's (SimOptions::contact_rate): a static
   /// solve needs no stable step, so its penalty can be stiffer than the dynamics'. A penalty
