@@ -71,40 +71,55 @@ struct MeshCollider::Impl {
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
   TriMesh mesh;
   RowMatrixX3d vertex_normals;
-  std::vector<std::vector<int>> neighbours;
+  std::shared_ptr<const std::vector<std::vector<int>>> neighbours;  ///< shared by colliders of one topology
   std::vector<Triangle> triangles;
   Tree tree;
+  /// Everything but the adjacency (the constructors set that first).
+  void build();
 };
 
 MeshCollider::MeshCollider(const TriMesh& mesh) : m_impl(std::make_unique<Impl>()) {
   m_impl->mesh = mesh;
-  m_impl->vertex_normals = vfit::vertex_normals(mesh.V, mesh.F);
-  m_impl->neighbours = vertex_adjacency(mesh.F, static_cast<int>(mesh.V.rows()));
+  m_impl->neighbours = std::make_shared<const std::vector<std::vector<int>>>(vertex_adjacency(mesh.F, static_cast<int>(mesh.V.rows())));
+  m_impl->build();
+}
+
+MeshCollider::MeshCollider(const TriMesh& mesh, const MeshCollider& other) : m_impl(std::make_unique<Impl>()) {
+  m_impl->mesh = mesh;
+  const RowMatrixX3i& F = other.m_impl->mesh.F;
+  const bool same = F.rows() == mesh.F.rows() && other.m_impl->mesh.V.rows() == mesh.V.rows() && F == mesh.F;
+  m_impl->neighbours = same ? other.m_impl->neighbours
+                            : std::make_shared<const std::vector<std::vector<int>>>(vertex_adjacency(mesh.F, static_cast<int>(mesh.V.rows())));
+  m_impl->build();
+}
+
+void MeshCollider::Impl::build() {
+  vertex_normals = vfit::vertex_normals(mesh.V, mesh.F);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     auto P = [&](int k) { return Impl::K::Point_3(mesh.V(mesh.F(f, k), 0), mesh.V(mesh.F(f, k), 1), mesh.V(mesh.F(f, k), 2)); };
-    m_impl->triangles.emplace_back(P(0), P(1), P(2));
+    triangles.emplace_back(P(0), P(1), P(2));
   }
-  m_impl->tree.insert(m_impl->triangles.begin(), m_impl->triangles.end());
-  m_impl->tree.build();
+  tree.insert(triangles.begin(), triangles.end());
+  tree.build();
   // Hints for the closest-point queries: a KD-tree over every 4th triangle's centroid (the
   // traversal starts near the answer; the answer is exact whatever the hint). Measured on the
   // body (26,756 triangles): over every triangle, CGAL's default, a collider took 12.1 ms to
   // build and 4.5 µs per query near the skin; over every 4th, 7.8 ms and 4.1 µs (every 32nd:
   // 7.1 ms, 5.0 µs). The continuation builds one per morph stage.
   constexpr std::size_t kHintStride = 4;
-  std::vector<Impl::Tree::Point_and_primitive_id> hints;
-  for (std::size_t f = 0; f < m_impl->triangles.size(); f += kHintStride) {
-    const auto& t = m_impl->triangles[f];
-    hints.emplace_back(CGAL::centroid(t), m_impl->triangles.cbegin() + static_cast<long>(f));
+  std::vector<Tree::Point_and_primitive_id> hints;
+  for (std::size_t f = 0; f < triangles.size(); f += kHintStride) {
+    const auto& t = triangles[f];
+    hints.emplace_back(CGAL::centroid(t), triangles.cbegin() + static_cast<long>(f));
   }
-  m_impl->tree.accelerate_distance_queries(hints.begin(), hints.end());
+  tree.accelerate_distance_queries(hints.begin(), hints.end());
 }
 
 MeshCollider::~MeshCollider() = default;
 
 const TriMesh& MeshCollider::mesh() const { return m_impl->mesh; }
 const RowMatrixX3d& MeshCollider::vertex_normals() const { return m_impl->vertex_normals; }
-const std::vector<std::vector<int>>& MeshCollider::vertex_neighbours() const { return m_impl->neighbours; }
+const std::vector<std::vector<int>>& MeshCollider::vertex_neighbours() const { return *m_impl->neighbours; }
 
 int MeshCollider::nearest_vertex(const Eigen::Vector3d& p) const {
   const Impl::K::Point_3 q(p.x(), p.y(), p.z());
@@ -124,7 +139,7 @@ int MeshCollider::walk_to_nearest_vertex(const Eigen::Vector3d& p, int v) const 
   for (bool moved = true; moved;) {
     moved = false;
     const int from = v;
-    for (int w : m_impl->neighbours[static_cast<size_t>(from)]) {
+    for (int w : (*m_impl->neighbours)[static_cast<size_t>(from)]) {
       const double d2 = (V.row(w).transpose() - p).squaredNorm();
       if (d2 < best) {
         best = d2;

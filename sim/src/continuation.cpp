@@ -136,8 +136,9 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   const int stages = std::max(1, opt.continuation.stages);
   for (int k = 1; k <= stages; ++k) {
     const double t = static_cast<double>(k) / stages;
-    auto next = k == stages ? std::make_unique<MeshCollider>(target_skin)
-                            : std::make_unique<MeshCollider>(TriMesh{(1 - t) * ref_body + t * target_skin.V, target.F});
+    // Each stage's body has the same topology: its collider shares the last one's adjacency.
+    auto next = k == stages ? std::make_unique<MeshCollider>(target_skin, *collider)
+                            : std::make_unique<MeshCollider>(TriMesh{(1 - t) * ref_body + t * target_skin.V, target.F}, *collider);
     sim.set_colliders({next.get()});
     collider = std::move(next);
     for (int s = 0; s < opt.continuation.steps_per_stage; ++s) {

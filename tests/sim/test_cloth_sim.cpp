@@ -244,6 +244,35 @@ TEST(Collider, AHintedQueryFindsTheSameClosestPointWhateverTheHint) {
   EXPECT_NEAR(c.distance, b.distance, 1e-12);
 }
 
+TEST(Collider, AColliderOfTheSameTopologySharesItsAdjacencyAndAnswersAsAFreshOne) {
+  // A morph stage's body (the sphere scaled and moved) built with the previous stage's collider
+  // shares its vertex adjacency (the same object) and answers every query as a collider built
+  // alone; a mesh of another topology gets its own.
+  const TriMesh a = unit_icosphere(3);
+  const MeshCollider first(a);
+  TriMesh b = a;
+  b.V = (1.1 * a.V).rowwise() + Eigen::RowVector3d(0.05, -0.02, 0.01);
+  const MeshCollider shared(b, first), fresh(b);
+  EXPECT_EQ(&shared.vertex_neighbours(), &first.vertex_neighbours());
+  EXPECT_EQ(shared.vertex_neighbours(), fresh.vertex_neighbours());
+  EXPECT_EQ(shared.vertex_normals(), fresh.vertex_normals());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    Contact x, y;
+    ASSERT_TRUE(shared.query(p, 10, x));
+    ASSERT_TRUE(fresh.query(p, 10, y));
+    EXPECT_EQ(x.distance, y.distance);
+    EXPECT_EQ(x.point, y.point);
+    EXPECT_EQ(shared.nearest_vertex(p), fresh.nearest_vertex(p));
+  }
+  const TriMesh other = unit_icosphere(2);
+  const MeshCollider own(other, first);
+  EXPECT_NE(&own.vertex_neighbours(), &first.vertex_neighbours());
+  EXPECT_EQ(own.vertex_neighbours(), MeshCollider(other).vertex_neighbours());
+}
+
 TEST(Scene, MalformedSceneNamesTheFile) {
   const auto f = std::filesystem::temp_directory_path() / ("vfit_scene_" + std::to_string(::getpid()) + ".json");
   std::ofstream(f) << R"({"cloth": {"type": "cone"}})";

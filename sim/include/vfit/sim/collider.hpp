@@ -70,6 +70,10 @@ bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen:
 class MeshCollider : public Collider {
 public:
   explicit MeshCollider(const TriMesh& mesh);
+  /// The same, sharing `same_topology`'s vertex adjacency when its faces equal `mesh`'s (a body
+  /// morphing between stages: shape continuation builds one collider per stage); otherwise as
+  /// the constructor above. The answers are the same either way.
+  MeshCollider(const TriMesh& mesh, const MeshCollider& same_topology);
   ~MeshCollider() override;
   bool query(const Eigen::Vector3d& p, double max_distance, Contact& out) const override;
   /// The exact closest point as query(), CGAL's AABB traversal bounded from the start by the
