@@ -78,9 +78,15 @@ struct MeshCollider::Impl {
   void build();
 };
 
+namespace {
+std::shared_ptr<const std::vector<std::vector<int>>> shared_adjacency(const TriMesh& mesh) {
+  return std::make_shared<const std::vector<std::vector<int>>>(vertex_adjacency(mesh.F, static_cast<int>(mesh.V.rows())));
+}
+}  // namespace
+
 MeshCollider::MeshCollider(const TriMesh& mesh) : m_impl(std::make_unique<Impl>()) {
   m_impl->mesh = mesh;
-  m_impl->neighbours = std::make_shared<const std::vector<std::vector<int>>>(vertex_adjacency(mesh.F, static_cast<int>(mesh.V.rows())));
+  m_impl->neighbours = shared_adjacency(mesh);
   m_impl->build();
 }
 
@@ -88,8 +94,7 @@ MeshCollider::MeshCollider(const TriMesh& mesh, const MeshCollider& other) : m_i
   m_impl->mesh = mesh;
   const RowMatrixX3i& F = other.m_impl->mesh.F;
   const bool same = F.rows() == mesh.F.rows() && other.m_impl->mesh.V.rows() == mesh.V.rows() && F == mesh.F;
-  m_impl->neighbours = same ? other.m_impl->neighbours
-                            : std::make_shared<const std::vector<std::vector<int>>>(vertex_adjacency(mesh.F, static_cast<int>(mesh.V.rows())));
+  m_impl->neighbours = same ? other.m_impl->neighbours : shared_adjacency(mesh);
   m_impl->build();
 }
 

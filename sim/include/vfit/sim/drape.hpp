@@ -114,10 +114,11 @@ struct DrapeOptions {
   ContinuationOptions continuation;  ///< schedule of drape_from (continuation.hpp)
   /// The finish of a continued drape (drape_from): once the dynamics has settled, Newton with a
   /// line search to the static equilibrium (static_equilibrium.hpp), on the sewn model with the
-  /// contact and friction of the last stepper; its residual goes to DrapeResult::equilibrium
-  /// (the sidecar's "equilibrium"). `converged` stays the dynamics' rest rule: measured on the
-  /// 5 cm test-body drapes, 16 of 18 (dress M, T-shirt XL) reach the tolerance, two dresses stall
-  /// at 10–17 weights on a vertex. Off: the drape is the dynamics' last state.
+  /// friction of the last stepper and its contact stiffened by equilibrium_contact_scale; its
+  /// residual goes to DrapeResult::equilibrium (the sidecar's "equilibrium"). `converged` stays
+  /// the dynamics' rest rule: measured on the main job's 5 cm test-body drapes, 15 of 18 (T-shirt
+  /// XL 7, dress M 8 of 9) reach the tolerance, the others stop at the iteration limit with 1.8–752
+  /// weights on a vertex. Off: the drape is the dynamics' last state.
   bool equilibrium = true;
   /// Static residual (the force left on a vertex, friction's share removed) at which the finish
   /// stops, as a share of each vertex's weight. Measured on the continued 5 cm dress M (body_010,
