@@ -34,6 +34,11 @@ struct FitSizesOptions {
   bool refine = true;
   refine::RefineOptions refine_options;
   fit::FitOptions fit;
+  /// m: a rule at the pattern's own resolution (more than four times the vertices of the pattern
+  /// meshed at this edge) is refined two-level, on that coarser meshing (refiner.hpp), as Table 1
+  /// does; 0: always directly. Measured on the full reproduction's rules (34,840-vertex T-shirt
+  /// XL): a report of four sizes refined directly 1.15 s, two-level in the README.
+  double coarse_space_edge = 0.05;
 };
 
 /// Fit reports of one garment's sizes on any number of bodies: holds the rules, one refiner per
