@@ -5,8 +5,8 @@
 #include "vfit/core/error.hpp"
 #include "vfit/core/paths.hpp"
 #include "vfit/patterns/pattern.hpp"
+#include "vfit/pipeline/upsample.hpp"
 #include "vfit/sim/garment.hpp"
-#include "vfit/sim/garment_upsampling.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -50,15 +50,12 @@ SizeFitter::SizeFitter(SizeRules rules, fit::FitThresholds thresholds, FitSizesO
   if (m_opt.refine)
     for (const learn::Rule& rule : m_rules.rules) {
       // Two-level for a rule at the pattern's own resolution: the coarse meshing first (cheap),
-      // the own one only when the rule is that much finer, and used only if it is the rule's mesh.
+      // the own one only when the rule is fine enough for it to matter.
       std::optional<Eigen::SparseMatrix<double>> space;
       if (m_opt.coarse_space_edge > 0) {
         const sim::Garment coarse = sim::make_garment(m_rules.pattern, rule.size, m_opt.coarse_space_edge);
-        if (4 * coarse.welded_vertices() < rule.garment_vertices()) {
-          const sim::Garment own = sim::make_garment(m_rules.pattern, rule.size, 0);
-          if (own.welded_vertices() == rule.garment_vertices() && own.welded_faces == rule.garment_faces)
-            space = sim::welded_upsampling_matrix(coarse, own);
-        }
+        if (coarse_enough(coarse.welded_vertices(), rule.garment_vertices()))
+          space = two_level_space(rule, coarse, sim::make_garment(m_rules.pattern, rule.size, 0));
       }
       m_refiners.emplace_back(rule.garment_faces, body::BodyModel::shipped().faces(), m_opt.refine_options, space ? &*space : nullptr);
     }

@@ -63,11 +63,7 @@ Table1 table1(const std::vector<std::pair<fs::path, fs::path>>& pairs, const Tab
     };
     // Two-level refinement, its coarse space the pattern's coarse meshing, for rules finer than it.
     std::optional<Eigen::SparseMatrix<double>> space;
-    if (edge == 0 || edge < opt.coarse_space_edge) {
-      const sim::Garment &coarse = garment_at(opt.coarse_space_edge), &own = garment_at(edge);
-      if (own.welded_vertices() == e.rule.garment_vertices() && coarse.welded_vertices() < own.welded_vertices() / 4)
-        space = welded_upsampling_matrix(coarse, own);
-    }
+    if (edge == 0 || edge < opt.coarse_space_edge) space = two_level_space(e.rule, garment_at(opt.coarse_space_edge), garment_at(edge));
     e.eval = evaluate_rule(e.rule, e.data, opt.evaluate, space ? &*space : nullptr);
     // A main rule learned coarser than the pattern's own mesh is also carried there and timed.
     if (static_cast<int>(t.entries.size()) < opt.main_rules && edge > 0 && opt.full_res) {

@@ -1,9 +1,18 @@
 #include "vfit/pipeline/upsample.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/sim/garment.hpp"
 
 
 namespace vfit::pipeline {
+
+std::optional<Eigen::SparseMatrix<double>> two_level_space(const learn::Rule& rule, const sim::Garment& coarse, const sim::Garment& own) {
+  const bool own_mesh = own.welded_vertices() == rule.garment_vertices() &&
+                        own.welded_faces.rows() == rule.garment_faces.rows() && own.welded_faces == rule.garment_faces;
+  if (!own_mesh || !coarse_enough(coarse.welded_vertices(), own.welded_vertices()))
+    return std::nullopt;
+  return welded_upsampling_matrix(coarse, own);
+}
 
 learn::Rule upsample_rule(const learn::Rule& r, const Eigen::SparseMatrix<double>& U, const RowMatrixX3i& fine_faces) {
   if (U.cols() != r.garment_vertices()) throw InputError("upsample: the map does not fit the rule's garment");

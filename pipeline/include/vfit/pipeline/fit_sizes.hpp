@@ -34,10 +34,11 @@ struct FitSizesOptions {
   bool refine = true;
   refine::RefineOptions refine_options;
   fit::FitOptions fit;
-  /// m: a rule at the pattern's own resolution (more than four times the vertices of the pattern
-  /// meshed at this edge) is refined two-level, on that coarser meshing (refiner.hpp), as Table 1
-  /// does; 0: always directly. Measured on the full reproduction's rules (34,840-vertex T-shirt
-  /// XL): a report of four sizes refined directly 1.15 s, two-level in the README.
+  /// m: a rule at the pattern's own resolution (over four times the vertices of the pattern
+  /// meshed at this edge) is refined two-level on that meshing (refiner.hpp; upsample.hpp's
+  /// two_level_space, as Table 1 does); 0: always directly. Measured on the full reproduction's
+  /// T-shirt rules (25k–35k vertices), 9 test bodies: the refinement of a four-size report
+  /// 2.6 s directly, 0.81–1.02 s two-level, under the same load (1.15 s directly on a quiet machine).
   double coarse_space_edge = 0.05;
 };
 

@@ -10,6 +10,8 @@
 
 #include <Eigen/Sparse>
 
+#include <optional>
+
 namespace vfit::pipeline {
 
 using sim::upsample;
@@ -18,5 +20,15 @@ using sim::welded_upsampling_matrix;
 
 /// The rule with its garment PCA mapped through U and the fine faces.
 learn::Rule upsample_rule(const learn::Rule& coarse, const Eigen::SparseMatrix<double>& U, const RowMatrixX3i& fine_faces);
+
+/// Whether a garment of `vertices` is refined two-level on a meshing of `coarse_vertices`: that
+/// meshing has under a quarter of its vertices.
+inline bool coarse_enough(int coarse_vertices, int vertices) { return coarse_vertices < vertices / 4; }
+
+/// The coarse space of the two-level refinement (refine/refiner.hpp) for `rule`: the upsampling
+/// from `coarse` to `own` when `own` is the rule's mesh (its welded vertices and faces) and
+/// `coarse` is coarse enough; else none (the rule is refined directly). Table 1 and the fit
+/// report (fit_sizes.hpp) choose their refinement by it.
+std::optional<Eigen::SparseMatrix<double>> two_level_space(const learn::Rule& rule, const sim::Garment& coarse, const sim::Garment& own);
 
 }  // namespace vfit::pipeline
