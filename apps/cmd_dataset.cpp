@@ -68,6 +68,9 @@ void add_dataset_command(CLI::App& app) {
       ->default_str(std::to_string(1000 * a->opt.drape.rest.rest_speed).substr(0, 3));
   cmd->add_option("--accept-penetrating", a->opt.accept_penetrating, "most vertices inside the body in a usable drape")
       ->capture_default_str()->check(in_range(0, 1 << 30));
+  cmd->add_option("--accept-edges-through", a->opt.accept_edges_through,
+                  "most garment edges through the body in a usable drape (a body feature through a triangle whose vertices are all outside)")
+      ->capture_default_str()->check(in_range(0, 1 << 30));
   cmd->add_flag("--retry-failed", a->opt.retry_failed, "rerun bodies whose earlier drape failed");
   cmd->add_flag("--from-scratch", a->opt.from_scratch,
                 "sew and drape every body from scratch (default: continue from the reference drape)");

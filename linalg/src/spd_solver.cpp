@@ -44,6 +44,11 @@ struct SpdSolver::Impl {
 SpdSolver::SpdSolver(SolverKind kind, double tol) : m_impl(std::make_unique<Impl>()) {
   m_impl->kind = kind;
   m_impl->tolerance = tol;
+  // A failed factorisation (not positive definite) is reported by factorize()'s return value and
+  // handled by the caller (a smaller step); CHOLMOD's own warning on stderr would only clutter the
+  // progress bar of a long run.
+  m_impl->llt.cholmod().print = 0;
+  m_impl->simplicial.cholmod().print = 0;
 }
 SpdSolver::~SpdSolver() = default;
 SpdSolver::SpdSolver(SpdSolver&&) noexcept = default;

@@ -23,6 +23,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace fs = std::filesystem;
 
@@ -49,7 +50,7 @@ DrapeRecord drape_record_from_json(const JsonFields& j) {
   r.id = j.at("id").string(64);
   r.split = j.at("split").one_of({"train", "test"});
   r.size_class = j.at("size_class").one_of({"S", "M", "L"});
-  r.status = j.at("status").one_of({"ok", "not_at_rest", "seams_open", "penetrating", "failed"});
+  r.status = j.at("status").one_of({"ok", "not_at_rest", "seams_open", "penetrating", "edges_through", "failed"});
   r.reason = j.has("reason") && j.at("reason").json().is_string() ? j.at("reason").json().get<std::string>() : std::string();
   r.wall_time = j.number("wall_time_s", 0, 1e7, 0.0, "s");
   r.max_seam_gap = j.number("max_seam_gap_mm", 0, 1e6, 0.0, "mm") / 1000;
@@ -64,6 +65,30 @@ DrapeRecord drape_record_from_json(const JsonFields& j) {
 
 DrapeRecord drape_record_from_json(const nlohmann::json& j) { return drape_record_from_json(JsonFields(j, {}, "drape")); }
 
+std::pair<std::string, std::string> judge_drape(const sim::DrapeResult& d, const DatasetOptions& opt) {
+  // The last phase decides: the fine relaxation when draped coarse to fine.
+  const sim::RunStats& last = d.coarse_vertices > 0 ? d.fine : d.draping;
+  char why[160];
+  if (!d.converged) {
+    std::snprintf(why, sizeof why, "not at rest after %.1f s of %s (window speed %.1f mm/s)", last.simulated_time,
+                  d.coarse_vertices > 0 ? "fine relaxation" : "draping", 1000 * last.window_speed);
+    return {"not_at_rest", why};
+  }
+  if (d.penetrations > opt.accept_penetrating) {
+    std::snprintf(why, sizeof why, "%d vertices inside the body", d.penetrations);
+    return {"penetrating", why};
+  }
+  if (d.edges_through > opt.accept_edges_through) {
+    std::snprintf(why, sizeof why, "%d garment edges through the body", d.edges_through);
+    return {"edges_through", why};
+  }
+  if (d.max_seam_gap > opt.accept_seam_gap) {
+    std::snprintf(why, sizeof why, "seam gap %.2f mm > %.2f mm", 1000 * d.max_seam_gap, 1000 * opt.accept_seam_gap);
+    return {"seams_open", why};
+  }
+  return {"ok", ""};
+}
+
 namespace {
 
 fs::path drape_file(const fs::path& dir, const std::string& id) { return dir / "drapes" / (id + ".npy"); }
@@ -74,6 +99,8 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
   return {{"garment", g.at("garment")}, {"size", g.at("size")}, {"edge_length_m", g.at("edge_length_m")},
           {"vertices", g.at("vertices")}, {"faces", g.at("faces")}, {"fabric", g.at("fabric")},
           {"accept_seam_gap_mm", g.value("accept_seam_gap_mm", 2.0)}, {"accept_penetrating", g.value("accept_penetrating", 0)},
+          // Absent in folders made before the edge check: their drapes were accepted without it.
+          {"accept_edges_through", g.value("accept_edges_through", -1)},
           {"rest", g.value("rest", nlohmann::json())}, {"mode", g.value("mode", std::string("from_scratch"))},
           {"continuation", g.value("continuation", nlohmann::json())}, {"welded", g.value("welded", false)},
           {"self_contact", g.value("self_contact", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())}};
@@ -118,27 +145,9 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
     r.self_intersections = d.self_intersections;
     if (d.equilibrium) r.static_residual = d.equilibrium->residual;
     r.steps = d.sewing.steps + d.draping.steps + d.fine.steps;
-    // The last phase decides: the fine relaxation when draped coarse to fine.
-    const sim::RunStats& last = d.coarse_vertices > 0 ? d.fine : d.draping;
-    r.window_speed = last.window_speed;
+    r.window_speed = (d.coarse_vertices > 0 ? d.fine : d.draping).window_speed;
     if (!d.garment.V.allFinite()) throw Error("non-finite garment positions");
-    char why[160];
-    if (!d.converged) {
-      r.status = "not_at_rest";
-      std::snprintf(why, sizeof why, "not at rest after %.1f s of %s (window speed %.1f mm/s)", last.simulated_time,
-                    d.coarse_vertices > 0 ? "fine relaxation" : "draping", 1000 * last.window_speed);
-      r.reason = why;
-    } else if (d.penetrations > opt.accept_penetrating) {
-      r.status = "penetrating";
-      std::snprintf(why, sizeof why, "%d vertices inside the body", d.penetrations);
-      r.reason = why;
-    } else if (d.max_seam_gap > opt.accept_seam_gap) {
-      r.status = "seams_open";
-      std::snprintf(why, sizeof why, "seam gap %.2f mm > %.2f mm", 1000 * d.max_seam_gap, 1000 * opt.accept_seam_gap);
-      r.reason = why;
-    } else {
-      r.status = "ok";
-    }
+    std::tie(r.status, r.reason) = judge_drape(d, opt);
     const RowMatrixX3d& X = d.garment.V;
     write_npy(drape_file(opt.output, rec.id), X.data(), {static_cast<std::size_t>(X.rows()), 3});
     nlohmann::json side = to_json(r);
@@ -221,6 +230,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"bodies", opt.bodies.string()},
                       {"accept_seam_gap_mm", 1000 * opt.accept_seam_gap},
                       {"accept_penetrating", opt.accept_penetrating},
+                      {"accept_edges_through", opt.accept_edges_through},
                       {"sew_time_s", opt.drape.sew_time},
                       {"rest", {{"speed_m_s", opt.drape.rest.rest_speed}, {"window_s", opt.drape.rest.rest_hold},
                                 {"max_time_s", opt.drape.rest.max_time}, {"moving_fraction", opt.drape.rest.moving_fraction}}},

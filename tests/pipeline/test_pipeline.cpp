@@ -128,6 +128,31 @@ TEST(TrainRule, TooFewTrainingDrapesAreRefused) {
   EXPECT_THROW(pipeline::train_rule(d), InputError);
 }
 
+TEST(DrapeDataset, ADrapeWithAGarmentEdgeThroughTheBodyIsNotUsable) {
+  // A drape at rest, sewn, no vertex inside: usable, unless an edge passes through the body.
+  sim::DrapeResult d;
+  d.converged = true;
+  d.penetrations = 0;
+  d.max_seam_gap = 0.0001;
+  pipeline::DatasetOptions opt;
+  EXPECT_EQ(pipeline::judge_drape(d, opt).first, "ok");
+  d.edges_through = 2;
+  const auto [status, reason] = pipeline::judge_drape(d, opt);
+  EXPECT_EQ(status, "edges_through");
+  EXPECT_NE(reason.find("2 garment edges through the body"), std::string::npos) << reason;
+  opt.accept_edges_through = 2;
+  EXPECT_EQ(pipeline::judge_drape(d, opt).first, "ok");
+  // The checks come in order: rest, vertices inside, edges through, seams.
+  d.max_seam_gap = 0.01;
+  EXPECT_EQ(pipeline::judge_drape(d, opt).first, "seams_open");
+  d.edges_through = 3;
+  EXPECT_EQ(pipeline::judge_drape(d, opt).first, "edges_through");
+  d.penetrations = 1;
+  EXPECT_EQ(pipeline::judge_drape(d, opt).first, "penetrating");
+  d.converged = false;
+  EXPECT_EQ(pipeline::judge_drape(d, opt).first, "not_at_rest");
+}
+
 TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
   const fs::path root = fs::temp_directory_path() / ("vfit_test_dataset_" + std::to_string(::getpid()));
   fs::remove_all(root);

@@ -16,7 +16,10 @@
 ///   bodies.npy              float64 N×#Vb×3 of their bodies
 ///   index.json              id, split, size class, status of each row of positions.npy
 /// A drape is usable ("ok") when it ran to rest, with at most `accept_penetrating` (default 0)
-/// vertices inside the body and every seam gap within `accept_seam_gap`; any other drape is listed with its status and excluded.
+/// vertices inside the body, at most `accept_edges_through` (default 0) garment edges through the
+/// body surface (sim::count_edges_through: a body feature through a triangle with every vertex
+/// outside) and every seam gap within `accept_seam_gap`; any other drape is listed with its status
+/// and reason and excluded.
 /// Every file is written atomically; a rerun skips bodies whose record exists (so an
 /// interrupted run resumes), and `--shard K/N` runs bodies K, K+N, K+2N … only, so N jobs of a
 /// cluster array can share one output folder (or separate ones, joined by `merge_drape_datasets`).
@@ -30,6 +33,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vfit::pipeline {
@@ -46,6 +50,7 @@ struct DatasetOptions {
   std::vector<std::string> only;  ///< restrict to these body ids (empty: all)
   double accept_seam_gap = 0.002; ///< m, largest seam gap of a usable drape
   int accept_penetrating = 0;     ///< most garment vertices inside the body in a usable drape
+  int accept_edges_through = 0;   ///< most garment edges through the body in a usable drape
   /// Sew and drape every body from scratch (the old way; chaotic in the body) instead of by
   /// shape continuation from the reference drape (sim/continuation.hpp, the default).
   bool from_scratch = false;
@@ -55,7 +60,7 @@ struct DatasetOptions {
 /// One body's drape record (drapes/<id>.json).
 struct DrapeRecord {
   std::string id, split, size_class;
-  std::string status;  ///< ok, not_at_rest, seams_open, penetrating, failed
+  std::string status;  ///< ok, not_at_rest, seams_open, penetrating, edges_through, failed
   std::string reason;  ///< empty for ok
   double wall_time = 0, max_seam_gap = 0;  ///< s, m
   double window_speed = 0;                 ///< m/s, net motion over the last rest window (99.5 % quantile; of the fine relaxation when draped coarse to fine)
@@ -65,6 +70,11 @@ struct DrapeRecord {
   double static_residual = -1;   ///< largest static residual, vertex weights (-1: no Newton finish)
   bool usable() const { return status == "ok"; }
 };
+
+/// Whether a drape is usable under `options`' acceptance thresholds: ("ok", "") or the first
+/// failed check's status (not_at_rest, penetrating, edges_through, seams_open) and a reason with
+/// the measured figure, in that order.
+std::pair<std::string, std::string> judge_drape(const sim::DrapeResult& drape, const DatasetOptions& options);
 
 struct DatasetRun {
   int total = 0;     ///< bodies in this shard
