@@ -30,7 +30,11 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--hidden", a->opt.hidden, "hidden sizes to cross-validate")->capture_default_str()->check(in_range(1, 4096));
   cmd->add_option("--decay", a->opt.decay, "weight decays to cross-validate")->capture_default_str()->check(in_range(0.0, 1e6));
   cmd->add_option("--folds", a->opt.folds, "cross-validation folds")->capture_default_str()->check(in_range(2, 100));
-  cmd->add_option("--seed", a->opt.mlp.seed, "initialisation seed")->capture_default_str();
+  cmd->add_option("--seed", a->opt.mlp.seed, "initialisation seed (of the first network; network k has seed + k)")->capture_default_str();
+  cmd->add_option("--ensemble", a->opt.ensemble,
+                  "networks of the chosen hidden size and decay, from successive seeds, averaged into the rule (1: one network)")
+      ->capture_default_str()
+      ->check(in_range(1, 64));
   cmd->add_flag("!--no-skip-layer", a->opt.skip_layer,
                 "the plain network (no skip-layer connections: its linear part is not the ridge regression)");
   cmd->add_option("--max-training", a->opt.max_training,

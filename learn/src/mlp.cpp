@@ -39,6 +39,36 @@ void Mlp::set_parameters(const Eigen::Ref<const Eigen::VectorXd>& t) {
   b2 = t.segment(o, b2.size());
 }
 
+Mlp average_networks(const std::vector<Mlp>& nets) {
+  if (nets.empty()) throw InputError("average_networks: no networks");
+  const Mlp& first = nets.front();
+  int hidden = 0;
+  for (const Mlp& n : nets) {
+    if (n.inputs() != first.inputs() || n.outputs() != first.outputs())
+      throw InputError("average_networks: the networks map " + std::to_string(n.inputs()) + " → " + std::to_string(n.outputs()) +
+                       " and " + std::to_string(first.inputs()) + " → " + std::to_string(first.outputs()));
+    if (n.W0.rows() != first.W0.rows() || n.W0.cols() != first.W0.cols() || (n.W0.size() && n.W0 != first.W0))
+      throw InputError("average_networks: the networks have different skip-layer weights");
+    hidden += n.hidden();
+  }
+  const double m = static_cast<double>(nets.size());
+  Mlp a;
+  a.W1.resize(hidden, first.inputs());
+  a.b1.resize(hidden);
+  a.W2.resize(first.outputs(), hidden);
+  a.b2 = Eigen::VectorXd::Zero(first.outputs());
+  a.W0 = first.W0;
+  int row = 0;
+  for (const Mlp& n : nets) {
+    a.W1.middleRows(row, n.hidden()) = n.W1;
+    a.b1.segment(row, n.hidden()) = n.b1;
+    a.W2.middleCols(row, n.hidden()) = n.W2 / m;
+    a.b2 += n.b2 / m;
+    row += n.hidden();
+  }
+  return a;
+}
+
 Mlp make_mlp(int in, int hidden, int out, std::uint64_t seed) {
   if (in < 1 || hidden < 1 || out < 1) throw InputError("MLP dimensions must be positive");
   std::mt19937_64 rng(seed);

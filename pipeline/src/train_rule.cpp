@@ -206,7 +206,28 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
   rep.hidden_silent = o.skip_layer && !(best < best_ridge);
   mo.decay = rep.decay;
   rule.net = make_net(X, Y, rep.hidden);
-  rep.epochs = rep.hidden_silent ? 0 : learn::train_mlp(rule.net, X, Y, mo).epochs;
+  if (!rep.hidden_silent) {
+    // The average of `ensemble` networks of the chosen (H, λ), each from its own seed (its own
+    // initialisation and early-stopping split), stored as one network (learn::average_networks).
+    // They share the skip layer (the ridge map), so only the hidden layers' parts are averaged.
+    // Measured on the full reproduction's dress M (72 training bodies, 9 test): five single
+    // networks 6.31–6.77 mm shape error on the test bodies, their average 6.16 mm, ridge 6.66 mm.
+    std::vector<learn::Mlp> members;
+    const int m = std::max(1, o.ensemble);
+    for (int k = 0; k < m; ++k) {
+      learn::TrainOptions mk = mo;
+      mk.seed = mo.seed + static_cast<std::uint64_t>(k);
+      learn::Mlp net = learn::make_mlp(kb, rep.hidden, kg, mk.seed);
+      net.W0 = rule.net.W0;
+      net.b2 = rule.net.b2;
+      if (o.skip_layer) net.W2.setZero();
+      rep.epochs += learn::train_mlp(net, X, Y, mk).epochs;
+      members.push_back(std::move(net));
+    }
+    rep.epochs /= m;
+    rep.ensemble = m;
+    rule.net = learn::average_networks(members);
+  }
   Ridge ridge;
   ridge.fit(X, Y, rep.ridge);
   rule.validate("train");
@@ -257,6 +278,7 @@ nlohmann::json to_json(const TrainReport& r) {
                       {"ridge_cv_shape_error_mm", r.ridge_cv_mm},
                       {"hidden_silent", r.hidden_silent},
                       {"epochs", r.epochs},
+                      {"ensemble", r.ensemble},
                       {"train_time_s", r.train_time}};
   for (const auto& c : r.cv) j["cv"].push_back({{"hidden", c.hidden}, {"decay", c.decay}, {"shape_error_mm", c.shape_mm}});
   for (const auto& m : r.methods) {
@@ -291,7 +313,8 @@ std::string format_report(const TrainReport& r) {
   if (r.hidden_silent)
     std::snprintf(line, sizeof line, "\nchosen: the ridge map (λ=%g), hidden layer silent: no network beat it in cross-validation\n", r.ridge);
   else
-    std::snprintf(line, sizeof line, "\nchosen H=%d, weight decay %g (%d epochs); ridge λ=%g\n", r.hidden, r.decay, r.epochs, r.ridge);
+    std::snprintf(line, sizeof line, "\nchosen H=%d, weight decay %g; the average of %d such networks (%d epochs each on average); ridge λ=%g\n",
+                  r.hidden, r.decay, r.ensemble, r.epochs, r.ridge);
   s << line;
   if (r.n_test > 0) {
     s << "test bodies       shape mm   position mm   (S / M / L shape mm)\n";

@@ -95,6 +95,34 @@ TEST(Mlp, SkipLayerAddsTheLinearMapAndKeepsTheGradientExact) {
   EXPECT_LT((net.evaluate(X) - ((X * net.W0.transpose()).rowwise() + net.b2.transpose())).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+TEST(Mlp, TheAverageOfNetworksIsOneNetworkWhoseOutputIsTheMeanOfTheirs) {
+  const Eigen::MatrixXd X = low_rank(9, 5, 5, 4);
+  const Eigen::MatrixXd W0 = low_rank(3, 5, 3, 6);
+  std::vector<Mlp> nets;
+  for (int k = 0; k < 3; ++k) {
+    nets.push_back(make_mlp(5, 4 + k, 3, 20 + k));  // hidden sizes 4, 5, 6
+    nets.back().b1.setConstant(0.1 * k);
+    nets.back().b2 = Eigen::Vector3d(k, -k, 0.5 * k);
+    nets.back().W0 = W0;
+  }
+  const Mlp a = average_networks(nets);
+  EXPECT_EQ(a.hidden(), 15);
+  EXPECT_EQ(a.inputs(), 5);
+  EXPECT_EQ(a.outputs(), 3);
+  const Eigen::MatrixXd mean = (nets[0].evaluate(X) + nets[1].evaluate(X) + nets[2].evaluate(X)) / 3;
+  EXPECT_LT((a.evaluate(X) - mean).cwiseAbs().maxCoeff(), 1e-12);
+  // One network is its own average.
+  EXPECT_LT((average_networks({nets[1]}).evaluate(X) - nets[1].evaluate(X)).cwiseAbs().maxCoeff(), 1e-15);
+  // Members must agree in shape and skip layer.
+  EXPECT_THROW(average_networks({}), InputError);
+  std::vector<Mlp> other = nets;
+  other[2].W0(0, 0) += 1e-3;
+  EXPECT_THROW(average_networks(other), InputError);
+  other = nets;
+  other[1] = make_mlp(5, 4, 2, 3);
+  EXPECT_THROW(average_networks(other), InputError);
+}
+
 TEST(Mlp, FitsAPlantedSmoothFunctionAndIsDeterministic) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);

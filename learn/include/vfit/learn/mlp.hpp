@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <vector>
 
 namespace vfit::learn {
 
@@ -32,6 +33,14 @@ struct Mlp {
   Eigen::VectorXd parameters() const;
   void set_parameters(const Eigen::Ref<const Eigen::VectorXd>& theta);
 };
+
+/// The average of networks with the same inputs, outputs and skip-layer weights (an ensemble, e.g.
+/// trained from different initialisations: Hansen & Salamon 1990, "Neural network ensembles";
+/// Krogh & Vedelsby 1995 show the average's error is the members' mean error less their spread)
+/// as one single-hidden-layer network: the members' hidden layers side by side (H₁ + … + H_M
+/// units), their output weights and biases divided by M. Its output is exactly the mean of the
+/// members' outputs. Throws InputError for an empty list or members that differ in shape or in W0.
+Mlp average_networks(const std::vector<Mlp>& nets);
 
 /// Creates a network with Glorot-uniform weights from `seed` and zero biases.
 Mlp make_mlp(int inputs, int hidden, int outputs, std::uint64_t seed);
