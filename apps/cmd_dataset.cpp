@@ -76,6 +76,8 @@ void add_dataset_command(CLI::App& app) {
                 "sew and drape every body from scratch (default: continue from the reference drape)");
   cmd->add_flag("--self-contact", a->opt.drape.sim.self_contact,
                 "cloth self-contact after the sewing (vertex-triangle repulsion, 2 mm thickness; sim/self_contact.hpp)");
+  cmd->add_flag("--crossing-filter", a->opt.drape.sim.crossing_filter,
+                "experimental: after each step, hold back the vertices of triangle pairs that newly cross (SimOptions::crossing_filter; with --self-contact)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   CLI::App* merge = cmd->add_subcommand("merge", "Join shard folders (or re-assemble one) into positions.npy & co.");
   merge->add_option("inputs", a->merge_inputs, "shard folders")->required()->check(CLI::ExistingDirectory);

@@ -103,7 +103,7 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
           {"accept_edges_through", g.value("accept_edges_through", -1)},
           {"rest", g.value("rest", nlohmann::json())}, {"mode", g.value("mode", std::string("from_scratch"))},
           {"continuation", g.value("continuation", nlohmann::json())}, {"welded", g.value("welded", false)},
-          {"self_contact", g.value("self_contact", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())}};
+          {"self_contact", g.value("self_contact", false)}, {"crossing_filter", g.value("crossing_filter", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())}};
 }
 
 void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
@@ -236,6 +236,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                                 {"max_time_s", opt.drape.rest.max_time}, {"moving_fraction", opt.drape.rest.moving_fraction}}},
                       {"mode", opt.from_scratch ? "from_scratch" : "continuation"},
                       {"self_contact", opt.drape.sim.self_contact},
+                      {"crossing_filter", opt.drape.sim.crossing_filter},
                       {"drape_options", sim::to_json(opt.drape)},  // every option, with units (not part of the identity)
                       {"seed", nullptr},
                       {"vfit_version", version_string()}};

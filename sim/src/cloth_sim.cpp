@@ -8,6 +8,7 @@
 #include "vfit/sim/body_point_search.hpp"
 #include "vfit/sim/energies.hpp"
 #include "vfit/sim/self_contact.hpp"
+#include "vfit/sim/self_intersections.hpp"
 #include "vfit/linalg/spd_solver.hpp"
 
 #include <Eigen/Geometry>
@@ -556,8 +557,58 @@ bool ClothSimulator::accept_or_roll_back(double h, const Eigen::VectorXd& dv) {
     return false;
   }
   resolve_contacts(x_before);
+  if (m_opt.crossing_filter) hold_new_crossings(x_before);
   for (int i = 0; i < n; ++i) A.safe[i] -= (m_x.row(i) - x_before.row(i)).norm();
   return true;
+}
+
+void ClothSimulator::hold_new_crossings(const RowMatrixX3d& x_before) {
+  const auto t0 = Clock::now();
+  const RowMatrixX3i& F = m_model.faces;
+  if (!m_crossings_known) {
+    m_crossings = self_intersecting_pairs(TriMesh{x_before, F});
+    m_crossings_known = true;
+  }
+  const int n = m_model.num_vertices;
+  std::vector<char> held(n, 0);
+  std::vector<std::vector<int>> faces_of;  // built on the first round that needs neighbours
+  std::vector<std::pair<int, int>> now;
+  for (int round = 0; round < 8; ++round) {
+    now = self_intersecting_pairs(TriMesh{m_x, F});
+    std::vector<std::pair<int, int>> fresh;
+    std::set_difference(now.begin(), now.end(), m_crossings.begin(), m_crossings.end(), std::back_inserter(fresh));
+    if (fresh.empty()) break;
+    std::vector<int> hold;
+    for (const auto& [a, b] : fresh)
+      for (int f : {a, b})
+        for (int k = 0; k < 3; ++k) hold.push_back(F(f, k));
+    if (round > 0) {
+      // Holding the pair's own vertices was not enough: hold every face around them.
+      if (faces_of.empty()) {
+        faces_of.resize(n);
+        for (int f = 0; f < F.rows(); ++f)
+          for (int k = 0; k < 3; ++k) faces_of[F(f, k)].push_back(f);
+      }
+      const std::vector<int> core = hold;
+      for (int v : core)
+        for (int f : faces_of[v])
+          for (int k = 0; k < 3; ++k) hold.push_back(F(f, k));
+    }
+    for (int v : hold) {
+      if (!held[v]) ++m_held;
+      held[v] = 1;
+      m_x.row(v) = x_before.row(v);
+      m_v.row(v).setZero();
+    }
+    if (round == 7) now = self_intersecting_pairs(TriMesh{m_x, F});
+  }
+  {
+    std::vector<std::pair<int, int>> left;
+    std::set_difference(now.begin(), now.end(), m_crossings.begin(), m_crossings.end(), std::back_inserter(left));
+    m_crossings_kept += static_cast<int>(left.size());
+  }
+  m_crossings = std::move(now);
+  m_timers.collision += seconds_since(t0);
 }
 
 void ClothSimulator::resolve_contacts(const RowMatrixX3d& x_before) {

@@ -39,6 +39,7 @@ std::unique_ptr<ClothStepper> make_stepper(const DrapeOptions& opt, ClothModel m
     so.damping = opt.damping;
     so.friction = friction;
     so.self_contact = self_contact && opt.sim.self_contact;
+    so.crossing_filter = self_contact && opt.sim.crossing_filter;  // off while sewing too
     return std::make_unique<ClothSimulator>(std::move(m), x, std::vector<const Collider*>{&body}, so);
   }
   ProjectiveOptions po = opt.projective;
@@ -208,6 +209,7 @@ nlohmann::json to_json(const SimOptions& o) {
           {"self_thickness_m", o.self_thickness},
           {"self_contact_rate_per_s2", o.self_contact_rate},
           {"self_push_speed_m_s", o.self_push_speed},
+          {"crossing_filter", o.crossing_filter},
           {"max_strain", o.max_strain},
           {"grow_after_steps", o.grow_after_steps},
           {"pcg_above_vertices", o.pcg_above},

@@ -8,6 +8,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -19,8 +20,11 @@ using Mesh = CGAL::Surface_mesh<K::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 }  // namespace
 
-int count_self_intersections(const TriMesh& m) {
-  if (m.F.rows() == 0) return 0;
+int count_self_intersections(const TriMesh& m) { return static_cast<int>(self_intersecting_pairs(m).size()); }
+
+std::vector<std::pair<int, int>> self_intersecting_pairs(const TriMesh& m) {
+  std::vector<std::pair<int, int>> out;
+  if (m.F.rows() == 0) return out;
   // Through a polygon soup: orienting it duplicates the vertices where the faces around one are
   // not a single fan, so that any welded garment becomes a valid Surface_mesh; each face keeps
   // its index, and each soup point its original vertex.
@@ -49,7 +53,6 @@ int count_self_intersections(const TriMesh& m) {
   if (mesh.number_of_faces() != faces.size()) throw Error("self-intersections: the faces do not make a surface");
   std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
   PMP::self_intersections(mesh, std::back_inserter(pairs));
-  int n = 0;
   for (const auto& [a, b] : pairs) {
     // Faces are added in soup order, so face i of the mesh is soup face i.
     const auto& fa = faces[static_cast<size_t>(a.idx())];
@@ -57,9 +60,10 @@ int count_self_intersections(const TriMesh& m) {
     bool shared = false;
     for (std::size_t u : fa)
       for (std::size_t v : fb) shared = shared || origin[u] == origin[v];
-    if (!shared) ++n;
+    if (!shared) out.emplace_back(std::min<int>(a.idx(), b.idx()), std::max<int>(a.idx(), b.idx()));
   }
-  return n;
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace vfit::sim

@@ -498,43 +498,46 @@ TEST(ClothSim, BodyPointContactHoldsAFaceOnAnObstacleUnderItsInterior) {
 // Without self-contact the upper layer falls through the lower one onto the table (the layers
 // cross: self-intersecting triangle pairs); with it the upper layer rests on the lower one,
 // the thickness above it, and the strip never crosses itself.
-TEST(SelfContact, AStripFoldedOntoItselfRestsOnItselfInsteadOfFallingThrough) {
-  const double L1 = 0.25, R = 0.02, L = 2 * L1 + M_PI * R, W = 0.1;
+namespace {
+/// A 1 cm jersey strip folded onto itself — a 25 cm lower layer on a table, a half-turn of radius
+/// 2 cm, a 25 cm upper layer — falling under gravity.
+struct FoldedStrip {
+  static constexpr double L1 = 0.25, R = 0.02, L = 2 * L1 + M_PI * R, W = 0.1;
   Sheet s;
-  make_rectangle(L, W, 0.01, s.V, s.F);
-  RowMatrixX3d x0 = s.V;
-  const double y0 = 0.004;  // the lower layer just above the table top, inside its contact band
-  for (int i = 0; i < s.V.rows(); ++i) {
-    const double u = s.V(i, 0) + L / 2;
-    if (u <= L1) {
-      x0.row(i) << u, y0, s.V(i, 2);
-    } else if (u <= L1 + M_PI * R) {
-      const double th = (u - L1) / R;
-      x0.row(i) << L1 + R * std::sin(th), y0 + R * (1 - std::cos(th)), s.V(i, 2);
-    } else {
-      x0.row(i) << L1 - (u - L1 - M_PI * R), y0 + 2 * R, s.V(i, 2);
+  RowMatrixX3d x0;
+  MeshCollider table{make_cylinder(Eigen::Vector3d(0.15, 0, 0), 0.6, 0.1)};
+  ClothModel model;
+  FoldedStrip() {
+    make_rectangle(L, W, 0.01, s.V, s.F);
+    x0 = s.V;
+    const double y0 = 0.004;  // the lower layer just above the table top, inside its contact band
+    for (int i = 0; i < s.V.rows(); ++i) {
+      const double u = s.V(i, 0) + L / 2;
+      if (u <= L1) {
+        x0.row(i) << u, y0, s.V(i, 2);
+      } else if (u <= L1 + M_PI * R) {
+        const double th = (u - L1) / R;
+        x0.row(i) << L1 + R * std::sin(th), y0 + R * (1 - std::cos(th)), s.V(i, 2);
+      } else {
+        x0.row(i) << L1 - (u - L1 - M_PI * R), y0 + 2 * R, s.V(i, 2);
+      }
     }
+    model = make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey"));
   }
-  const MeshCollider table(make_cylinder(Eigen::Vector3d(0.15, 0, 0), 0.6, 0.1));
-  const ClothModel model = make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey"));
-  auto run = [&](bool self_contact) {
-    SimOptions o;
-    o.self_contact = self_contact;
+  /// Runs `seconds` at o.dt; returns the final positions and the most crossing pairs seen (every 0.2 s).
+  std::pair<RowMatrixX3d, int> run(SimOptions o, double seconds) const {
     o.damping = 2.0;
-    // 10 ms steps: the layers meet at about 1 m/s, 1 cm per step. (At 1/30 s steps, 3 cm per step
-    // against the 2 mm thickness, one linearised step per time step lets 124 pairs cross, against
-    // 2,900 without self-contact: self_contact.hpp.)
-    o.dt = 0.01;
     ClothSimulator sim(model, x0, {&table}, o);
     int crossings = 0;
-    for (int k = 0; k < 100; ++k) {  // 1 s at 10 ms steps
+    const int steps = static_cast<int>(std::lround(seconds / o.dt)), every = std::max(1, static_cast<int>(std::lround(0.2 / o.dt)));
+    for (int k = 0; k < steps; ++k) {
       sim.step();
-      if (k % 20 == 19) crossings = std::max(crossings, count_self_intersections(TriMesh{sim.positions(), s.F}));
+      if (k % every == every - 1 || k == steps - 1) crossings = std::max(crossings, count_self_intersections(TriMesh{sim.positions(), s.F}));
     }
-    return std::make_pair(RowMatrixX3d(sim.positions()), crossings);
-  };
-  // The free end of the upper layer (material u > L1 + πR + 20 cm) and the lower layer under it.
-  auto heights = [&](const RowMatrixX3d& X) {
+    return {RowMatrixX3d(sim.positions()), crossings};
+  }
+  /// Mean heights of the upper layer's free end (material u > L1 + πR + 20 cm) and of the lower layer under it.
+  std::pair<double, double> heights(const RowMatrixX3d& X) const {
     double top = 0, bottom = 0;
     int nt = 0, nb = 0;
     for (int i = 0; i < s.V.rows(); ++i) {
@@ -542,12 +545,25 @@ TEST(SelfContact, AStripFoldedOntoItselfRestsOnItselfInsteadOfFallingThrough) {
       if (u > L1 + M_PI * R + 0.2) top += X(i, 1), ++nt;
       if (u < 0.05) bottom += X(i, 1), ++nb;
     }
-    return std::make_pair(top / nt, bottom / nb);
-  };
-  const auto [with, crossings_with] = run(true);
-  const auto [without, crossings_without] = run(false);
-  const auto [top_with, bottom_with] = heights(with);
-  const auto [top_without, bottom_without] = heights(without);
+    return {top / nt, bottom / nb};
+  }
+};
+}  // namespace
+
+// Self-contact (sim/self_contact.hpp): the folded strip falls for 1 s at 10 ms steps (the layers
+// meet at about 1 m/s, 1 cm per step). Without self-contact the upper layer falls through the
+// lower one onto the table (the layers cross: self-intersecting triangle pairs); with it the
+// upper layer rests on the lower one, the thickness above it, and the strip never crosses itself.
+TEST(SelfContact, AStripFoldedOntoItselfRestsOnItselfInsteadOfFallingThrough) {
+  const FoldedStrip strip;
+  SimOptions o;
+  o.dt = 0.01;
+  o.self_contact = true;
+  const auto [with, crossings_with] = strip.run(o, 1.0);
+  o.self_contact = false;
+  const auto [without, crossings_without] = strip.run(o, 1.0);
+  const auto [top_with, bottom_with] = strip.heights(with);
+  const auto [top_without, bottom_without] = strip.heights(without);
   std::printf("[ fold ] upper − lower layer: %.2f mm with self-contact (%d crossing pairs), %.2f mm without (%d)\n",
               1000 * (top_with - bottom_with), crossings_with, 1000 * (top_without - bottom_without), crossings_without);
   EXPECT_EQ(crossings_with, 0);
@@ -555,4 +571,25 @@ TEST(SelfContact, AStripFoldedOntoItselfRestsOnItselfInsteadOfFallingThrough) {
   EXPECT_LT(top_with - bottom_with, 0.006);   // and not held up in the air
   EXPECT_GT(crossings_without, 0);            // the test sees the failure it guards against
   EXPECT_LT(top_without - bottom_without, 0.001);
+}
+
+// The crossing filter (SimOptions::crossing_filter) at 1/30 s steps, 3 cm per step against the
+// 2 mm thickness: self-contact's penalty alone lets pairs cross within one linearised step; with
+// the filter no step leaves a new crossing, and the upper layer still ends on the lower one (held
+// vertices are not frozen for good: the next steps' self-contact pushes them apart).
+TEST(SelfContact, TheCrossingFilterKeepsFastLayersFromPassingThroughEachOther) {
+  const FoldedStrip strip;
+  SimOptions o;
+  o.dt = 1.0 / 30;
+  o.self_contact = true;
+  const auto [plain, crossings_plain] = strip.run(o, 1.0);
+  o.crossing_filter = true;
+  const auto [filtered, crossings_filtered] = strip.run(o, 1.0);
+  const auto [top, bottom] = strip.heights(filtered);
+  std::printf("[ fold, 1/30 s steps ] crossing pairs: %d with self-contact alone, %d with the filter; upper − lower layer %.2f mm\n",
+              crossings_plain, crossings_filtered, 1000 * (top - bottom));
+  EXPECT_GT(crossings_plain, 0);  // the failure the filter guards against
+  EXPECT_EQ(crossings_filtered, 0);
+  EXPECT_GT(top - bottom, 0.0005);
+  EXPECT_LT(top - bottom, 0.01);
 }

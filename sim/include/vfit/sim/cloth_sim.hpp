@@ -89,6 +89,16 @@ struct SimOptions {
   /// them apart in one step moves their neighbours a lot; measured on the 5 cm T-shirt XL on the
   /// nine test bodies: 30 crossing pairs at 0.01 m/s, 33 at 0.3 m/s)
   double self_push_speed = 0.01;
+  /// Crossing filter (experimental, off by default): after each accepted step, the vertices of
+  /// every triangle pair that crosses now but did not before the step (self_intersections.hpp,
+  /// CGAL's exact triangle tests) go back to where they were before it, with zero velocity; from
+  /// the second round their neighbours' faces' vertices too, until no new crossing is left (at
+  /// most 8 rounds; what is left then is kept and counted). A discrete stand-in for the collision
+  /// response of Bridson, Fedkiw & Anderson 2002, section 7.4, whose impact zones move rigidly
+  /// where these are held still; it keeps the layers that self-contact's penalty misses within
+  /// one implicit step from passing through each other. Costs one self-intersection search per
+  /// round (about 0.1 s on a 35k-vertex garment).
+  bool crossing_filter = false;
   double max_strain = 1.0;         ///< a step that stretches a spring more than this is retried
   /// Step-length adaptation: a failed step is retried at half the length; after this many
   /// accepted steps in a row the length doubles again, up to dt. (Four: a step that failed once
@@ -125,13 +135,20 @@ public:
   double time() const override { return m_time; }
   int steps() const override { return m_steps; }
   int rollbacks() const override { return m_rollbacks; }
+  /// SimOptions::crossing_filter: vertex holds so far (a vertex held in two steps counts twice)
+  /// and the new crossings the filter could not undo.
+  long held_vertices() const { return m_held; }
+  int crossings_kept() const { return m_crossings_kept; }
   const SimTimers& timers() const override { return m_timers; }
 
   double kinetic_energy() const;        ///< J
   double potential_energy() const;      ///< J (elastic + gravity, no contact)
 
 private:
-  RowMatrixX3d& state_positions() override { return m_x; }
+  RowMatrixX3d& state_positions() override {
+    m_crossings_known = false;  // set_state: the crossing filter starts again from the new state
+    return m_x;
+  }
   RowMatrixX3d& state_velocities() override { return m_v; }
   double& state_time() override { return m_time; }
   // One step of length h, in stages (cloth_sim.cpp): contacts, the constant part of the matrix,
@@ -162,6 +179,12 @@ private:
   double m_gravity_scale = 1.0, m_stitch_scale = 1.0;
   double m_time = 0, m_h;
   int m_steps = 0, m_rollbacks = 0, m_good_steps = 0;
+  /// SimOptions::crossing_filter: the crossing triangle pairs of the current state.
+  std::vector<std::pair<int, int>> m_crossings;
+  bool m_crossings_known = false;
+  long m_held = 0;
+  int m_crossings_kept = 0;
+  void hold_new_crossings(const RowMatrixX3d& x_before);
   std::vector<bool> m_pinned;
   SimTimers m_timers;
   struct Assembly;

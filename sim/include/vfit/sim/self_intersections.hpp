@@ -8,10 +8,17 @@
 /// as vertices of different triangles.
 #include "vfit/core/mesh.hpp"
 
+#include <utility>
+#include <vector>
+
 namespace vfit::sim {
 
-/// The number of intersecting triangle pairs of `mesh` that share no vertex. Throws Error when
-/// the faces do not make a valid surface (an edge in more than two triangles).
+/// The intersecting triangle pairs of `mesh` that share no vertex, as face indices (a < b),
+/// sorted. Throws Error when the faces do not make a valid surface (an edge in more than two
+/// triangles).
+std::vector<std::pair<int, int>> self_intersecting_pairs(const TriMesh& mesh);
+
+/// The number of those pairs.
 int count_self_intersections(const TriMesh& mesh);
 
 }  // namespace vfit::sim
