@@ -65,9 +65,13 @@ DrapeRecord drape_record_from_json(const JsonFields& j) {
 
 DrapeRecord drape_record_from_json(const nlohmann::json& j) { return drape_record_from_json(JsonFields(j, {}, "drape")); }
 
+namespace {
+/// The phase that decides whether a drape is at rest: the fine relaxation when draped coarse to fine.
+const sim::RunStats& last_phase(const sim::DrapeResult& d) { return d.coarse_vertices > 0 ? d.fine : d.draping; }
+}  // namespace
+
 std::pair<std::string, std::string> judge_drape(const sim::DrapeResult& d, const DatasetOptions& opt) {
-  // The last phase decides: the fine relaxation when draped coarse to fine.
-  const sim::RunStats& last = d.coarse_vertices > 0 ? d.fine : d.draping;
+  const sim::RunStats& last = last_phase(d);
   char why[160];
   if (!d.converged) {
     std::snprintf(why, sizeof why, "not at rest after %.1f s of %s (window speed %.1f mm/s)", last.simulated_time,
@@ -145,7 +149,7 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
     r.self_intersections = d.self_intersections;
     if (d.equilibrium) r.static_residual = d.equilibrium->residual;
     r.steps = d.sewing.steps + d.draping.steps + d.fine.steps;
-    r.window_speed = (d.coarse_vertices > 0 ? d.fine : d.draping).window_speed;
+    r.window_speed = last_phase(d).window_speed;
     if (!d.garment.V.allFinite()) throw Error("non-finite garment positions");
     std::tie(r.status, r.reason) = judge_drape(d, opt);
     const RowMatrixX3d& X = d.garment.V;

@@ -173,8 +173,8 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
   // the ridge regression of the same rows, fixed, and its hidden layer starts silent (W2 = 0):
   // training then fits what the linear map misses, and early stopping keeps the linear map
   // where the hidden layer does not help on the held-out rows.
-  auto make_net = [&](const MatrixXd& Xa, const MatrixXd& Ya, int h) {
-    learn::Mlp net = learn::make_mlp(kb, h, kg, mo.seed);
+  auto make_net = [&](const MatrixXd& Xa, const MatrixXd& Ya, int h, std::uint64_t seed) {
+    learn::Mlp net = learn::make_mlp(kb, h, kg, seed);
     if (o.skip_layer) {
       Ridge r;
       r.fit(Xa, Ya, rep.ridge);
@@ -189,7 +189,7 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
     for (double lam : o.decay) {
       mo.decay = lam;
       const double e = cv_error([&](const MatrixXd& Xa, const MatrixXd& Ya, const MatrixXd& Xb) {
-        learn::Mlp net = make_net(Xa, Ya, h);
+        learn::Mlp net = make_net(Xa, Ya, h, mo.seed);
         learn::train_mlp(net, Xa, Ya, mo);
         return net.evaluate(Xb);
       });
@@ -205,7 +205,7 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
   rep.ridge_cv_mm = 1000 * best_ridge;
   rep.hidden_silent = o.skip_layer && !(best < best_ridge);
   mo.decay = rep.decay;
-  rule.net = make_net(X, Y, rep.hidden);
+  rule.net = make_net(X, Y, rep.hidden, mo.seed);
   if (!rep.hidden_silent) {
     // The average of `ensemble` networks of the chosen (H, λ), each from its own seed (its own
     // initialisation and early-stopping split), stored as one network (learn::average_networks).
@@ -217,10 +217,7 @@ TrainedRule train_rule(const DrapeDataset& d, const TrainRuleOptions& o) {
     for (int k = 0; k < m; ++k) {
       learn::TrainOptions mk = mo;
       mk.seed = mo.seed + static_cast<std::uint64_t>(k);
-      learn::Mlp net = learn::make_mlp(kb, rep.hidden, kg, mk.seed);
-      net.W0 = rule.net.W0;
-      net.b2 = rule.net.b2;
-      if (o.skip_layer) net.W2.setZero();
+      learn::Mlp net = make_net(X, Y, rep.hidden, mk.seed);
       rep.epochs += learn::train_mlp(net, X, Y, mk).epochs;
       members.push_back(std::move(net));
     }

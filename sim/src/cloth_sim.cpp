@@ -569,12 +569,8 @@ void ClothSimulator::hold_new_crossings(const RowMatrixX3d& x_before) {
     m_crossings = self_intersecting_pairs(TriMesh{x_before, F});
     m_crossings_known = true;
   }
-  const int n = m_model.num_vertices;
-  std::vector<char> held(n, 0);
-  std::vector<std::vector<int>> faces_of;  // built on the first round that needs neighbours
-  std::vector<std::pair<int, int>> now;
+  std::vector<std::pair<int, int>> now = self_intersecting_pairs(TriMesh{m_x, F});
   for (int round = 0; round < 8; ++round) {
-    now = self_intersecting_pairs(TriMesh{m_x, F});
     std::vector<std::pair<int, int>> fresh;
     std::set_difference(now.begin(), now.end(), m_crossings.begin(), m_crossings.end(), std::back_inserter(fresh));
     if (fresh.empty()) break;
@@ -584,28 +580,21 @@ void ClothSimulator::hold_new_crossings(const RowMatrixX3d& x_before) {
         for (int k = 0; k < 3; ++k) hold.push_back(F(f, k));
     if (round > 0) {
       // Holding the pair's own vertices was not enough: hold every face around them.
-      if (faces_of.empty()) {
-        faces_of.resize(n);
+      if (m_faces_of.empty()) {
+        m_faces_of.resize(m_model.num_vertices);
         for (int f = 0; f < F.rows(); ++f)
-          for (int k = 0; k < 3; ++k) faces_of[F(f, k)].push_back(f);
+          for (int k = 0; k < 3; ++k) m_faces_of[F(f, k)].push_back(f);
       }
       const std::vector<int> core = hold;
       for (int v : core)
-        for (int f : faces_of[v])
+        for (int f : m_faces_of[v])
           for (int k = 0; k < 3; ++k) hold.push_back(F(f, k));
     }
     for (int v : hold) {
-      if (!held[v]) ++m_held;
-      held[v] = 1;
       m_x.row(v) = x_before.row(v);
       m_v.row(v).setZero();
     }
-    if (round == 7) now = self_intersecting_pairs(TriMesh{m_x, F});
-  }
-  {
-    std::vector<std::pair<int, int>> left;
-    std::set_difference(now.begin(), now.end(), m_crossings.begin(), m_crossings.end(), std::back_inserter(left));
-    m_crossings_kept += static_cast<int>(left.size());
+    now = self_intersecting_pairs(TriMesh{m_x, F});
   }
   m_crossings = std::move(now);
   m_timers.collision += seconds_since(t0);

@@ -93,7 +93,7 @@ struct SimOptions {
   /// every triangle pair that crosses now but did not before the step (self_intersections.hpp,
   /// CGAL's exact triangle tests) go back to where they were before it, with zero velocity; from
   /// the second round their neighbours' faces' vertices too, until no new crossing is left (at
-  /// most 8 rounds; what is left then is kept and counted). A discrete stand-in for the collision
+  /// most 8 rounds; what is left then is kept). A discrete stand-in for the collision
   /// response of Bridson, Fedkiw & Anderson 2002, section 7.4, whose impact zones move rigidly
   /// where these are held still; it keeps the layers that self-contact's penalty misses within
   /// one implicit step from passing through each other. Costs one self-intersection search per
@@ -135,10 +135,6 @@ public:
   double time() const override { return m_time; }
   int steps() const override { return m_steps; }
   int rollbacks() const override { return m_rollbacks; }
-  /// SimOptions::crossing_filter: vertex holds so far (a vertex held in two steps counts twice)
-  /// and the new crossings the filter could not undo.
-  long held_vertices() const { return m_held; }
-  int crossings_kept() const { return m_crossings_kept; }
   const SimTimers& timers() const override { return m_timers; }
 
   double kinetic_energy() const;        ///< J
@@ -182,8 +178,7 @@ private:
   /// SimOptions::crossing_filter: the crossing triangle pairs of the current state.
   std::vector<std::pair<int, int>> m_crossings;
   bool m_crossings_known = false;
-  long m_held = 0;
-  int m_crossings_kept = 0;
+  std::vector<std::vector<int>> m_faces_of;  ///< per vertex, its faces (built when the filter first needs them)
   void hold_new_crossings(const RowMatrixX3d& x_before);
   std::vector<bool> m_pinned;
   SimTimers m_timers;
