@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     pipeline::SizeFitter fitter(rules, thresholds, fo);
     std::map<std::string, int> pbs_sizes, learned_sizes;
     nlohmann::json per_body = nlohmann::json::array();
-    std::printf("%-10s %-6s %-8s %-8s %-6s\n", "body", "class", "PBS", "learned", "chart");
+    std::printf("%-10s %-6s %-8s %-8s %-6s %-7s %s\n", "body", "class", "PBS", "learned", "chart", "ms", "refine ms per size");
     for (size_t b = 0; b < ids.size(); ++b) {
       const body::Body body = body::read_body(bodies / (ids[b] + ".obj"));
       // Timed as a shopper's request: the body's measurements known (from its body fit), a new body.
@@ -113,8 +113,11 @@ int main(int argc, char** argv) {
       learned_chart += learned.chart_size == learned.recommended.size;
       ++pbs_sizes[pbs_rec.size];
       ++learned_sizes[learned.recommended.size];
-      std::printf("%-10s %-6s %-8s %-8s %-6s PBS: %s\n", ids[b].c_str(), data[0].rows[row[b][0]].size_class.c_str(), pbs_rec.size.c_str(),
-                  learned.recommended.size.c_str(), learned.chart_size.c_str(), pbs_rec.reason.c_str());
+      std::string refine_ms;
+      for (const auto& sf : learned.sizes) refine_ms += (refine_ms.empty() ? "" : " ") + std::to_string(static_cast<int>(std::lround(1000 * sf.refine_s)));
+      std::printf("%-10s %-6s %-8s %-8s %-6s %-7.1f %-18s PBS: %s\n", ids[b].c_str(), data[0].rows[row[b][0]].size_class.c_str(), pbs_rec.size.c_str(),
+                  learned.recommended.size.c_str(), learned.chart_size.c_str(), 1000 * t_known.back(), refine_ms.c_str(),
+                  pbs_rec.reason.c_str());
       if (learned.recommended.size != pbs_rec.size) {
         std::printf("%38s learned: %s\n", "", learned.recommended.reason.c_str());
         // Where they part: each region of each size, learned vs PBS (girth stretch, contact

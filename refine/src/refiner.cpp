@@ -460,7 +460,15 @@ RefineResult Refiner::refine(const std::shared_ptr<const BodySurface>& surface, 
       for (int q = 0; q < nq; ++q) {
         if (!(px.distance[q] < eps(q))) continue;
         any = true;
-        const double d = eps(q) - px.distance[q];
+        // The push is along the interpolated body normal n, which leaves the true surface normal
+        // by an angle θ, so the distance grows at rate cos θ = |n · a| / |a| (a: from the
+        // closest point to the contact point, the distance's gradient up to its sign); pushed by
+        // the deficit alone, a point would stay short by (1 − cos θ) of it and be pushed again
+        // in the next round, and the next (a geometric series of ever smaller pushes).
+        const Eigen::RowVector3d away = last.row(q) - px.point.row(q);
+        const double an = away.norm();
+        const double rate = an > 1e-9 ? std::max(0.5, std::abs(away.dot(px.normal.row(q))) / an) : 1.0;
+        const double d = (eps(q) - px.distance[q]) / rate;
         for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m->S, q); it; ++it)
           if (d > length(it.col())) {
             length(it.col()) = d;
@@ -471,6 +479,7 @@ RefineResult Refiner::refine(const std::shared_ptr<const BodySurface>& surface, 
         settled = true;
         break;
       }
+      ++r.projection_rounds;
       std::fill(moved_vertex.begin(), moved_vertex.end(), 0);
       for (int i = 0; i < m->nv; ++i)
         if (length(i) > 0) {

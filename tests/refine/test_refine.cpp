@@ -353,3 +353,53 @@ TEST(Refiner, BodyPointsTakeAFeatureOutOfALargeFace) {
     }
   }
 }
+
+// The final projection pushes along the interpolated body normal, which leaves the distance's
+// gradient by an angle θ; pushed by the deficit alone, a point comes out short by (1 − cos θ) of
+// it and needs another round, then another (measured on the dress S on a large body: 5–6 rounds,
+// 80–110 points pushed again by under 0.1 mm in each). Scaled by 1 / cos θ, one push clears it.
+// Scene: a 12-sided tube of radius 10 cm as the body (its faces' normals up to 15° from the
+// interpolated ones), a 48-sided tube of radius 9.5 cm inside it as the garment, no solves
+// (iterations 0: the projection alone). Independent check: each garment vertex's distance to the
+// body's faces by the collider's exact closest point, at least ε (and within 1 mm of it: a
+// vertex also takes the push of its edges' midpoints, which lie deeper, on the chord).
+TEST(Refiner, TheFinalProjectionClearsAPointInOnePush) {
+  auto tube = [](double radius, int sides, double y0, double y1, int rings) {
+    TriMesh m;
+    m.V.resize(sides * rings, 3);
+    m.F.resize(2 * sides * (rings - 1), 3);
+    for (int r = 0; r < rings; ++r)
+      for (int k = 0; k < sides; ++k) {
+        const double a = 2 * M_PI * k / sides;
+        m.V.row(r * sides + k) << radius * std::cos(a), y0 + (y1 - y0) * r / (rings - 1), radius * std::sin(a);
+      }
+    int f = 0;
+    for (int r = 0; r + 1 < rings; ++r)
+      for (int k = 0; k < sides; ++k) {
+        const int a = r * sides + k, b = r * sides + (k + 1) % sides, c = a + sides, d = b + sides;
+        m.F.row(f++) << a, c, b;  // outward normals
+        m.F.row(f++) << b, c, d;
+      }
+    return m;
+  };
+  const TriMesh body = tube(0.10, 12, 0.0, 0.4, 9);
+  const TriMesh garment = tube(0.095, 48, 0.15, 0.25, 6);
+  refine::RefineOptions o;
+  o.iterations = 0;
+  const auto r = refine::Refiner(garment.F, body.F, o).refine(body.V, garment.V);
+  EXPECT_GT(r.close_points_before, 200);
+  EXPECT_EQ(r.close_points_after, 0);
+  EXPECT_EQ(r.projection_rounds, 1) << r.projected << " vertex pushes";
+  const sim::MeshCollider collider(body);
+  double lo = 1, hi = 0;
+  for (int i = 0; i < r.garment.rows(); ++i) {
+    sim::Contact c;
+    ASSERT_TRUE(sim::nearest_contact({&collider}, r.garment.row(i).transpose(), 1.0, c));
+    lo = std::min(lo, c.distance);
+    hi = std::max(hi, c.distance);
+  }
+  EXPECT_GE(lo, o.clearance - 1e-9);
+  EXPECT_LE(hi, o.clearance + 1e-3);
+  std::printf("projection: %d round(s), %d vertex pushes; vertices %.4f-%.4f mm from the body\n", r.projection_rounds, r.projected, 1e3 * lo,
+              1e3 * hi);
+}

@@ -21,7 +21,8 @@
 /// between solves (more solves while a point is still inside, up to `iterations`); a point once
 /// active stays active, with its target at its own position once it is clear, so the set cannot
 /// oscillate. Then every point still closer than ε is projected out to ε along the body normal
-/// (its vertices moved), at most ten rounds. A garment already clear of the body is returned
+/// (its vertices moved; the push divided by the cosine between that interpolated normal and the
+/// distance's gradient, so that one push clears the point), at most ten rounds. A garment already clear of the body is returned
 /// unchanged (no solve).
 ///
 /// Two-level variant, for fine meshes: given a coarse space P (fine × coarse interpolation, e.g.
@@ -80,6 +81,7 @@ struct RefineResult {
   int active = 0;                            ///< contact points in the final active set
   int close_points_before = 0, close_points_after = 0;  ///< contact points closer than ε (or inside)
   int projected = 0;                         ///< vertices moved by the final projection (two-level variant)
+  int projection_rounds = 0;                 ///< rounds of the final projection that moved vertices
   int body_points_before = 0, body_points_after = 0;  ///< body vertices the garment's faces do not clear (RefineOptions::body_points)
   int solves = 0;
   double time = 0;                           ///< s, wall
