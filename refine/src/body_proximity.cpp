@@ -1,8 +1,8 @@
 #include "vfit/refine/body_proximity.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/triangle_closest_point.hpp"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <Eigen/Geometry>
 #include <nanoflann.hpp>
 
@@ -13,7 +13,6 @@
 namespace vfit::refine {
 
 namespace {
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 /// nanoflann adaptor over the rows of a #V×3 matrix.
 struct RowCloud {
@@ -173,28 +172,30 @@ void BodyProximity::query_row(const RowMatrixX3d& Y, int i, double reach, Proxim
     out.bound[i] = above;
     return;
   }
-  // Exact closest point on the triangles around the nearest vertex.
-  const K::Point_3 q(y.x(), y.y(), y.z());
+  // Exact closest point on the triangles around the nearest vertex (Ericson's Voronoi-region
+  // test, core/triangle_closest_point.hpp), then the normal there.
   double bd = std::numeric_limits<double>::infinity();
   Eigen::Vector3d bp = Eigen::Vector3d::Zero(), bn = Eigen::Vector3d::UnitY();
+  int best_face = -1;
   for (int f : m_vertex_faces[v]) {
-    const int a = m_faces(f, 0), b = m_faces(f, 1), c = m_faces(f, 2);
-    const K::Triangle_3 t(K::Point_3(B(a, 0), B(a, 1), B(a, 2)), K::Point_3(B(b, 0), B(b, 1), B(b, 2)),
-                          K::Point_3(B(c, 0), B(c, 1), B(c, 2)));
-    const K::Point_3 p = K::Construct_projected_point_3()(t, q);
-    const Eigen::Vector3d pe(p.x(), p.y(), p.z());
+    const Eigen::Vector3d pe = closest_point_on_triangle(y, B.row(m_faces(f, 0)).transpose(), B.row(m_faces(f, 1)).transpose(),
+                                                         B.row(m_faces(f, 2)).transpose());
     const double d2 = (pe - y).squaredNorm();
     if (d2 >= bd) continue;
     bd = d2;
     bp = pe;
-    // Barycentric interpolation of the vertex normals at p.
+    best_face = f;
+  }
+  if (best_face >= 0) {
+    // Barycentric interpolation of the vertex normals at the closest point.
+    const int a = m_faces(best_face, 0), b = m_faces(best_face, 1), c = m_faces(best_face, 2);
     const Eigen::Vector3d A = B.row(a), Bv = B.row(b), C = B.row(c);
     const Eigen::Vector3d nrm = (Bv - A).cross(C - A);
     const double area2 = nrm.squaredNorm();
     Eigen::Vector3d w(1.0 / 3, 1.0 / 3, 1.0 / 3);
     if (area2 > 0) {
-      w[0] = (Bv - pe).cross(C - pe).dot(nrm) / area2;
-      w[1] = (C - pe).cross(A - pe).dot(nrm) / area2;
+      w[0] = (Bv - bp).cross(C - bp).dot(nrm) / area2;
+      w[1] = (C - bp).cross(A - bp).dot(nrm) / area2;
       w[2] = 1 - w[0] - w[1];
     }
     bn = (w[0] * N.row(a) + w[1] * N.row(b) + w[2] * N.row(c)).transpose();

@@ -5,9 +5,11 @@
 #include "vfit/refine/refiner.hpp"
 #include "vfit/sim/collider.hpp"
 #include "vfit/core/paths.hpp"
+#include "vfit/core/triangle_closest_point.hpp"
 #include "vfit/sim/drape.hpp"
 #include "vfit/sim/placement.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -89,6 +91,31 @@ double edge_deviation(const RowMatrixX3d& Y, const RowMatrixX3d& P, const RowMat
   return s;
 }
 }  // namespace
+
+// The closest point of a triangle (Ericson's Voronoi regions) against CGAL's projection, on
+// random triangles (some needle-thin) and points in every region: vertex, edge and interior.
+TEST(TriangleClosestPoint, MatchesCgalsProjection) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto rnd = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)); };
+  auto pt = [](const Eigen::Vector3d& v) { return K::Point_3(v.x(), v.y(), v.z()); };
+  int regions[3] = {0, 0, 0};  // at a vertex, on an edge, inside
+  double worst = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d a = rnd(), b = rnd(), c = k % 10 == 0 ? Eigen::Vector3d(a + 1e-3 * rnd() + 0.5 * (b - a)) : rnd();
+    const Eigen::Vector3d p = 2 * rnd();
+    const Eigen::Vector3d q = closest_point_on_triangle(p, a, b, c);
+    const K::Point_3 r = K::Construct_projected_point_3()(K::Triangle_3(pt(a), pt(b), pt(c)), pt(p));
+    worst = std::max(worst, (q - Eigen::Vector3d(r.x(), r.y(), r.z())).norm());
+    const double at_vertex = std::min({(q - a).norm(), (q - b).norm(), (q - c).norm()});
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const bool inside = std::abs((p - q).normalized().dot(n.normalized())) > 1 - 1e-9;
+    ++regions[at_vertex < 1e-12 ? 0 : inside ? 2 : 1];
+  }
+  EXPECT_LT(worst, 1e-9);
+  for (int r : regions) EXPECT_GT(r, 500);
+}
 
 TEST(BodyProximity, MatchesTheExactAabbTreeDistance) {
   const auto& s = scene();

@@ -4,7 +4,7 @@
 /// garment topologies are fixed: each garment vertex keeps a hint (a body vertex index) from
 /// the previous query, walks greedily over the body's vertex adjacency to the nearest vertex
 /// (looking over the 2-ring at each local minimum of the 1-ring: in folds such as the one under
-/// the bust the 1-ring minimum is often on the wrong side), then projects onto that vertex's incident triangles (CGAL's point–triangle projection).
+/// the bust the 1-ring minimum is often on the wrong side), then projects onto that vertex's incident triangles (Ericson's closest point, core/triangle_closest_point.hpp; CGAL's projection gave the same points 9 % slower).
 /// The first query of a garment seeds the hints with an exact nearest-vertex search in a
 /// nanoflann k-d tree. A walk ends in a local minimum of the vertex distance, so the result is
 /// the exact closest point of the surface near that vertex; the refinement's tests check it
