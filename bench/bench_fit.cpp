@@ -3,9 +3,11 @@
 // refinement) against the same measures on the PBS drape of every size; per-region ease error
 // (mm) and stretch error (percentage points), the agreement of the recommended size (learned vs
 // PBS-based), how often the size chart alone agrees with the PBS-based size, and the time of a
-// cold fit report of all sizes (a new body each call; body fit excluded; one thread).
+// cold fit report of all sizes (a new body each call; body fit excluded; one thread): the first
+// pass, and each body's best of --passes cold calls (every call's previous body another one), so
+// that a stall of this shared machine is not taken for the code's time.
 //
-//   build/bench/bench_fit --rules out/table1/rules --drapes out/table1/drapes --garment tshirt [--split test|all] [--json F]
+//   build/bench/bench_fit --rules out/table1/rules --drapes out/table1/drapes --garment tshirt [--split test|all] [--passes 3] [--json F]
 // The drapes folder holds <garment>-<size>/ datasets of the same bodies (vfit dataset).
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/blas_threads.hpp"
@@ -34,6 +36,12 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_out, "write the figures here too");
   bool no_refine = false;
   app.add_flag("--no-refine", no_refine, "measure the learned garments before the interpenetration removal");
+  int passes = 3;
+  app.add_option("--passes", passes,
+                 "timing passes over the bodies: each body's best of this many cold reports (each call's previous body another) "
+                 "is printed beside the first pass, so that a stall of the machine does not stand for the code")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
     const auto rules = pipeline::load_size_rules(rules_dir, garment);
@@ -65,6 +73,8 @@ int main(int argc, char** argv) {
     std::vector<std::vector<double>> ease_err(nr), stretch_err(nr), mean_err(nr), weft_err(nr);
     int agree = 0, chart_agree = 0, learned_chart = 0;
     std::vector<double> t_report, t_known;
+    std::vector<body::Body> kept_bodies;
+    std::vector<body::Measurements> kept_known;
     std::vector<std::array<double, 4>> time_split;  // per report: predict, refine, measure, the rest (regions, labels, JSON), s
     pipeline::FitSizesOptions fo;
     fo.refine = !no_refine;
@@ -76,6 +86,8 @@ int main(int argc, char** argv) {
       const body::Body body = body::read_body(bodies / (ids[b] + ".obj"));
       // Timed as a shopper's request: the body's measurements known (from its body fit), a new body.
       const body::Measurements known = body::measure(body);
+      kept_bodies.push_back(body);
+      kept_known.push_back(known);
       const auto t0 = std::chrono::steady_clock::now();
       const fit::FitReport learned = fitter.report(body, &known);
       const std::string json_text = fit::to_json(learned).dump();
@@ -164,6 +176,14 @@ int main(int argc, char** argv) {
       const std::string json_text = fit::to_json(fitter.report(body)).dump();
       t_report.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
+    // More timing passes (known measurements): each body's best cold report.
+    std::vector<double> t_best = t_known;
+    for (int pass = 1; pass < passes; ++pass)
+      for (size_t b = 0; b < ids.size(); ++b) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::string json_text = fit::to_json(fitter.report(kept_bodies[b], &kept_known[b])).dump();
+        t_best[b] = std::min(t_best[b], std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
     auto mean = [](const std::vector<double>& v) {
       double s = 0;
       for (double x : v) s += x;
@@ -197,9 +217,10 @@ int main(int argc, char** argv) {
       }
     }
     const double n = static_cast<double>(ids.size());
-    std::vector<double> ms = t_report, mk = t_known;
+    std::vector<double> ms = t_report, mk = t_known, mb = t_best;
     std::sort(ms.begin(), ms.end());
     std::sort(mk.begin(), mk.end());
+    std::sort(mb.begin(), mb.end());
     std::printf("all regions: ease error %.2f mm, girth-stretch error %.2f points, mean-stretch error %.2f points, "
                 "p95-stretch error %.2f points (means over region × size × body)\n",
                 ease_all / n_all, weft_all / n_all, mean_all / n_all, stretch_all / n_all);
@@ -224,6 +245,12 @@ int main(int argc, char** argv) {
       }
       std::printf("; the first report %.1f ms\n", 1000 * t_known.front());
     }
+    if (passes > 1)
+      std::printf("each body's best of %d cold reports (measurements known): median %.1f ms, max %.1f ms\n", passes, 1000 * mb[mb.size() / 2],
+                  1000 * mb.back());
+    out["timing_passes"] = passes;
+    out["report_known_measurements_best_ms_median"] = 1000 * mb[mb.size() / 2];
+    out["report_known_measurements_best_ms_max"] = 1000 * mb.back();
     out["report_known_measurements_ms_median"] = 1000 * mk[mk.size() / 2];
     out["report_known_measurements_ms_max"] = 1000 * mk.back();
     out["ease_error_mm_mean"] = ease_all / n_all;
