@@ -45,6 +45,7 @@ struct ClothSimulator::Assembly {
   std::vector<int> contact_edge;
   std::vector<Contact> edge_contact;
   std::vector<double> safe;  // per vertex: lower bound of its distance to every obstacle
+  std::vector<double> edge_safe;  // per edge contact point: the same (its distance at its last query, less its motion since)
   // Per vertex and per edge point: the obstacle feature of its last query (Contact::face), where
   // the next query's search starts.
   std::vector<int> hint, edge_hint;
@@ -131,6 +132,7 @@ void ClothSimulator::build_pattern(const std::vector<std::pair<int, int>>& extra
 void ClothSimulator::set_colliders(std::vector<const Collider*> colliders) {
   m_colliders = std::move(colliders);
   m_asm->safe.assign(m_model.num_vertices, -1.0);
+  m_asm->edge_safe.assign(m_asm->edge_safe.size(), -1.0);
 }
 
 void ClothSimulator::pin(int v) {
@@ -146,6 +148,7 @@ void ClothSimulator::gather_contacts(double h) {
   const double reach = m_opt.thickness + 0.01;  // query vertices within 1 cm of the contact band
   if (static_cast<int>(A.hint.size()) != m_model.num_vertices) A.hint.assign(m_model.num_vertices, -1);
   if (static_cast<Eigen::Index>(A.edge_hint.size()) != A.edges.rows()) A.edge_hint.assign(A.edges.rows(), -1);
+  if (static_cast<Eigen::Index>(A.edge_safe.size()) != A.edges.rows()) A.edge_safe.assign(A.edges.rows(), -1.0);
   for (int i = 0; i < m_model.num_vertices; ++i) {
     if (m_pinned[i]) continue;
     const double travel = m_v.row(i).norm() * h;
@@ -159,7 +162,10 @@ void ClothSimulator::gather_contacts(double h) {
       A.contact.push_back(best);
     }
   }
-  // Edge points: |m − p| ≥ d(x_a) − |m − x_a| bounds a point's distance by its vertices'.
+  // Edge points: |m − p| ≥ d(x_a) − |m − x_a| bounds a point's distance by its vertices', and the
+  // point's own distance at its last query less its motion since bounds it too (for a long edge
+  // whose vertices are near the body the vertices' bound is weak: without the point's own, the
+  // 5 cm dress queried four times as many edge points as it had in contact).
   A.contact_edge.clear();
   A.edge_contact.clear();
   for (Eigen::Index e = 0; e < A.edges.rows(); ++e) {
@@ -168,12 +174,13 @@ void ClothSimulator::gather_contacts(double h) {
     if (m_pinned[a] && m_pinned[b]) continue;
     const double len = (m_x.row(a) - m_x.row(b)).norm();
     const double travel = ((1 - te) * m_v.row(a) + te * m_v.row(b)).norm() * h;
-    if (std::max(A.safe[a] - te * len, A.safe[b] - (1 - te) * len) > reach + travel) continue;
+    if (std::max({A.safe[a] - te * len, A.safe[b] - (1 - te) * len, A.edge_safe[static_cast<size_t>(e)]}) > reach + travel) continue;
     Contact best;
     const Eigen::Vector3d xm = ((1 - te) * m_x.row(a) + te * m_x.row(b)).transpose();
     int& hint = A.edge_hint[static_cast<size_t>(e)];
     const bool found = nearest_contact(m_colliders, xm, 1.0, best, hint >= 0 ? hint : A.hint[te < 0.5 ? a : b]);
     hint = found ? best.face : -1;
+    A.edge_safe[static_cast<size_t>(e)] = found ? best.distance : 1.0;
     if (found && best.distance < m_opt.thickness + travel) {
       A.contact_edge.push_back(static_cast<int>(e));
       A.edge_contact.push_back(best);
@@ -559,6 +566,11 @@ bool ClothSimulator::accept_or_roll_back(double h, const Eigen::VectorXd& dv) {
   resolve_contacts(x_before);
   if (m_opt.crossing_filter) hold_new_crossings(x_before);
   for (int i = 0; i < n; ++i) A.safe[i] -= (m_x.row(i) - x_before.row(i)).norm();
+  for (size_t e = 0; e < A.edge_safe.size(); ++e) {
+    const int a = A.edges(static_cast<Eigen::Index>(e), 0), b = A.edges(static_cast<Eigen::Index>(e), 1);
+    const double t = A.edge_t[e];
+    A.edge_safe[e] -= ((1 - t) * (m_x.row(a) - x_before.row(a)) + t * (m_x.row(b) - x_before.row(b))).norm();
+  }
   return true;
 }
 
