@@ -9,6 +9,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -282,8 +283,11 @@ RefineResult Refiner::refine(const std::shared_ptr<const BodySurface>& surface, 
     po.depth = 0.005;  // a feature through a face by more than 5 mm has pushed a vertex or midpoint in too
     std::vector<int> faces, seeds;
     const bool edge_seeds = !m->face_edge_rows.empty();
-    // A face can hide a body vertex only if one of its corners is within about half its longest
-    // edge (plus the clearance and the depth searched) of the body; px.bound bounds that.
+    // A face can hide a body vertex only if one of its corners is within the face's reach (plus the
+    // clearance and the depth searched) of the body; px.bound bounds that. The reach: every point
+    // of a triangle is within its circumradius of a corner if it is acute, within half its longest
+    // edge otherwise, so within longest / √3 (the equilateral case) of one. (Half the longest edge,
+    // as before, missed a body vertex under the middle of an equilateral face.)
     for (int f = 0; f < m->F.rows(); ++f) {
       if (!face_moved(f)) continue;
       double longest = 0, nearest = std::numeric_limits<double>::infinity();
@@ -292,7 +296,7 @@ RefineResult Refiner::refine(const std::shared_ptr<const BodySurface>& surface, 
         longest = std::max(longest, (Y.row(a) - Y.row(b)).norm());
         nearest = std::min(nearest, px.bound[a]);
       }
-      if (!(nearest < 0.5 * longest + o.point_clearance + po.depth)) continue;
+      if (!(nearest < longest / std::sqrt(3.0) + o.point_clearance + po.depth)) continue;
       faces.push_back(f);
       // The flood starts from the body vertices nearest the face's corners and edge midpoints.
       for (int k = 0; k < 3; ++k) seeds.push_back(m->proximity.nearest_vertex(m->F(f, k)));

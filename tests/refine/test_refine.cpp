@@ -115,6 +115,12 @@ TEST(TriangleClosestPoint, MatchesCgalsProjection) {
   }
   EXPECT_LT(worst, 1e-9);
   for (int r : regions) EXPECT_GT(r, 500);
+  // Degenerate triangles (collinear corners, a repeated corner): the nearest point of their edges.
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(2, 0, 0), p(0.5, 1, 0);
+  EXPECT_LT((closest_point_on_triangle(p, a, b, c) - Eigen::Vector3d(0.5, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((closest_point_on_triangle(p, c, a, b) - Eigen::Vector3d(0.5, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((closest_point_on_triangle(Eigen::Vector3d(3, 1, 0), a, a, c) - c).norm(), 1e-12);
+  EXPECT_TRUE(closest_point_on_triangle(p, a, a, a).isApprox(a));
 }
 
 TEST(BodyProximity, MatchesTheExactAabbTreeDistance) {
@@ -429,4 +435,39 @@ TEST(Refiner, TheFinalProjectionClearsAPointInOnePush) {
   EXPECT_LE(hi, o.clearance + 1e-3);
   std::printf("projection: %d round(s), %d vertex pushes; vertices %.4f-%.4f mm from the body\n", r.projection_rounds, r.projected, 1e3 * lo,
               1e3 * hi);
+}
+
+// Body points on a face whose middle is farther from its corners than half its longest edge: an
+// equilateral 20 cm face (its centroid 11.5 cm from each corner) 1 mm above the tip of a thin
+// spike, every corner 11.4 cm or more from the spike. Culling faces by half the longest edge
+// (10 cm, plus clearance and depth: 10.8 cm) left it unsearched and the tip 1 mm under the cloth;
+// by longest / √3 the tip is found and the face lifted to the clearance above it.
+TEST(Refiner, BodyPointsUnderTheMiddleOfAnEquilateralFace) {
+  TriMesh spike;
+  spike.V.resize(4, 3);
+  spike.V << 0, 0, -0.001, 0.01, 0, -0.1, -0.005, 0.00866, -0.1, -0.005, -0.00866, -0.1;
+  spike.F.resize(4, 3);
+  spike.F << 0, 1, 2, 0, 2, 3, 0, 3, 1, 1, 3, 2;  // outward
+  ASSERT_GT(vertex_normals(spike.V, spike.F)(0, 2), 0.99) << "the tip's normal points at the face";
+  const double L = 0.2, R = L / std::sqrt(3.0);
+  RowMatrixX3d Y(3, 3);
+  for (int k = 0; k < 3; ++k) Y.row(k) << R * std::cos(2 * M_PI * k / 3), R * std::sin(2 * M_PI * k / 3), 0;
+  RowMatrixX3i F(1, 3);
+  F << 0, 1, 2;
+  const refine::RefineOptions o;
+  const sim::MeshCollider collider(spike);
+  for (int k = 0; k < 3; ++k) {
+    sim::Contact c;
+    ASSERT_TRUE(sim::nearest_contact({&collider}, Y.row(k).transpose(), 1.0, c));
+    ASSERT_GT(c.distance, 0.5 * L + o.point_clearance + 0.005) << "half the longest edge would cull the face";
+  }
+  const auto r = refine::Refiner(F, spike.F).refine(spike.V, Y);
+  EXPECT_GT(r.body_points_before, 0);
+  EXPECT_EQ(r.body_points_after, 0);
+  // The tip's clearance under the refined face, along its normal (+z).
+  const Eigen::Vector3d a = r.garment.row(0), b = r.garment.row(1), c = r.garment.row(2);
+  const Eigen::Vector3d nt = (b - a).cross(c - a).normalized();
+  const Eigen::Vector3d tip = spike.V.row(0).transpose();
+  const double height = (a - tip).dot(nt) / nt.z();
+  EXPECT_GE(height, o.point_clearance - 1e-9);
 }
