@@ -75,7 +75,7 @@ ClothSimulator::ClothSimulator(ClothModel model, const RowMatrixX3d& x0, std::ve
   if (x0.rows() != m_model.num_vertices) throw Error("cloth simulator: positions do not match the model");
   check_finite(x0, "cloth simulator initial positions");
   build_pattern({});
-  m_asm->safe.assign(m_model.num_vertices, -1.0);
+  forget_distance_bounds();
 }
 
 ClothSimulator::~ClothSimulator() = default;
@@ -131,8 +131,18 @@ void ClothSimulator::build_pattern(const std::vector<std::pair<int, int>>& extra
 
 void ClothSimulator::set_colliders(std::vector<const Collider*> colliders) {
   m_colliders = std::move(colliders);
+  forget_distance_bounds();
+}
+
+void ClothSimulator::forget_distance_bounds() {
   m_asm->safe.assign(m_model.num_vertices, -1.0);
   m_asm->edge_safe.assign(m_asm->edge_safe.size(), -1.0);
+}
+
+RowMatrixX3d& ClothSimulator::state_positions() {
+  forget_distance_bounds();
+  m_crossings_known = false;
+  return m_x;
 }
 
 void ClothSimulator::pin(int v) {

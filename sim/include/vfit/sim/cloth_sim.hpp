@@ -141,10 +141,9 @@ public:
   double potential_energy() const;      ///< J (elastic + gravity, no contact)
 
 private:
-  RowMatrixX3d& state_positions() override {
-    m_crossings_known = false;  // set_state: the crossing filter starts again from the new state
-    return m_x;
-  }
+  /// set_state: what was known of the old positions (the contact queries' distance bounds, the
+  /// crossing filter's pairs) is dropped.
+  RowMatrixX3d& state_positions() override;
   RowMatrixX3d& state_velocities() override { return m_v; }
   double& state_time() override { return m_time; }
   // One step of length h, in stages (cloth_sim.cpp): contacts, the constant part of the matrix,
@@ -180,6 +179,9 @@ private:
   bool m_crossings_known = false;
   std::vector<std::vector<int>> m_faces_of;  ///< per vertex, its faces (built when the filter first needs them)
   void hold_new_crossings(const RowMatrixX3d& x_before);
+  /// The contact queries' lower bounds of each vertex's and edge point's distance (Assembly::safe,
+  /// edge_safe), reset: every point is queried at the next step.
+  void forget_distance_bounds();
   std::vector<bool> m_pinned;
   SimTimers m_timers;
   struct Assembly;
