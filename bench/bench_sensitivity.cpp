@@ -6,12 +6,17 @@
 // fold pattern (millimetres). Figures are printed (and written as JSON with --json), never
 // asserted.
 //
-//   build/bench/bench_sensitivity --bodies out/bodies --pattern patterns/dress.json --size M \
+//   build/bench/bench_sensitivity --bodies out/bodies --pattern patterns/dress.json --size M
 //       --edge-cm 5 [--from-scratch] [--only body_038,body_055] [--json out/sensitivity.json]
-//       [--drapes out/table1/drapes/dress-M]
+//       [--drapes out/table1/drapes/dress-M] [--local [--local-settle-s S]]
 // With --drapes (a `vfit dataset` folder of the same garment, size and meshing), the dataset's
 // cached reference drape and its drapes of the test bodies are the unperturbed drapes (as the
 // dataset's bodies, read from their meshes), so only the three variants are draped.
+// --local measures the drape's local smoothness instead: each body's drape (as above) becomes the
+// reference of a continuation onto the body itself and onto its variants with no morph steps and
+// no settling (only the static finish; --settle-s S settles S s first), and the variants' drapes
+// are compared with the body's own: how the equilibrium moves with the body from a rest state
+// beside it, without the long morph from the default body.
 // The model knobs (--compression, --friction, --dt, --slip-speed, --rest-speed,
 // --no-equilibrium, --eq-tol, --eq-iters) change the drape of every variant and of the
 // reference, to study where the noise comes from; --dump DIR keeps every drape (.npy) to look at.
@@ -28,7 +33,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 using namespace vfit;
@@ -84,6 +91,12 @@ int main(int argc, char** argv) {
   app.add_option("--slip-speed", slip_speed, "friction: tangential speed below which a vertex sticks, m/s")->capture_default_str();
   app.add_option("--rest-speed", rest_speed, "rest rule speed once the fixed settle is over, m/s")->capture_default_str();
   app.add_flag("--no-equilibrium", no_equilibrium, "skip the static-equilibrium finish");
+  bool local = false;
+  double local_settle_s = 0;
+  app.add_flag("--local", local,
+               "local smoothness: restart each body's drape from its own rest (the static finish only, no morph) on the "
+               "body and on its variants, and compare those");
+  app.add_option("--local-settle-s", local_settle_s, "with --local: settle this long before the finish, s")->capture_default_str();
   app.add_option("--eq-tol", eq_tol, "static finish tolerance, share of a vertex's weight")->capture_default_str();
   app.add_option("--eq-iters", eq_iters, "static finish: most Newton iterations")->capture_default_str();
   app.add_option("--dump", dump,
@@ -137,10 +150,13 @@ int main(int argc, char** argv) {
     double wall = 0;
     bool ok = true;
   };
-  const char* names[3] = {"x + 0.01 mm", "x + 0.5 mm", "weight + 0.005"};
+  char weight_name[48];
+  std::snprintf(weight_name, sizeof weight_name, nudge >= 0 ? "weight + %g" : "weight - %g", std::abs(nudge));  // the JSON key vfit table1 reads at 0.005
+  const char* names[3] = {"x + 0.01 mm", "x + 0.5 mm", weight_name};
   std::vector<Row> rows(recs.size());
   std::printf("%s %s, %zu vertices, %s, %zu bodies\n", g.pattern.garment.c_str(), size.c_str(), static_cast<size_t>(g.welded_vertices()),
               from_scratch ? "from scratch" : "continued from the reference", recs.size());
+  if (local) std::printf("local: each drape restarted from its own rest (%.1f s settle, then the static finish) on the body and its variants\n", local_settle_s);
   std::fflush(stdout);
   tbb::task_arena arena(threads);
   arena.execute([&] {
@@ -166,8 +182,19 @@ int main(int argc, char** argv) {
       } else {
         d0 = drape(b);
       }
-      const sim::DrapeResult variants[3] = {no_tiny_shift ? d0 : drape(body::translated(b, dx1)), drape(body::translated(b, dx2)),
-                                            drape(body::BodyModel::shipped().build(nudged))};
+      // --local: the drape restarted from its own rest, on the body and on each variant.
+      std::optional<sim::DrapeReference> own;
+      sim::DrapeOptions lopt = opt;
+      lopt.continuation.stages = 1;
+      lopt.continuation.steps_per_stage = 0;
+      lopt.continuation.settle_time = local_settle_s;
+      if (local) {
+        own = sim::reference_from_positions(g, d0.garment.V, b.skin, opt);
+        d0 = sim::drape_from(g, *own, b.skin, lopt);
+      }
+      auto variant = [&](const body::Body& vb) { return local ? sim::drape_from(g, *own, vb.skin, lopt) : drape(vb); };
+      const sim::DrapeResult variants[3] = {no_tiny_shift ? d0 : variant(body::translated(b, dx1)), variant(body::translated(b, dx2)),
+                                            variant(body::BodyModel::shipped().build(nudged))};
       const Eigen::Vector3d shifts[3] = {dx1, dx2, Eigen::Vector3d::Zero()};
       if (!dump.empty()) {
         std::filesystem::create_directories(dump);
@@ -209,7 +236,8 @@ int main(int argc, char** argv) {
                       {"mode", from_scratch ? "from_scratch" : "continuation"}, {"bodies", nlohmann::json::array()},
                       {"fabric", {{"compression", g.fabric.compression}, {"friction", g.fabric.friction}}},
                       {"dt_s", dt}, {"friction_slip_speed_m_s", slip_speed}, {"rest_speed_m_s", rest_speed},
-                      {"equilibrium", !no_equilibrium}, {"equilibrium_tolerance", eq_tol}, {"nudge", nudge}};
+                      {"equilibrium", !no_equilibrium}, {"equilibrium_tolerance", eq_tol}, {"nudge", nudge},
+                      {"local", local}, {"local_settle_s", local ? local_settle_s : 0.0}};
   for (const auto& r : rows) {
     const std::string tiny = no_tiny_shift ? std::string("-") : fmt_pair(r.mean[0], r.max[0]);
     std::printf("| %s | %s | %s | %s |\n", r.id.c_str(), tiny.c_str(), fmt_pair(r.mean[1], r.max[1]).c_str(), fmt_pair(r.mean[2], r.max[2]).c_str());

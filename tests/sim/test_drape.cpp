@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 using namespace vfit;
 
 namespace {
@@ -204,6 +206,50 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   sim::DrapeReference bad = ref;
   bad.garment = ref.garment.topRows(10);  // from ref: assigning a block of itself would read freed memory (ASan)
   EXPECT_THROW(sim::drape_from(g, bad, body::BodyModel::shipped().build({}).skin, opt), Error);
+}
+
+// The drape near its own rest is a smooth function of the body (bench_sensitivity --local): the
+// 5 cm dress M continued onto a body becomes the reference of a continuation onto the same body
+// and onto it with the weight slider nudged by 5e-4 and 5e-3 (no morph steps: the static finish
+// alone). The garment moves in proportion to the nudge (measured on four bodies: 3–6× the body's
+// mean change, 9–12× more for the 10× nudge), as a continuous equilibrium does; a finish with a
+// jump in it (a contact switched on at a threshold, a frame that flips) would move it by a fixed
+// amount whatever the nudge. (From the default body, the whole continuation's drape moves by
+// about 1 mm for the 5e-3 nudge: the noise floor arises on the long morph, README.)
+TEST(Continuation, RestartedFromItsOwnRestADrapeMovesSmoothlyWithTheBody) {
+  const sim::Garment g = sim::make_garment(pattern_dir() / "dress.json", "M", 0.05);
+  const sim::DrapeOptions opt;
+  const sim::DrapeReference ref = sim::make_drape_reference(g, body::body_shape(body::BodyModel::shipped().build({})), opt);
+  const auto& rec = bodies().bodies[1];
+  const body::Body b = body::BodyModel::shipped().build(rec.params);
+  const sim::DrapeResult d0 = sim::drape_from(g, ref, b.skin, opt);
+  const sim::DrapeReference own = sim::reference_from_positions(g, d0.garment.V, b.skin, opt);
+  sim::DrapeOptions finish = opt;
+  finish.continuation.stages = 1;
+  finish.continuation.steps_per_stage = 0;
+  finish.continuation.settle_time = 0;
+  const sim::DrapeResult e0 = sim::drape_from(g, own, b.skin, finish);
+  ASSERT_TRUE(e0.equilibrium.has_value());
+  double moved[2], body_moved[2];
+  const double nudges[2] = {5e-4, 5e-3};
+  for (int k = 0; k < 2; ++k) {
+    body::BodyParams p = rec.params;
+    p.weight += nudges[k];
+    const body::Body bn = body::BodyModel::shipped().build(p);
+    const sim::DrapeResult e = sim::drape_from(g, own, bn.skin, finish);
+    EXPECT_EQ(e.penetrations, 0) << rec.id;
+    body_moved[k] = (bn.skin.V - b.skin.V).rowwise().norm().mean();
+    const Eigen::VectorXd d = (e.garment.V - e0.garment.V).rowwise().norm();
+    moved[k] = d.mean();
+    if (k == 0) EXPECT_LT(d.maxCoeff(), 5e-4) << rec.id << ": largest garment change for the small nudge, m";
+  }
+  std::printf("%s: body moved %.5f / %.5f mm, garment %.5f / %.5f mm (nudges 5e-4 / 5e-3)\n", rec.id.c_str(), 1e3 * body_moved[0],
+              1e3 * body_moved[1], 1e3 * moved[0], 1e3 * moved[1]);
+  ASSERT_GT(body_moved[0], 0.0);
+  EXPECT_GT(moved[0], 0.0) << "the garment did not follow the body at all";
+  EXPECT_LT(moved[0], 10 * body_moved[0]) << "garment " << moved[0] << " m for a body change of " << body_moved[0] << " m";
+  EXPECT_GT(moved[1] / moved[0], 5.0) << moved[0] << " → " << moved[1] << " m";
+  EXPECT_LT(moved[1] / moved[0], 20.0) << moved[0] << " → " << moved[1] << " m";
 }
 
 // Stitches pull a seam vertex with the same acceleration at any resolution: a garment meshed finer than
