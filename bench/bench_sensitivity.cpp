@@ -8,7 +8,7 @@
 //
 //   build/bench/bench_sensitivity --bodies out/bodies --pattern patterns/dress.json --size M
 //       --edge-cm 5 [--from-scratch] [--only body_038,body_055] [--json out/sensitivity.json]
-//       [--drapes out/table1/drapes/dress-M] [--local [--local-settle-s S]]
+//       [--drapes out/table1/drapes/dress-M] [--local [--local-settle-s S]] [--second-reference ID]
 // With --drapes (a `vfit dataset` folder of the same garment, size and meshing), the dataset's
 // cached reference drape and its drapes of the test bodies are the unperturbed drapes (as the
 // dataset's bodies, read from their meshes), so only the three variants are draped.
@@ -17,6 +17,10 @@
 // no settling (only the static finish; --settle-s S settles S s first), and the variants' drapes
 // are compared with the body's own: how the equilibrium moves with the body from a rest state
 // beside it, without the long morph from the default body.
+// --second-reference ID measures the dependence on the reference instead: every body's drape
+// continued from the reference (as above) against its drape continued from a reference drape on
+// body ID of the dataset; the mean difference field over the bodies is the systematic part (the
+// same for every body, learnable), what is left each body's own (which folds its path chose).
 // The model knobs (--compression, --friction, --dt, --slip-speed, --rest-speed,
 // --no-equilibrium, --eq-tol, --eq-iters) change the drape of every variant and of the
 // reference, to study where the noise comes from; --dump DIR keeps every drape (.npy) to look at.
@@ -33,6 +37,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -97,6 +102,11 @@ int main(int argc, char** argv) {
                "local smoothness: restart each body's drape from its own rest (the static finish only, no morph) on the "
                "body and on its variants, and compare those");
   app.add_option("--local-settle-s", local_settle_s, "with --local: settle this long before the finish, s")->capture_default_str();
+  std::string second_reference;
+  app.add_option("--second-reference", second_reference,
+                 "reference dependence instead: drape every body continued from the reference (as above) and from a "
+                 "reference drape on this dataset body, and compare the two (their mean difference over the bodies, the "
+                 "systematic part, and each body's difference less it)");
   app.add_option("--eq-tol", eq_tol, "static finish tolerance, share of a vertex's weight")->capture_default_str();
   app.add_option("--eq-iters", eq_iters, "static finish: most Newton iterations")->capture_default_str();
   app.add_option("--dump", dump,
@@ -144,6 +154,60 @@ int main(int argc, char** argv) {
   auto drape = [&](const body::Body& b) {
     return from_scratch ? sim::drape(g, body::body_shape(b), opt) : sim::drape_from(g, *ref, b.skin, opt);
   };
+  if (!second_reference.empty()) {
+    if (from_scratch || local) {
+      std::fprintf(stderr, "bench_sensitivity: --second-reference compares continued drapes; drop --from-scratch / --local\n");
+      return 2;
+    }
+    const auto it = std::find_if(ds.bodies.begin(), ds.bodies.end(), [&](const body::BodyRecord& r) { return r.id == second_reference; });
+    if (it == ds.bodies.end()) {
+      std::fprintf(stderr, "bench_sensitivity: no body %s in %s\n", second_reference.c_str(), bodies.c_str());
+      return 2;
+    }
+    std::printf("reference drape on %s ...\n", second_reference.c_str());
+    std::fflush(stdout);
+    const sim::DrapeReference ref2 = sim::make_drape_reference(g, body::body_shape(body::load_dataset_body(bodies, *it)), opt);
+    std::vector<RowMatrixX3d> diff(recs.size());
+    tbb::task_arena arena2(threads);
+    arena2.execute([&] {
+      tbb::parallel_for(0, static_cast<int>(recs.size()), 1, [&](int k) {
+        const body::Body b = drapes.empty() ? body::BodyModel::shipped().build(recs[k].params) : body::load_dataset_body(bodies, recs[k]);
+        RowMatrixX3d X1;
+        const std::filesystem::path stored = std::filesystem::path(drapes) / "drapes" / (recs[k].id + ".npy");
+        if (!drapes.empty() && std::filesystem::exists(stored)) {
+          const auto a = read_npy_f64(stored);
+          X1 = Eigen::Map<const RowMatrixX3d>(a.data.data(), static_cast<Eigen::Index>(a.shape.at(0)), 3);
+        } else {
+          X1 = sim::drape_from(g, *ref, b.skin, opt).garment.V;
+        }
+        diff[k] = X1 - sim::drape_from(g, ref2, b.skin, opt).garment.V;
+      });
+    });
+    // The systematic part (the same for every body: the reference's own folds carried along) and the
+    // rest (each body's own: which folds its path ended in).
+    RowMatrixX3d shared = RowMatrixX3d::Zero(diff[0].rows(), 3);
+    for (const auto& d : diff) shared += d / static_cast<double>(diff.size());
+    std::printf("\n| body | difference mean / max mm | mean shift x, y, z mm | less the shared part, mean mm |\n|---|---|---|---|\n");
+    nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"second_reference", second_reference},
+                        {"bodies", nlohmann::json::array()}};
+    double mean = 0, max = 0, rest = 0;
+    for (size_t k = 0; k < diff.size(); ++k) {
+      const Eigen::VectorXd d = diff[k].rowwise().norm();
+      const Eigen::RowVector3d t = diff[k].colwise().mean();
+      const double r = (diff[k] - shared).rowwise().norm().mean();
+      std::printf("| %s | %.2f / %.1f | %.2f, %.2f, %.2f | %.2f |\n", recs[k].id.c_str(), 1000 * d.mean(), 1000 * d.maxCoeff(), 1000 * t.x(),
+                  1000 * t.y(), 1000 * t.z(), 1000 * r);
+      j["bodies"].push_back({{"id", recs[k].id}, {"mean_mm", 1000 * d.mean()}, {"max_mm", 1000 * d.maxCoeff()}, {"own_mean_mm", 1000 * r}});
+      mean += 1000 * d.mean() / diff.size();
+      max = std::max(max, 1000 * d.maxCoeff());
+      rest += 1000 * r / diff.size();
+    }
+    const double shared_mm = 1000 * shared.rowwise().norm().mean();
+    std::printf("| **all** | **%.2f / %.1f** | shared part %.2f mm | **%.2f** |\n", mean, max, shared_mm, rest);
+    j["all"] = {{"mean_mm", mean}, {"max_mm", max}, {"shared_mean_mm", shared_mm}, {"own_mean_mm", rest}};
+    if (!json_out.empty()) write_json_atomic(json_out, j);
+    return 0;
+  }
   struct Row {
     std::string id;
     double mean[3] = {0, 0, 0}, max[3] = {0, 0, 0};
