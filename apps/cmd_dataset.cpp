@@ -47,7 +47,7 @@ void add_dataset_command(CLI::App& app) {
       "open or cut into the body are listed in summary.md and excluded from positions.npy.\n"
       "A run locks its folder (one lock per shard): a second run on it is refused while the first is alive.\n"
       "Drapes are continued from one reference drape (the garment sewn and draped once on the model's default body,\n"
-      "cached in DIR/reference/; the body morphs from that shape to each target): a drape follows its body (it no\n"
+      "cached in DIR/reference/; --reference-body ID makes it on a body of the dataset instead; the body morphs from that shape to each target): a drape follows its body (it no\n"
       "longer jumps with tiny shifts; see the README's noise floor) and is independent of the other bodies. --from-scratch sews and drapes every body anew instead.");
   cmd->add_option("--pattern", a->pattern, "pattern file")->check(CLI::ExistingFile);
   cmd->add_option("--size", a->opt.size, "garment size (default: the file's default)");
@@ -74,6 +74,9 @@ void add_dataset_command(CLI::App& app) {
   cmd->add_flag("--retry-failed", a->opt.retry_failed, "rerun bodies whose earlier drape failed");
   cmd->add_flag("--from-scratch", a->opt.from_scratch,
                 "sew and drape every body from scratch (default: continue from the reference drape)");
+  cmd->add_option("--reference-body", a->opt.reference_body,
+                  "make the reference drape on this body of the dataset (an id, e.g. body_013) instead of the model's default "
+                  "body: another valid ground truth, to measure how much the drapes depend on that choice (README)");
   cmd->add_flag("--self-contact", a->opt.drape.sim.self_contact,
                 "cloth self-contact after the sewing (vertex-triangle repulsion, 2 mm thickness; sim/self_contact.hpp)");
   cmd->add_flag("--crossing-filter", a->opt.drape.sim.crossing_filter,

@@ -8,6 +8,7 @@
 // that a stall of this shared machine is not taken for the code's time.
 //
 //   build/bench/bench_fit --rules out/table1/rules --drapes out/table1/drapes --garment tshirt [--split test|all] [--passes 3] [--json F]
+//       [--second-drapes DIR]  (PBS drapes made another way, e.g. vfit dataset --reference-body: how well defined the PBS-based size is)
 // The drapes folder holds <garment>-<size>/ datasets of the same bodies (vfit dataset).
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/blas_threads.hpp"
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_out, "write the figures here too");
   bool no_refine = false;
   app.add_flag("--no-refine", no_refine, "measure the learned garments before the interpenetration removal");
+  std::string second_dir;
+  app.add_option("--second-drapes", second_dir,
+                 "another folder of PBS drape datasets of the same bodies and sizes (e.g. vfit dataset --reference-body): its "
+                 "recommended sizes against the first folder's and against the learned ones (how well defined the PBS-based size is)");
   int passes = 3;
   app.add_option("--passes", passes,
                  "timing passes over the bodies: each body's best of this many cold reports (each call's previous body another) "
@@ -48,6 +53,10 @@ int main(int argc, char** argv) {
     const auto thresholds = fit::load_thresholds();
     std::vector<pipeline::DrapeDataset> data;
     for (const auto& s : rules.sizes) data.push_back(pipeline::read_drape_dataset(std::filesystem::path(drapes_dir) / (garment + "-" + s)));
+    std::vector<pipeline::DrapeDataset> data2;
+    if (!second_dir.empty())
+      for (const auto& s : rules.sizes) data2.push_back(pipeline::read_drape_dataset(std::filesystem::path(second_dir) / (garment + "-" + s)));
+    int second_n = 0, second_agree = 0, second_learned = 0;
     const std::filesystem::path bodies = data[0].garment.at("bodies").get<std::string>();
     // Bodies usable in every size's dataset, of the split.
     std::vector<std::string> ids;
@@ -110,6 +119,30 @@ int main(int argc, char** argv) {
         pbs[s].fit = m.measure(data[s].drape(row[b][s]), rules.rules[s].garment_faces, rules.rules[s].garment_rest);
       }
       const fit::Recommendation pbs_rec = fit::label_sizes(pbs, thresholds);
+      // The second folder's PBS drapes of this body, where it has them in every size.
+      std::string second_size;
+      if (!data2.empty()) {
+        std::vector<fit::SizeFit> pbs2(rules.sizes.size());
+        bool all = true;
+        for (size_t s = 0; s < rules.sizes.size() && all; ++s) {
+          int found = -1;
+          for (size_t k = 0; k < data2[s].rows.size(); ++k)
+            if (data2[s].rows[k].id == ids[b]) found = static_cast<int>(k);
+          if (found < 0) {
+            all = false;
+            break;
+          }
+          pbs2[s].size = rules.sizes[s];
+          pbs2[s].stretch_limit_pct = pbs[s].stretch_limit_pct;
+          pbs2[s].fit = m.measure(data2[s].drape(found), rules.rules[s].garment_faces, rules.rules[s].garment_rest);
+        }
+        if (all) {
+          second_size = fit::label_sizes(pbs2, thresholds).size;
+          ++second_n;
+          second_agree += second_size == pbs_rec.size;
+          second_learned += second_size == learned.recommended.size;
+        }
+      }
       for (size_t s = 0; s < rules.sizes.size(); ++s)
         for (int r = 0; r < nr; ++r) {
           const auto& a = learned.sizes[s].fit.regions[r];
@@ -127,9 +160,9 @@ int main(int argc, char** argv) {
       ++learned_sizes[learned.recommended.size];
       std::string refine_ms;
       for (const auto& sf : learned.sizes) refine_ms += (refine_ms.empty() ? "" : " ") + std::to_string(static_cast<int>(std::lround(1000 * sf.refine_s)));
-      std::printf("%-10s %-6s %-8s %-8s %-6s %-7.1f %-18s PBS: %s\n", ids[b].c_str(), data[0].rows[row[b][0]].size_class.c_str(), pbs_rec.size.c_str(),
+      std::printf("%-10s %-6s %-8s %-8s %-6s %-7.1f %-18s PBS: %s%s\n", ids[b].c_str(), data[0].rows[row[b][0]].size_class.c_str(), pbs_rec.size.c_str(),
                   learned.recommended.size.c_str(), learned.chart_size.c_str(), 1000 * t_known.back(), refine_ms.c_str(),
-                  pbs_rec.reason.c_str());
+                  pbs_rec.reason.c_str(), second_size.empty() ? "" : ("; second drapes' PBS: " + second_size).c_str());
       if (learned.recommended.size != pbs_rec.size) {
         std::printf("%38s learned: %s\n", "", learned.recommended.reason.c_str());
         // Where they part: each region of each size, learned vs PBS (girth stretch, contact
@@ -168,6 +201,7 @@ int main(int argc, char** argv) {
       per_body.push_back({{"id", ids[b]}, {"pbs_size", pbs_rec.size}, {"learned_size", learned.recommended.size},
                           {"chart_size", learned.chart_size}, {"report_s", t_known.back()}, {"json_bytes", json_text.size()},
                           {"regions", sizes_json}});
+      if (!second_size.empty()) per_body.back()["second_pbs_size"] = second_size;
     }
     // The same including the body's measurement (a body given as a mesh), bodies in turn.
     for (size_t b = 0; b < ids.size(); ++b) {
@@ -228,6 +262,13 @@ int main(int argc, char** argv) {
     out["mean_stretch_error_points_mean"] = mean_all / n_all;
     std::printf("recommended size, learned = PBS-based: %d of %zu (%.0f %%); size chart = PBS-based: %d (%.0f %%); chart = learned: %d\n",
                 agree, ids.size(), 100 * agree / n, chart_agree, 100 * chart_agree / n, learned_chart);
+    if (!data2.empty()) {
+      std::printf("second drapes (%s), %d bodies draped there in every size: their PBS-based size = the first's on %d (%.0f %%), "
+                  "= the learned on %d (%.0f %%)\n",
+                  second_dir.c_str(), second_n, second_agree, second_n ? 100.0 * second_agree / second_n : 0.0, second_learned,
+                  second_n ? 100.0 * second_learned / second_n : 0.0);
+      out["second_drapes"] = {{"folder", second_dir}, {"bodies", second_n}, {"pbs_agreement", second_agree}, {"learned_agreement", second_learned}};
+    }
     std::printf("cold fit report of %zu sizes (regions + predict + refine + measure + JSON, a new body each call, 1 thread): "
                 "median %.1f ms, max %.1f ms; with the body's measurement too: median %.1f ms, max %.1f ms\n",
                 rules.sizes.size(), 1000 * mk[mk.size() / 2], 1000 * mk.back(), 1000 * ms[ms.size() / 2], 1000 * ms.back());

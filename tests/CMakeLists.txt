@@ -33,7 +33,8 @@ vfit_add_test(test_learn SOURCES learn/test_learn.cpp LIBS vfit::learn)
 vfit_add_test(test_refine SOURCES refine/test_refine.cpp LIBS vfit::refine vfit::sim vfit::body)
 vfit_add_test(test_fit SOURCES fit/test_fit.cpp LIBS vfit::fit vfit::sim vfit::learn vfit::pipeline)
 vfit_add_test(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS vfit::pipeline
-              SLOW Continuation.* DrapeDataset.AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically)
+              SLOW Continuation.* DrapeDataset.AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically
+                   DrapeDataset.AReferenceOnADatasetBodyIsPartOfTheFolder)
 target_compile_definitions(test_pipeline PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The CLI on bad inputs (issue 17): exit code 1, a clear message, nothing written.
 add_test(NAME Cli.BadInputsFailCleanly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_bad_input.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})

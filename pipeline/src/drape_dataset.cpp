@@ -16,6 +16,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -189,10 +190,32 @@ std::string md_table(const std::vector<DrapeRecord>& rows) {
 
 }  // namespace
 
-sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& garment, const sim::DrapeOptions& opt) {
+namespace {
+/// The reference sidecar's "body" of a reference made on the model's default body.
+constexpr const char* kDefaultReferenceBody = "BodyParams{} (the model's default female body)";
+}  // namespace
+
+sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& garment, const sim::DrapeOptions& opt,
+                                      const fs::path& bodies, const std::string& reference_body) {
   const fs::path npy = dir / "reference" / "garment.npy", side = dir / "reference" / "garment.json";
-  const body::Body ref_body = body::BodyModel::shipped().build({});
+  const std::string name = reference_body.empty() ? std::string(kDefaultReferenceBody) : reference_body;
+  body::Body ref_body;
+  if (reference_body.empty()) {
+    ref_body = body::BodyModel::shipped().build({});
+  } else {
+    const body::BodyDataset manifest = body::read_body_manifest(bodies);
+    const auto it = std::find_if(manifest.bodies.begin(), manifest.bodies.end(),
+                                 [&](const body::BodyRecord& r) { return r.id == reference_body; });
+    if (it == manifest.bodies.end())
+      throw InputError(bodies / "manifest.json", "--reference-body " + reference_body + ": no such body in the manifest");
+    ref_body = body::load_dataset_body(bodies, *it);
+  }
   if (fs::exists(npy) && fs::exists(side)) {
+    const auto cached = read_json(side);
+    const std::string made_on = cached.value("body", std::string(kDefaultReferenceBody));
+    if (made_on != name)
+      throw InputError(side, "the cached reference drape was made on " + made_on + ", this run continues from " + name +
+                                 "; delete " + (dir / "reference").string() + " to remake it");
     sim::Garment c = sim::continued_garment(garment, opt);
     const auto a = read_npy_f64(npy);
     if (a.shape != std::vector<std::size_t>{static_cast<std::size_t>(c.welded_vertices()), 3})
@@ -208,7 +231,7 @@ sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& g
   sim::DrapeReference ref = sim::make_drape_reference(garment, body::body_shape(ref_body), opt);
   fs::create_directories(dir / "reference");
   write_npy(npy, ref.garment.data(), {static_cast<std::size_t>(ref.garment.rows()), 3});
-  nlohmann::json j = {{"body", "BodyParams{} (the model's default female body)"},
+  nlohmann::json j = {{"body", name},
                       {"garment", garment.pattern.garment}, {"vertices", ref.garment.rows()},
                       {"drape", sim::to_json(ref.drape)}, {"drape_options", sim::to_json(opt)}, {"seed", nullptr},
                       {"vfit_version", version_string()}};
@@ -248,7 +271,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},
                          {"settle_time_s", c.settle_time}, {"fine_settle_time_s", c.fine_settle_time},
-                         {"contact_ramp_m", c.contact_ramp}, {"contact_rate_per_s2", c.contact_rate}, {"edge_contact", c.edge_contact}, {"body_point_contact", c.body_point_contact}, {"reference_body", "BodyParams{} (the model's default)"},
+                         {"contact_ramp_m", c.contact_ramp}, {"contact_rate_per_s2", c.contact_rate}, {"edge_contact", c.edge_contact}, {"body_point_contact", c.body_point_contact}, {"reference_body", opt.reference_body.empty() ? std::string("BodyParams{} (the model's default)") : opt.reference_body},
                          {"equilibrium", opt.drape.equilibrium
                                              ? nlohmann::json{{"tolerance_of_weight", opt.drape.equilibrium_tolerance},
                                                               {"max_iterations", opt.drape.equilibrium_iterations},
@@ -256,7 +279,13 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                                                               {"max_vertices", opt.drape.equilibrium_max_vertices}}
                                              : nlohmann::json(false)}};
   }
-  // Bad --only ids are refused before anything is written.
+  // Bad --only and --reference-body ids are refused before anything is written.
+  if (!opt.reference_body.empty()) {
+    if (opt.from_scratch) throw InputError("--reference-body continues every drape from a reference; drop --from-scratch");
+    bool found = false;
+    for (const auto& b : manifest.bodies) found |= b.id == opt.reference_body;
+    if (!found) throw InputError(opt.bodies / "manifest.json", "--reference-body " + opt.reference_body + ": no such body in the manifest");
+  }
   const std::set<std::string> only(opt.only.begin(), opt.only.end());
   for (const auto& id : only) {
     bool found = false;
@@ -294,7 +323,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
     todo.push_back(k);
   }
   std::optional<sim::DrapeReference> reference;
-  if (!opt.from_scratch && !todo.empty()) reference = dataset_reference(opt.output, garment, opt.drape);
+  if (!opt.from_scratch && !todo.empty()) reference = dataset_reference(opt.output, garment, opt.drape, opt.bodies, opt.reference_body);
   std::mutex mutex;
   int done = run.skipped;
   if (progress) progress(done, run.total, nullptr);

@@ -2,6 +2,7 @@
 #include "vfit/body/body_shape.hpp"
 #include "vfit/core/atomic_file.hpp"
 #include "vfit/core/error.hpp"
+#include "vfit/core/npy.hpp"
 #include "vfit/core/sidecar.hpp"
 #include "vfit/pipeline/drape_dataset.hpp"
 #include "vfit/pipeline/metrics.hpp"
@@ -153,8 +154,10 @@ TEST(DrapeDataset, ADrapeWithAGarmentEdgeThroughTheBodyIsNotUsable) {
   EXPECT_EQ(pipeline::judge_drape(d, opt).first, "not_at_rest");
 }
 
-TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
-  const fs::path root = fs::temp_directory_path() / ("vfit_test_dataset_" + std::to_string(::getpid()));
+namespace {
+/// A three-body dataset written under a fresh `root` (removed first), and options that drape an
+/// 8 cm T-shirt M on it into root/drapes, one thread, on a short continuation schedule.
+std::pair<body::BodyDataset, pipeline::DatasetOptions> small_dataset(const fs::path& root) {
   fs::remove_all(root);
   body::BodyDatasetOptions bo;
   bo.per_class = 1;
@@ -168,10 +171,16 @@ TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
   o.output = root / "drapes";
   o.edge_length = 0.08;
   o.threads = 1;
-  o.only = {bodies.bodies[0].id, bodies.bodies[1].id};
-  // A short continuation schedule (the reference drape on the default body is made once).
   o.drape.continuation.stages = 4;
   o.drape.continuation.settle_time = 0.5;
+  return {bodies, o};
+}
+}  // namespace
+
+TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
+  const fs::path root = fs::temp_directory_path() / ("vfit_test_dataset_" + std::to_string(::getpid()));
+  auto [bodies, o] = small_dataset(root);
+  o.only = {bodies.bodies[0].id, bodies.bodies[1].id};  // the reference drape on the default body is made once
   const auto first = pipeline::run_drape_dataset(o);
   ASSERT_TRUE(fs::exists(o.output / "reference" / "garment.npy"));
   // The folder names the options that made its drapes, with units.
@@ -227,6 +236,48 @@ TEST(DrapeDataset, AResumedRunSkipsFinishedDrapesAndRedoesTheRestIdentically) {
   o.size = "L";
   EXPECT_THROW(pipeline::run_drape_dataset(o), InputError);
   EXPECT_THROW(pipeline::read_drape_dataset(o.output), InputError);  // not assembled
+  fs::remove_all(root);
+}
+
+// DatasetOptions::reference_body: the reference drape made on a body of the dataset instead of
+// the model's default body. The reference's sidecar and the folder's identity name that body; its
+// own drape is the reference settled again on the same body (no morph: the garment stays within a
+// few centimetres of it); a folder made with another reference refuses the run, naming the
+// setting; an unknown id, or one with --from-scratch, is refused before anything is written.
+TEST(DrapeDataset, AReferenceOnADatasetBodyIsPartOfTheFolder) {
+  const fs::path root = fs::temp_directory_path() / ("vfit_test_refbody_" + std::to_string(::getpid()));
+  auto [bodies, o] = small_dataset(root);
+  const std::string ref = bodies.bodies[1].id;
+  o.reference_body = ref;
+  o.only = {ref};
+  const auto run = pipeline::run_drape_dataset(o);
+  ASSERT_EQ(run.ran, 1);
+  EXPECT_EQ(read_json(o.output / "reference" / "garment.json")["body"], ref);
+  EXPECT_EQ(read_json(o.output / "garment.json")["continuation"]["reference_body"], ref);
+  const auto a = read_npy_f64(o.output / "reference" / "garment.npy");
+  const auto b = read_npy_f64(o.output / "drapes" / (ref + ".npy"));
+  ASSERT_EQ(a.shape, b.shape);
+  double largest = 0;
+  for (size_t k = 0; k < a.data.size(); ++k) largest = std::max(largest, std::abs(a.data[k] - b.data[k]));
+  EXPECT_LT(largest, 0.05) << "m: the drape on the reference body left its reference";
+  // The same folder with the default reference is refused, naming the setting.
+  pipeline::DatasetOptions def = o;
+  def.reference_body.clear();
+  try {
+    pipeline::run_drape_dataset(def);
+    ADD_FAILURE() << "a default-reference run joined a folder made on " << ref;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("reference_body"), std::string::npos) << e.what();
+  }
+  // Bad requests write nothing.
+  pipeline::DatasetOptions bad = o;
+  bad.output = root / "bad";
+  bad.reference_body = "body_999";
+  EXPECT_THROW(pipeline::run_drape_dataset(bad), InputError);
+  bad.reference_body = ref;
+  bad.from_scratch = true;
+  EXPECT_THROW(pipeline::run_drape_dataset(bad), InputError);
+  EXPECT_FALSE(fs::exists(bad.output));
   fs::remove_all(root);
 }
 

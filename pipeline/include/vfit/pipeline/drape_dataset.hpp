@@ -54,6 +54,10 @@ struct DatasetOptions {
   /// Sew and drape every body from scratch (the old way; chaotic in the body) instead of by
   /// shape continuation from the reference drape (sim/continuation.hpp, the default).
   bool from_scratch = false;
+  /// The body the reference drape is made on: the id of a body of the dataset, or empty for the
+  /// model's default body. Part of the folder's identity (garment.json): every drape of a folder
+  /// continues from the same reference.
+  std::string reference_body;
   sim::DrapeOptions drape;
 };
 
@@ -84,10 +88,13 @@ struct DatasetRun {
 };
 
 /// The reference drape of a dataset folder: read from `<dir>/reference/` when present (the
-/// folder's garment.json already pins the garment, resolution and schedule), else made on the
-/// model's default body and written there.
+/// folder's garment.json already pins the garment, resolution, schedule and reference body), else
+/// made on the reference body and written there. `bodies` and `reference_body`: the body dataset
+/// and the id of the reference body in it (DatasetOptions::reference_body); empty: the model's
+/// default body. A cached reference made on another body is refused (InputError).
 sim::DrapeReference dataset_reference(const std::filesystem::path& dir, const sim::Garment& garment,
-                                      const sim::DrapeOptions& options);
+                                      const sim::DrapeOptions& options, const std::filesystem::path& bodies = {},
+                                      const std::string& reference_body = {});
 
 /// Drapes every body of the shard that has no record yet. `progress(done, total, record)` is
 /// called once before the first drape with `record == nullptr` and `done` = the bodies already
