@@ -43,18 +43,10 @@ std::string fmt(const char* f, double v) {
 
 using Entry = pipeline::Table1Entry;
 
-/// Front render of a body alone or with a garment, framed on a common 2 m box.
+/// A body alone or with a garment, framed on the common box (render::body_view).
 render::Image view(const TriMesh& body, const TriMesh* garment, const std::vector<render::Rgb>& colors, int w, int h,
                    render::View v = render::View::Front) {
-  render::RenderOptions ro;
-  ro.width = w;
-  ro.height = h;
-  ro.view = v;
-  ro.box_min = Eigen::Vector3d(-0.5, -0.02, -0.5);
-  ro.box_max = Eigen::Vector3d(0.5, 1.85, 0.5);
-  std::vector<render::RenderItem> items = {{&body, {222, 190, 170}, {}}};
-  if (garment) items.push_back({garment, {70, 110, 190}, colors});
-  return render::render(items, ro);
+  return render::body_view(body, garment, colors, w, h, v);
 }
 
 void write_figures(const std::vector<Entry>& main, const fs::path& dir, std::vector<std::string>& written) {

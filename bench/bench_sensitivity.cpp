@@ -8,7 +8,7 @@
 //
 //   build/bench/bench_sensitivity --bodies out/bodies --pattern patterns/dress.json --size M
 //       --edge-cm 5 [--from-scratch] [--only body_038,body_055] [--json out/sensitivity.json]
-//       [--drapes out/table1/drapes/dress-M] [--local [--local-settle-s S]] [--second-reference ID]
+//       [--drapes out/table1/drapes/dress-M] [--local [--local-settle-s S]] [--second-reference ID [--png F]]
 // With --drapes (a `vfit dataset` folder of the same garment, size and meshing), the dataset's
 // cached reference drape and its drapes of the test bodies are the unperturbed drapes (as the
 // dataset's bodies, read from their meshes), so only the three variants are draped.
@@ -20,7 +20,8 @@
 // --second-reference ID measures the dependence on the reference instead: every body's drape
 // continued from the reference (as above) against its drape continued from a reference drape on
 // body ID of the dataset; the mean difference field over the bodies is the systematic part (the
-// same for every body, learnable), what is left each body's own (which folds its path chose).
+// same for every body, learnable), what is left each body's own (which folds its path chose);
+// --png F draws the body whose own difference is largest (both drapes, the difference map).
 // The model knobs (--compression, --friction, --dt, --slip-speed, --rest-speed,
 // --no-equilibrium, --eq-tol, --eq-iters) change the drape of every variant and of the
 // reference, to study where the noise comes from; --dump DIR keeps every drape (.npy) to look at.
@@ -32,6 +33,8 @@
 #include "vfit/core/paths.hpp"
 #include "vfit/pipeline/drape_dataset.hpp"
 #include "vfit/sim/continuation.hpp"
+#include "vfit/render/image.hpp"
+#include "vfit/render/renderer.hpp"
 
 #include <CLI/CLI.hpp>
 #include <tbb/parallel_for.h>
@@ -107,6 +110,10 @@ int main(int argc, char** argv) {
                  "reference dependence instead: drape every body continued from the reference (as above) and from a "
                  "reference drape on this dataset body, and compare the two (their mean difference over the bodies, the "
                  "systematic part, and each body's difference less it)");
+  std::string png;
+  app.add_option("--png", png,
+                 "with --second-reference: a picture of the body whose own difference is largest: its drape from each reference "
+                 "and their difference as a colour map (0–20 mm), front and side");
   app.add_option("--eq-tol", eq_tol, "static finish tolerance, share of a vertex's weight")->capture_default_str();
   app.add_option("--eq-iters", eq_iters, "static finish: most Newton iterations")->capture_default_str();
   app.add_option("--dump", dump,
@@ -167,7 +174,8 @@ int main(int argc, char** argv) {
     std::printf("reference drape on %s ...\n", second_reference.c_str());
     std::fflush(stdout);
     const sim::DrapeReference ref2 = sim::make_drape_reference(g, body::body_shape(body::load_dataset_body(bodies, *it)), opt);
-    std::vector<RowMatrixX3d> diff(recs.size());
+    std::vector<RowMatrixX3d> diff(recs.size()), second(recs.size());
+    std::vector<RowMatrixX3d> skins(recs.size());
     tbb::task_arena arena2(threads);
     arena2.execute([&] {
       tbb::parallel_for(0, static_cast<int>(recs.size()), 1, [&](int k) {
@@ -180,7 +188,9 @@ int main(int argc, char** argv) {
         } else {
           X1 = sim::drape_from(g, *ref, b.skin, opt).garment.V;
         }
-        diff[k] = X1 - sim::drape_from(g, ref2, b.skin, opt).garment.V;
+        second[k] = sim::drape_from(g, ref2, b.skin, opt).garment.V;
+        diff[k] = X1 - second[k];
+        skins[k] = b.skin.V;
       });
     });
     // The systematic part (the same for every body: the reference's own folds carried along) and the
@@ -204,6 +214,33 @@ int main(int argc, char** argv) {
     }
     const double shared_mm = 1000 * shared.rowwise().norm().mean();
     std::printf("| **all** | **%.2f / %.1f** | shared part %.2f mm | **%.2f** |\n", mean, max, shared_mm, rest);
+    if (!png.empty()) {
+      size_t worst = 0;
+      double worst_own = -1;
+      for (size_t k = 0; k < diff.size(); ++k) {
+        const double own = (diff[k] - shared).rowwise().norm().mean();
+        if (own > worst_own) {
+          worst_own = own;
+          worst = k;
+        }
+      }
+      const TriMesh skin{skins[worst], body::BodyModel::shipped().faces()};
+      const TriMesh first{second[worst] + diff[worst], g.welded_faces}, other{second[worst], g.welded_faces};
+      const Eigen::VectorXd d = diff[worst].rowwise().norm();
+      const auto colors = render::colormap(d, 0.02);
+      std::vector<render::SheetCell> c(1);
+      c[0].images = {render::body_view(skin, &first, {}, 260, 480), render::body_view(skin, &other, {}, 260, 480),
+                     render::body_view(skin, &other, colors, 260, 480),
+                     render::body_view(skin, &other, colors, 260, 480, render::View::Side), render::colour_bar(480, 20, "mm")};
+      char label[256];
+      std::snprintf(label, sizeof label,
+                    "%s: from the default body's reference | from %s's | difference front | side (mean %.1f mm, %.1f mm beyond the "
+                    "part every body shares)",
+                    recs[worst].id.c_str(), second_reference.c_str(), 1000 * d.mean(), 1000 * worst_own);
+      c[0].label = label;
+      render::write_png(png, render::contact_sheet(c, 1, g.pattern.garment + " " + size + ": two valid PBS drapes of one body"));
+      std::printf("wrote %s\n", png.c_str());
+    }
     j["all"] = {{"mean_mm", mean}, {"max_mm", max}, {"shared_mean_mm", shared_mm}, {"own_mean_mm", rest}};
     if (!json_out.empty()) write_json_atomic(json_out, j);
     return 0;

@@ -11,8 +11,8 @@
 #   bench/reference_check.sh [--from out/table1] [--reference-body body_013] [-j 2] [-o DIR]
 # --from is a bench/table1.sh output folder (its bodies/, drapes/ and rules/, 5 cm meshes);
 # writes DIR (default <from>-ref-<body>/): bodies/ (the test bodies and the reference body),
-# drapes/<garment>-<size>/, fit_<garment>.json and reference_<garment>-<size>.json. About 4
-# minutes on 2 cores.
+# drapes/<garment>-<size>/, fit_<garment>.json, reference_<garment>-<size>.json and
+# two_drapes_<garment>-<size>.png (the body whose two drapes differ most). About 3 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VFIT=${VFIT:-build/apps/vfit}
@@ -79,6 +79,6 @@ for gs in "tshirt XL" "dress M"; do
   set -- $gs
   echo "== garment change between the two references' drapes, $1 $2 =="
   "$SENS" --bodies "$FROM/bodies" --pattern "patterns/$1.json" --size "$2" --edge-cm 5 --drapes "$FROM/drapes/$1-$2" \
-    --second-reference "$REF" -j "$JOBS" --json "$OUT/reference_$1-$2.json" | tail -1
+    --second-reference "$REF" -j "$JOBS" --json "$OUT/reference_$1-$2.json" --png "$OUT/two_drapes_$1-$2.png" | tail -2
 done
 echo "reference_check.sh: finished in $(( $(date +%s) - start )) s; figures in $OUT/"

@@ -99,6 +99,19 @@ Image render(const std::vector<RenderItem>& items, const RenderOptions& opt) {
   return img;
 }
 
+Image body_view(const TriMesh& body, const TriMesh* garment, const std::vector<Rgb>& garment_colors, int width, int height,
+                View view) {
+  RenderOptions ro;
+  ro.width = width;
+  ro.height = height;
+  ro.view = view;
+  ro.box_min = Eigen::Vector3d(-0.5, -0.02, -0.5);
+  ro.box_max = Eigen::Vector3d(0.5, 1.85, 0.5);
+  std::vector<RenderItem> items = {{&body, {222, 190, 170}, {}}};
+  if (garment) items.push_back({garment, {70, 110, 190}, garment_colors});
+  return render(items, ro);
+}
+
 std::vector<Rgb> colormap(const Eigen::VectorXd& values, double vmax) {
   std::vector<Rgb> out(values.size());
   for (Eigen::Index i = 0; i < values.size(); ++i) {

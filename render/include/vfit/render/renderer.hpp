@@ -31,6 +31,12 @@ struct RenderOptions {
 /// Renders the items; throws Error if no OSMesa context can be created.
 Image render(const std::vector<RenderItem>& items, const RenderOptions& options);
 
+/// A body alone or with a garment (optionally coloured per vertex), in vfit's skin and cloth
+/// colours, framed on one fixed box around a standing body (x, z in ±0.5 m, y from −0.02 to
+/// 1.85 m), so that renders of different bodies and garments line up side by side.
+Image body_view(const TriMesh& body, const TriMesh* garment, const std::vector<Rgb>& garment_colors, int width, int height,
+                View view = View::Front);
+
 /// A blue→red colour map of `values` over [0, vmax].
 std::vector<Rgb> colormap(const Eigen::VectorXd& values, double vmax);
 
