@@ -239,6 +239,9 @@ int main(int argc, char** argv) {
                     recs[worst].id.c_str(), second_reference.c_str(), 1000 * d.mean(), 1000 * worst_own);
       c[0].label = label;
       render::write_png(png, render::contact_sheet(c, 1, g.pattern.garment + " " + size + ": two valid PBS drapes of one body"));
+      write_sidecar(png, {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"body", recs[worst].id},
+                          {"bodies", bodies}, {"second_reference", second_reference}, {"mean_mm", 1000 * d.mean()},
+                          {"own_mean_mm", 1000 * worst_own}, {"colour_scale_mm", 20}, {"seed", nullptr}});
       std::printf("wrote %s\n", png.c_str());
     }
     j["all"] = {{"mean_mm", mean}, {"max_mm", max}, {"shared_mean_mm", shared_mm}, {"own_mean_mm", rest}};
