@@ -43,12 +43,6 @@ std::string fmt(const char* f, double v) {
 
 using Entry = pipeline::Table1Entry;
 
-/// A body alone or with a garment, framed on the common box (render::body_view).
-render::Image view(const TriMesh& body, const TriMesh* garment, const std::vector<render::Rgb>& colors, int w, int h,
-                   render::View v = render::View::Front) {
-  return render::body_view(body, garment, colors, w, h, v);
-}
-
 void write_figures(const std::vector<Entry>& main, const fs::path& dir, std::vector<std::string>& written) {
   // Figure 3: 6 test bodies (two per class where possible): body, learned T-shirt, learned dress.
   const RowMatrixX3i& BF = body::BodyModel::shipped().faces();
@@ -79,9 +73,9 @@ void write_figures(const std::vector<Entry>& main, const fs::path& dir, std::vec
         if (e.data.rows[k].id != id) continue;
         cls = e.data.rows[k].size_class;
         const TriMesh body{e.data.body(k), BF};
-        if (cell.images.empty()) cell.images.push_back(view(body, nullptr, {}, 180, 330));
+        if (cell.images.empty()) cell.images.push_back(render::body_view(body, nullptr, {}, 180, 330));
         const TriMesh g{refiners[m].refine(body.V, e.rule.predict(body.V)).garment, e.rule.garment_faces};
-        cell.images.push_back(view(body, &g, {}, 180, 330));
+        cell.images.push_back(render::body_view(body, &g, {}, 180, 330));
       }
     }
     cell.label = id + " (" + cls + "): body, learned " + main[0].label + (main.size() > 1 ? ", learned " + main[1].label : "");
@@ -103,8 +97,8 @@ void write_figures(const std::vector<Entry>& main, const fs::path& dir, std::vec
     Eigen::VectorXd err = (learned.V - pbs.V).rowwise().norm();
     const auto colors = render::colormap(err, 0.02);
     std::vector<render::SheetCell> c(1);
-    c[0].images = {view(body, &pbs, {}, 260, 480), view(body, &learned, {}, 260, 480), view(body, &learned, colors, 260, 480),
-                   view(body, &learned, colors, 260, 480, render::View::Side)};
+    c[0].images = {render::body_view(body, &pbs, {}, 260, 480), render::body_view(body, &learned, {}, 260, 480), render::body_view(body, &learned, colors, 260, 480),
+                   render::body_view(body, &learned, colors, 260, 480, render::View::Side)};
     c[0].label = e.data.rows[k].id + ": PBS | learned | error front | error side (blue 0 mm - red >= 20 mm; mean " +
                  fmt("%.1f", 1000 * err.mean()) + " mm)";
     const fs::path f = dir / ("error_map_" + e.rule.garment + "-" + e.rule.size + ".png");

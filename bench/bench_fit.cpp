@@ -58,6 +58,12 @@ int main(int argc, char** argv) {
       for (const auto& s : rules.sizes) data2.push_back(pipeline::read_drape_dataset(std::filesystem::path(second_dir) / (garment + "-" + s)));
     int second_n = 0, second_agree = 0, second_learned = 0;
     const std::filesystem::path bodies = data[0].garment.at("bodies").get<std::string>();
+    // A body's row in a dataset (−1: not there).
+    auto row_of = [](const pipeline::DrapeDataset& d, const std::string& id) {
+      for (size_t k = 0; k < d.rows.size(); ++k)
+        if (d.rows[k].id == id) return static_cast<int>(k);
+      return -1;
+    };
     // Bodies usable in every size's dataset, of the split.
     std::vector<std::string> ids;
     std::vector<std::vector<int>> row;  // per body, its row in each size's dataset
@@ -66,9 +72,7 @@ int main(int argc, char** argv) {
       if (split != "all" && r0.split != split) continue;
       std::vector<int> rr = {static_cast<int>(i)};
       for (size_t s = 1; s < data.size(); ++s) {
-        int found = -1;
-        for (size_t k = 0; k < data[s].rows.size(); ++k)
-          if (data[s].rows[k].id == r0.id) found = static_cast<int>(k);
+        const int found = row_of(data[s], r0.id);
         if (found < 0) break;
         rr.push_back(found);
       }
@@ -125,13 +129,9 @@ int main(int argc, char** argv) {
         std::vector<fit::SizeFit> pbs2(rules.sizes.size());
         bool all = true;
         for (size_t s = 0; s < rules.sizes.size() && all; ++s) {
-          int found = -1;
-          for (size_t k = 0; k < data2[s].rows.size(); ++k)
-            if (data2[s].rows[k].id == ids[b]) found = static_cast<int>(k);
-          if (found < 0) {
-            all = false;
-            break;
-          }
+          const int found = row_of(data2[s], ids[b]);
+          all = found >= 0;
+          if (!all) break;
           pbs2[s].size = rules.sizes[s];
           pbs2[s].stretch_limit_pct = pbs[s].stretch_limit_pct;
           pbs2[s].fit = m.measure(data2[s].drape(found), rules.rules[s].garment_faces, rules.rules[s].garment_rest);

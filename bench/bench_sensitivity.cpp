@@ -14,7 +14,7 @@
 // dataset's bodies, read from their meshes), so only the three variants are draped.
 // --local measures the drape's local smoothness instead: each body's drape (as above) becomes the
 // reference of a continuation onto the body itself and onto its variants with no morph steps and
-// no settling (only the static finish; --settle-s S settles S s first), and the variants' drapes
+// no settling (only the static finish; --local-settle-s S settles S s first), and the variants' drapes
 // are compared with the body's own: how the equilibrium moves with the body from a rest state
 // beside it, without the long morph from the default body.
 // --second-reference ID measures the dependence on the reference instead: every body's drape
@@ -161,6 +161,27 @@ int main(int argc, char** argv) {
   auto drape = [&](const body::Body& b) {
     return from_scratch ? sim::drape(g, body::body_shape(b), opt) : sim::drape_from(g, *ref, b.skin, opt);
   };
+  // With --drapes, the body as the dataset draped it (its mesh) and the dataset's drape of it
+  // (none where the dataset has no usable drape of it); else the body built from its sliders.
+  auto test_body = [&](const body::BodyRecord& rec) {
+    return drapes.empty() ? body::BodyModel::shipped().build(rec.params) : body::load_dataset_body(bodies, rec);
+  };
+  auto stored_drape = [&](const body::BodyRecord& rec) -> std::optional<RowMatrixX3d> {
+    const std::filesystem::path stored = std::filesystem::path(drapes) / "drapes" / (rec.id + ".npy");
+    if (drapes.empty() || !std::filesystem::exists(stored)) return std::nullopt;
+    const auto a = read_npy_f64(stored);
+    RowMatrixX3d X = Eigen::Map<const RowMatrixX3d>(a.data.data(), static_cast<Eigen::Index>(a.shape.at(0)), 3);
+    if (X.rows() != g.welded_vertices()) {
+      std::fprintf(stderr, "bench_sensitivity: %s has %lld vertices, the garment %d: another meshing\n", stored.c_str(),
+                   static_cast<long long>(X.rows()), g.welded_vertices());
+      std::exit(2);
+    }
+    return X;
+  };
+  if (!png.empty() && second_reference.empty()) {
+    std::fprintf(stderr, "bench_sensitivity: --png draws the --second-reference comparison; give --second-reference\n");
+    return 2;
+  }
   if (!second_reference.empty()) {
     if (from_scratch || local) {
       std::fprintf(stderr, "bench_sensitivity: --second-reference compares continued drapes; drop --from-scratch / --local\n");
@@ -174,22 +195,15 @@ int main(int argc, char** argv) {
     std::printf("reference drape on %s ...\n", second_reference.c_str());
     std::fflush(stdout);
     const sim::DrapeReference ref2 = sim::make_drape_reference(g, body::body_shape(body::load_dataset_body(bodies, *it)), opt);
-    std::vector<RowMatrixX3d> diff(recs.size()), second(recs.size());
-    std::vector<RowMatrixX3d> skins(recs.size());
+    std::vector<RowMatrixX3d> diff(recs.size()), second(recs.size()), skins(recs.size());
     tbb::task_arena arena2(threads);
     arena2.execute([&] {
       tbb::parallel_for(0, static_cast<int>(recs.size()), 1, [&](int k) {
-        const body::Body b = drapes.empty() ? body::BodyModel::shipped().build(recs[k].params) : body::load_dataset_body(bodies, recs[k]);
-        RowMatrixX3d X1;
-        const std::filesystem::path stored = std::filesystem::path(drapes) / "drapes" / (recs[k].id + ".npy");
-        if (!drapes.empty() && std::filesystem::exists(stored)) {
-          const auto a = read_npy_f64(stored);
-          X1 = Eigen::Map<const RowMatrixX3d>(a.data.data(), static_cast<Eigen::Index>(a.shape.at(0)), 3);
-        } else {
-          X1 = sim::drape_from(g, *ref, b.skin, opt).garment.V;
-        }
+        const body::Body b = test_body(recs[k]);
+        const auto stored = stored_drape(recs[k]);
+        const RowMatrixX3d first = stored ? *stored : sim::drape_from(g, *ref, b.skin, opt).garment.V;
         second[k] = sim::drape_from(g, ref2, b.skin, opt).garment.V;
-        diff[k] = X1 - second[k];
+        diff[k] = first - second[k];
         skins[k] = b.skin.V;
       });
     });
@@ -201,10 +215,11 @@ int main(int argc, char** argv) {
     nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"second_reference", second_reference},
                         {"bodies", nlohmann::json::array()}};
     double mean = 0, max = 0, rest = 0;
+    std::vector<double> own(diff.size());  // each body's own difference, m
     for (size_t k = 0; k < diff.size(); ++k) {
       const Eigen::VectorXd d = diff[k].rowwise().norm();
       const Eigen::RowVector3d t = diff[k].colwise().mean();
-      const double r = (diff[k] - shared).rowwise().norm().mean();
+      const double r = own[k] = (diff[k] - shared).rowwise().norm().mean();
       std::printf("| %s | %.2f / %.1f | %.2f, %.2f, %.2f | %.2f |\n", recs[k].id.c_str(), 1000 * d.mean(), 1000 * d.maxCoeff(), 1000 * t.x(),
                   1000 * t.y(), 1000 * t.z(), 1000 * r);
       j["bodies"].push_back({{"id", recs[k].id}, {"mean_mm", 1000 * d.mean()}, {"max_mm", 1000 * d.maxCoeff()}, {"own_mean_mm", 1000 * r}});
@@ -215,15 +230,8 @@ int main(int argc, char** argv) {
     const double shared_mm = 1000 * shared.rowwise().norm().mean();
     std::printf("| **all** | **%.2f / %.1f** | shared part %.2f mm | **%.2f** |\n", mean, max, shared_mm, rest);
     if (!png.empty()) {
-      size_t worst = 0;
-      double worst_own = -1;
-      for (size_t k = 0; k < diff.size(); ++k) {
-        const double own = (diff[k] - shared).rowwise().norm().mean();
-        if (own > worst_own) {
-          worst_own = own;
-          worst = k;
-        }
-      }
+      const auto worst = static_cast<size_t>(std::max_element(own.begin(), own.end()) - own.begin());
+      const double worst_own = own[worst];
       const TriMesh skin{skins[worst], body::BodyModel::shipped().faces()};
       const TriMesh first{second[worst] + diff[worst], g.welded_faces}, other{second[worst], g.welded_faces};
       const Eigen::VectorXd d = diff[worst].rowwise().norm();
@@ -266,23 +274,15 @@ int main(int argc, char** argv) {
   arena.execute([&] {
     tbb::parallel_for(0, static_cast<int>(recs.size()), 1, [&](int k) {
       const auto& rec = recs[k];
-      // With --drapes, the body as the dataset draped it (its mesh) and the dataset's drape of it.
-      const body::Body b = drapes.empty() ? body::BodyModel::shipped().build(rec.params) : body::load_dataset_body(bodies, rec);
+      const body::Body b = test_body(rec);
       body::BodyParams nudged = rec.params;
       nudged.weight += nudge;
       const Eigen::Vector3d dx1(1e-5, 0, 0), dx2(5e-4, 0, 0);
       sim::DrapeResult d0;
-      const std::filesystem::path stored = std::filesystem::path(drapes) / "drapes" / (rec.id + ".npy");
-      if (!drapes.empty() && std::filesystem::exists(stored)) {
-        const auto a = read_npy_f64(stored);
-        d0.garment.V = Eigen::Map<const RowMatrixX3d>(a.data.data(), static_cast<Eigen::Index>(a.shape.at(0)), 3);
+      if (auto X = stored_drape(rec)) {
+        d0.garment.V = std::move(*X);
         d0.converged = true;  // the dataset lists only usable drapes' positions
         d0.wall_time = 0;
-        if (d0.garment.V.rows() != g.welded_vertices()) {
-          std::fprintf(stderr, "bench_sensitivity: %s has %lld vertices, the garment %d: another meshing\n", stored.c_str(),
-                       static_cast<long long>(d0.garment.V.rows()), g.welded_vertices());
-          std::exit(2);
-        }
       } else {
         d0 = drape(b);
       }

@@ -16,7 +16,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -193,6 +192,14 @@ std::string md_table(const std::vector<DrapeRecord>& rows) {
 namespace {
 /// The reference sidecar's "body" of a reference made on the model's default body.
 constexpr const char* kDefaultReferenceBody = "BodyParams{} (the model's default female body)";
+
+/// Body `id` of a body dataset's manifest; throws InputError naming the manifest and `option`.
+const body::BodyRecord& manifest_body(const body::BodyDataset& manifest, const fs::path& bodies, const std::string& id,
+                                      const std::string& option) {
+  for (const auto& b : manifest.bodies)
+    if (b.id == id) return b;
+  throw InputError(bodies / "manifest.json", option + " " + id + ": no such body in the manifest");
+}
 }  // namespace
 
 sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& garment, const sim::DrapeOptions& opt,
@@ -203,12 +210,7 @@ sim::DrapeReference dataset_reference(const fs::path& dir, const sim::Garment& g
   if (reference_body.empty()) {
     ref_body = body::BodyModel::shipped().build({});
   } else {
-    const body::BodyDataset manifest = body::read_body_manifest(bodies);
-    const auto it = std::find_if(manifest.bodies.begin(), manifest.bodies.end(),
-                                 [&](const body::BodyRecord& r) { return r.id == reference_body; });
-    if (it == manifest.bodies.end())
-      throw InputError(bodies / "manifest.json", "--reference-body " + reference_body + ": no such body in the manifest");
-    ref_body = body::load_dataset_body(bodies, *it);
+    ref_body = body::load_dataset_body(bodies, manifest_body(body::read_body_manifest(bodies), bodies, reference_body, "--reference-body"));
   }
   if (fs::exists(npy) && fs::exists(side)) {
     const auto cached = read_json(side);
@@ -282,16 +284,10 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
   // Bad --only and --reference-body ids are refused before anything is written.
   if (!opt.reference_body.empty()) {
     if (opt.from_scratch) throw InputError("--reference-body continues every drape from a reference; drop --from-scratch");
-    bool found = false;
-    for (const auto& b : manifest.bodies) found |= b.id == opt.reference_body;
-    if (!found) throw InputError(opt.bodies / "manifest.json", "--reference-body " + opt.reference_body + ": no such body in the manifest");
+    manifest_body(manifest, opt.bodies, opt.reference_body, "--reference-body");
   }
   const std::set<std::string> only(opt.only.begin(), opt.only.end());
-  for (const auto& id : only) {
-    bool found = false;
-    for (const auto& b : manifest.bodies) found |= b.id == id;
-    if (!found) throw InputError(opt.bodies / "manifest.json", "--only " + id + ": no such body in the manifest");
-  }
+  for (const auto& id : only) manifest_body(manifest, opt.bodies, id, "--only");
   // One run per shard of this folder (shards of one dataset may share it).
   const FolderLock lock(opt.output, "vfit dataset",
                         opt.shards > 1 ? ".vfit-lock-shard-" + std::to_string(opt.shard) + "-of-" + std::to_string(opt.shards) : ".vfit-lock");
