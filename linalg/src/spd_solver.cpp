@@ -3,10 +3,110 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
+#include <algorithm>
+#include <atomic>
+#include <deque>
+#include <mutex>
+#include <vector>
+
 namespace vfit::linalg {
 
 namespace {
-using Llt = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+using LltBase = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+
+/// The symbolic analyses (fill-reducing ordering, elimination tree, supernodes) of recent
+/// sparsity patterns, shared by every solver of the process. A dataset drapes one garment mesh
+/// on many bodies, and each drape's simulator has the same matrix pattern: CHOLMOD's analysis
+/// (AMD, then METIS when AMD fills in much: 0.78 s for the 104,520-unknown full-resolution
+/// T-shirt XL, 7 % of its drape) is then done once, and every later solver starts from a copy of
+/// it. The analysis is deterministic, so a copy factorises exactly as a fresh analysis would.
+/// Patterns are compared in full (dimension, column starts, row indices), not by a hash.
+class SymbolicCache {
+public:
+  static SymbolicCache& instance() {
+    static SymbolicCache cache;
+    return cache;
+  }
+  SymbolicCache(const SymbolicCache&) = delete;
+  SymbolicCache& operator=(const SymbolicCache&) = delete;
+  ~SymbolicCache() {
+    for (auto& e : m_entries) cholmod_free_factor(&e.factor, &m_common);
+    cholmod_finish(&m_common);
+  }
+
+  /// A copy (allocated through `common`) of the cached analysis of A's pattern, or null.
+  cholmod_factor* find(const Eigen::SparseMatrix<double>& A, cholmod_common& common) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    for (const auto& e : m_entries)
+      if (same_pattern(e, A)) {
+        ++m_hits;
+        return cholmod_copy_factor(e.factor, &common);
+      }
+    return nullptr;
+  }
+  /// Keeps a copy of `factor` (a symbolic analysis of A's pattern), dropping the oldest beyond
+  /// kCapacity patterns.
+  void store(const Eigen::SparseMatrix<double>& A, const cholmod_factor* factor) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    for (const auto& e : m_entries)
+      if (same_pattern(e, A)) return;
+    Entry e;
+    e.n = A.rows();
+    e.outer.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+    e.inner.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+    e.factor = cholmod_copy_factor(const_cast<cholmod_factor*>(factor), &m_common);
+    if (!e.factor) return;
+    m_entries.push_back(std::move(e));
+    if (m_entries.size() > kCapacity) {
+      cholmod_free_factor(&m_entries.front().factor, &m_common);
+      m_entries.pop_front();
+    }
+  }
+  long hits() const { return m_hits.load(); }
+
+private:
+  static constexpr size_t kCapacity = 4;
+  struct Entry {
+    Eigen::Index n = 0;
+    std::vector<int> outer, inner;
+    cholmod_factor* factor = nullptr;
+  };
+  SymbolicCache() {
+    cholmod_start(&m_common);
+    m_common.print = 0;
+  }
+  static bool same_pattern(const Entry& e, const Eigen::SparseMatrix<double>& A) {
+    return e.n == A.rows() && A.isCompressed() && static_cast<Eigen::Index>(e.inner.size()) == A.nonZeros() &&
+           std::equal(e.outer.begin(), e.outer.end(), A.outerIndexPtr()) &&
+           std::equal(e.inner.begin(), e.inner.end(), A.innerIndexPtr());
+  }
+  std::mutex m_mutex;
+  cholmod_common m_common;
+  std::deque<Entry> m_entries;
+  std::atomic<long> m_hits{0};
+};
+
+/// CHOLMOD's supernodal LLᵀ (through Eigen) whose symbolic analysis goes through SymbolicCache.
+class Llt : public LltBase {
+public:
+  void analyze_shared(const Eigen::SparseMatrix<double>& A) {
+    if (!A.isCompressed()) {
+      analyzePattern(A);
+      return;
+    }
+    if (cholmod_factor* L = SymbolicCache::instance().find(A, cholmod())) {
+      if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &cholmod());
+      m_cholmodFactor = L;
+      m_isInitialized = true;
+      m_info = Eigen::Success;
+      m_analysisIsOk = true;
+      m_factorizationIsOk = false;
+      return;
+    }
+    analyzePattern(A);
+    if (m_analysisIsOk && m_cholmodFactor) SymbolicCache::instance().store(A, m_cholmodFactor);
+  }
+};
 
 /// An Eigen preconditioner that applies a (possibly outdated) Cholesky factorisation.
 class FactorPreconditioner {
@@ -60,7 +160,7 @@ void SpdSolver::analyze(const Eigen::SparseMatrix<double>& A) {
   else if (m_impl->kind == SolverKind::CholmodSimplicial)
     m_impl->simplicial.analyzePattern(A);
   else
-    m_impl->llt.analyzePattern(A);
+    m_impl->llt.analyze_shared(A);
   m_impl->analyzed = true;
 }
 
@@ -150,5 +250,7 @@ bool SpdSolver::analyzed() const { return m_impl->analyzed; }
 SolverKind SpdSolver::kind() const { return m_impl->kind; }
 int SpdSolver::last_iterations() const { return m_impl->iterations; }
 int SpdSolver::factorizations() const { return m_impl->factorizations; }
+
+long shared_analyses() { return SymbolicCache::instance().hits(); }
 
 }  // namespace vfit::linalg

@@ -150,6 +150,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   r.sewing.simulated_time = sim.time();
   r.sewing.wall_time = std::chrono::duration<double>(Clock::now() - t_morph).count();
   r.sewing.rollbacks = sim.rollbacks();
+  r.sewing.timers = sim.timers();  // the simulator's timers start at the morph
   r.draping = settle(sim, opt.continuation.settle_time, opt.rest, [&](const ClothStepper& s) {
     if (frame) frame("settling", s);
     return true;

@@ -81,3 +81,62 @@ TEST(SpdSolver, AMatrixThatIsNotPositiveDefiniteIsAStatus) {
     EXPECT_EQ(solver.factorizations(), 1);
   }
 }
+
+namespace {
+/// A 2D grid Laplacian (5-point, n × n nodes) plus `shift` on the diagonal, with the nodes
+/// numbered through `order` (a permutation of 0..n²−1): the same nonzero count for every order,
+/// a different pattern for most.
+Eigen::SparseMatrix<double> grid(int n, double shift, const std::vector<int>& order) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [&](int i, int j) { return order[static_cast<size_t>(i * n + j)]; };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      t.emplace_back(id(i, j), id(i, j), 4.0 + shift);
+      if (i + 1 < n) {
+        t.emplace_back(id(i, j), id(i + 1, j), -1.0);
+        t.emplace_back(id(i + 1, j), id(i, j), -1.0);
+      }
+      if (j + 1 < n) {
+        t.emplace_back(id(i, j), id(i, j + 1), -1.0);
+        t.emplace_back(id(i, j + 1), id(i, j), -1.0);
+      }
+    }
+  Eigen::SparseMatrix<double> A(n * n, n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+}  // namespace
+
+// A second supernodal solver of a pattern already analysed starts from a copy of that analysis
+// (SpdSolver's shared analyses): it factorises and solves bit for bit as the first does, new
+// values of the pattern included; a pattern with the same size and nonzero count but other
+// positions is analysed anew and solved right.
+TEST(SpdSolver, ASecondSolverOfTheSamePatternSharesItsAnalysisAndGivesTheSameAnswer) {
+  const int n = 30;
+  std::vector<int> natural(n * n), reversed(n * n);
+  for (int k = 0; k < n * n; ++k) natural[k] = k, reversed[k] = n * n - 1 - k;
+  std::swap(reversed[0], reversed[n * n / 2]);  // not the natural pattern mirrored onto itself
+  const Eigen::SparseMatrix<double> A = grid(n, 0.1, natural), A2 = grid(n, 2.0, natural);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n * n, -1, 1);
+  SpdSolver first(SolverKind::Cholmod);
+  ASSERT_TRUE(first.factorize(A));
+  const Eigen::VectorXd x1 = first.solve(b);
+  const long before = shared_analyses();
+  SpdSolver second(SolverKind::Cholmod);
+  second.analyze(A);
+  EXPECT_EQ(shared_analyses(), before + 1);
+  ASSERT_TRUE(second.factorize(A));
+  EXPECT_EQ((second.solve(b) - x1).cwiseAbs().maxCoeff(), 0.0);  // the same factor, bit for bit
+  EXPECT_LT((A * x1 - b).norm(), 1e-10 * b.norm());
+  ASSERT_TRUE(first.factorize(A2));
+  ASSERT_TRUE(second.factorize(A2));
+  EXPECT_EQ((second.solve(b) - first.solve(b)).cwiseAbs().maxCoeff(), 0.0);
+  // Another pattern of the same dimension and nonzero count: not taken for the first.
+  const Eigen::SparseMatrix<double> P = grid(n, 0.1, reversed);
+  ASSERT_EQ(P.nonZeros(), A.nonZeros());
+  const long before_other = shared_analyses();
+  SpdSolver other(SolverKind::Cholmod);
+  ASSERT_TRUE(other.factorize(P));
+  EXPECT_EQ(shared_analyses(), before_other);
+  EXPECT_LT((P * other.solve(b) - b).norm(), 1e-10 * b.norm());
+}

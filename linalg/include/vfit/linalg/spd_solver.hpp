@@ -4,7 +4,9 @@
 /// or simplicial Cholesky via Eigen's CholmodSupport) or conjugate gradients, behind a pimpl so
 /// that headers stay backend-free. The symbolic analysis is done once per sparsity pattern (the
 /// first factorisation does it if analyze() was not called); each numeric factorisation reuses
-/// it; a failed factorisation is a status, not an exception, on these hot paths. Used by the
+/// it, and the supernodal solvers of one process share it: a solver analysing a pattern that an
+/// earlier one analysed (the same garment mesh draped on another body) starts from a copy of that
+/// analysis, which factorises exactly as its own would (see shared_analyses()); a failed factorisation is a status, not an exception, on these hot paths. Used by the
 /// implicit integrator and the static solve (sim), the projective integrator (sim) and the
 /// penetration removal (refine).
 #include <Eigen/Sparse>
@@ -56,5 +58,9 @@ private:
   static bool factorize_now(Impl& impl, const Eigen::SparseMatrix<double>& A);
   std::unique_ptr<Impl> m_impl;
 };
+
+/// How many supernodal analyses so far were copies of an earlier solver's analysis of the same
+/// pattern instead of being done anew (the four most recent patterns of the process are kept).
+long shared_analyses();
 
 }  // namespace vfit::linalg
