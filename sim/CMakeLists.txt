@@ -10,6 +10,7 @@ add_library(vfit_sim
   src/continuation.cpp
   src/energies.cpp
   src/drape.cpp
+  src/drape_coefficient.cpp
   src/fabric.cpp
   src/garment.cpp
   src/garment_upsampling.cpp

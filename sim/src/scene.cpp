@@ -96,8 +96,9 @@ TriMesh make_cylinder(const Eigen::Vector3d& c0, double r, double hgt) {
   return m;
 }
 
-Scene load_scene(const fs::path& file) {
-  const json doc = read_json(file);
+Scene load_scene(const fs::path& file) { return scene_from_json(read_json(file), file); }
+
+Scene scene_from_json(const json& doc, const fs::path& file) {
   const JsonFields j(doc, file);
   Scene s;
   const JsonFields c = j.at("cloth");
@@ -131,6 +132,7 @@ Scene load_scene(const fs::path& file) {
   }
   s.start = s.rest;
   if (type != "obj") s.start.col(1).array() += c.number("height", -1e3, 1e3, 1.0, "m");
+  const Eigen::VectorXd flat_y = s.start.col(1);  // the heights before any jitter
   if (j.has("perturbation")) {
     // Seeded uniform jitter of the start along y: the imperfections that let a real specimen
     // buckle (a perfectly flat disc on a perfectly round support has no preferred fold).
@@ -176,11 +178,16 @@ Scene load_scene(const fs::path& file) {
   }
   if (j.has("clamp_radius")) {
     // The clamping top disc of ISO 9073-9: every cloth vertex within this horizontal distance
-    // of the cloth's centre is held (the specimen is pressed flat between the two discs).
+    // of the cloth's centre is held, flat: the specimen is pressed between the two discs, so the
+    // start's jitter does not apply there (held at jittered heights, the clamped springs were
+    // strained up to 38 % at 4 mm edges).
     const double r = j.at("clamp_radius").number(1e-4, 100.0, "m");
     const Eigen::RowVector3d centre = s.rest.colwise().mean();
     for (int i = 0; i < s.rest.rows(); ++i)
-      if (std::hypot(s.rest(i, 0) - centre.x(), s.rest(i, 2) - centre.z()) <= r) s.pinned.push_back(i);
+      if (std::hypot(s.rest(i, 0) - centre.x(), s.rest(i, 2) - centre.z()) <= r) {
+        s.pinned.push_back(i);
+        s.start(i, 1) = flat_y[i];
+      }
   }
   if (j.has("pin")) {
     const JsonFields pin = j.at("pin");

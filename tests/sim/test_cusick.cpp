@@ -1,4 +1,5 @@
 #include "vfit/sim/cloth_sim.hpp"
+#include "vfit/sim/drape_coefficient.hpp"
 #include "vfit/sim/scene.hpp"
 #include "vfit/sim/sim_loop.hpp"
 
@@ -13,31 +14,6 @@ using namespace vfit;
 using namespace vfit::sim;
 
 namespace {
-/// Area (m²) of the vertical shadow of a mesh: the union of its triangles projected on the x–z
-/// plane, rasterised at 1 mm.
-double shadow_area(const TriMesh& m) {
-  constexpr double res = 0.001, half = 0.2;
-  const int n = static_cast<int>(2 * half / res);
-  std::vector<char> grid(static_cast<size_t>(n) * n, 0);
-  for (int f = 0; f < m.num_faces(); ++f) {
-    Eigen::Vector2d p[3];
-    for (int k = 0; k < 3; ++k) p[k] = {m.V(m.F(f, k), 0), m.V(m.F(f, k), 2)};
-    const double den = (p[1] - p[2]).y() * (p[0] - p[2]).x() + (p[2] - p[1]).x() * (p[0] - p[2]).y();
-    if (std::abs(den) < 1e-16) continue;
-    const Eigen::Vector2d lo = p[0].cwiseMin(p[1]).cwiseMin(p[2]), hi = p[0].cwiseMax(p[1]).cwiseMax(p[2]);
-    for (int ix = std::max(0, int((lo.x() + half) / res)); ix <= std::min(n - 1, int((hi.x() + half) / res)); ++ix)
-      for (int iz = std::max(0, int((lo.y() + half) / res)); iz <= std::min(n - 1, int((hi.y() + half) / res)); ++iz) {
-        const Eigen::Vector2d q((ix + 0.5) * res - half, (iz + 0.5) * res - half);
-        const double a = ((p[1] - p[2]).y() * (q - p[2]).x() + (p[2] - p[1]).x() * (q - p[2]).y()) / den;
-        const double b = ((p[2] - p[0]).y() * (q - p[2]).x() + (p[0] - p[2]).x() * (q - p[2]).y()) / den;
-        if (a >= 0 && b >= 0 && a + b <= 1) grid[static_cast<size_t>(ix) * n + iz] = 1;
-      }
-  }
-  double count = 0;
-  for (char c : grid) count += c;
-  return count * res * res;
-}
-
 struct CusickResult {
   double dc = 0;
   Eigen::VectorXd strain;  ///< per spring, (l − L)/L at rest
@@ -77,19 +53,18 @@ CusickResult run_cusick(const std::string& scene_name, const Eigen::Matrix3d& R 
     const Spring& sp = sim.model().springs[e];
     out.strain(static_cast<Eigen::Index>(e)) = (X.row(sp.i) - X.row(sp.j)).norm() / sp.rest - 1;
   }
-  const double a_disc = M_PI * 0.09 * 0.09, a_specimen = M_PI * 0.15 * 0.15;
-  out.dc = (shadow_area(TriMesh{X, s.faces}) - a_disc) / (a_specimen - a_disc);
+  out.dc = drape_coefficient(TriMesh{X, s.faces});
   std::printf("[ cusick   ] %s: drape coefficient %.1f %%, max strain %.2f %%\n", scene_name.c_str(), 100 * out.dc,
               100 * out.strain.maxCoeff());
   return out;
 }
-double drape_coefficient(const std::string& scene_name) { return run_cusick(scene_name).dc; }
+double scene_dc(const std::string& scene_name) { return run_cusick(scene_name).dc; }
 }  // namespace
 
 // ISO 9073-9 / BS 5058 (shared/REFERENCE.md): DC from 0 (limp) to 1 (stiff); knits drape lower than
 // shirting wovens; the test has low repeatability, so bands, not values.
 TEST(Cusick, KnitDrapesBelowWovenWithinPlausibleBands) {
-  const double knit = drape_coefficient("cusick_knit.json"), woven = drape_coefficient("cusick_woven.json");
+  const double knit = scene_dc("cusick_knit.json"), woven = scene_dc("cusick_woven.json");
   EXPECT_LT(knit, woven);
   EXPECT_GT(knit, 0.15);
   EXPECT_LT(knit, 0.80);
@@ -127,4 +102,42 @@ TEST(Cusick, ShadowOfAFlatDiscIsItsArea) {
   RowMatrixX3i F;
   make_disc(0.15, 0.02, V, F);
   EXPECT_NEAR(shadow_area(TriMesh{V, F}), M_PI * 0.15 * 0.15, 0.01 * M_PI * 0.15 * 0.15);
+  // A specimen that stays flat has DC 1; one that falls straight down (its shadow the support's) 0.
+  EXPECT_NEAR(drape_coefficient(TriMesh{V, F}), 1.0, 0.01);
+  RowMatrixX3d D;
+  RowMatrixX3i G;
+  make_disc(0.09, 0.01, D, G);
+  EXPECT_NEAR(drape_coefficient(TriMesh{D, G}), 0.0, 0.01);
+  // Tilting the flat disc by 60° about x halves its shadow's extent along z: DC of an ellipse.
+  const double c = std::cos(M_PI / 3), sn = std::sin(M_PI / 3);
+  RowMatrixX3d T = V;
+  T.col(1) = sn * V.col(2);
+  T.col(2) = c * V.col(2);
+  const double a = M_PI * 0.15 * 0.15 * c, a0 = M_PI * 0.09 * 0.09;
+  EXPECT_NEAR(drape_coefficient(TriMesh{T, F}), (a - a0) / (M_PI * 0.15 * 0.15 - a0), 0.01);
+}
+
+// Nodes: a specimen whose rim rises and falls k times round the circle has k folds; a flat disc
+// or a uniformly hanging one has none; a ripple under the prominence does not count.
+TEST(Cusick, NodesCountTheFoldsRoundTheRim) {
+  RowMatrixX3d V;
+  RowMatrixX3i F;
+  make_disc(0.15, 0.01, V, F);
+  EXPECT_EQ(drape_nodes(TriMesh{V, F}), 0);
+  for (int k : {4, 6, 9}) {
+    for (double amplitude : {0.02, 0.002}) {
+      // Squeeze the annulus beyond the support radially by a profile with k lobes.
+      RowMatrixX3d W = V;
+      for (Eigen::Index i = 0; i < V.rows(); ++i) {
+        const double r = std::hypot(V(i, 0), V(i, 2));
+        if (r <= 0.09) continue;
+        const double t = std::atan2(V(i, 2), V(i, 0));
+        const double scale = (0.09 + (r - 0.09) * (0.6 + amplitude / 0.06 * std::cos(k * t + 0.3))) / r;
+        W(i, 0) *= scale;
+        W(i, 2) *= scale;
+        W(i, 1) -= (r - 0.09);  // hanging
+      }
+      EXPECT_EQ(drape_nodes(TriMesh{W, F}), amplitude > 0.01 ? k : 0) << k << " lobes of " << amplitude << " m";
+    }
+  }
 }

@@ -24,6 +24,8 @@
 #include "vfit/sim/cloth_sim.hpp"
 #include "vfit/sim/sim_loop.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <memory>
 
@@ -44,6 +46,9 @@ struct Scene {
 
 /// Throws InputError naming the file and key for a malformed scene.
 Scene load_scene(const std::filesystem::path& file);
+/// The same from a parsed document; `file` names it in messages and anchors relative paths
+/// (e.g. a scene file read and then varied, as bench_cusick varies the edge length).
+Scene scene_from_json(const nlohmann::json& doc, const std::filesystem::path& file);
 /// A horizontal rectangle (w along x, d along z) or disc meshed with CGAL at `edge_length`.
 void make_rectangle(double w, double d, double edge_length, RowMatrixX3d& V, RowMatrixX3i& F);
 void make_disc(double radius, double edge_length, RowMatrixX3d& V, RowMatrixX3i& F);
