@@ -78,14 +78,24 @@ std::shared_ptr<const BodySurface> BodyProximity::surface(const RowMatrixX3d& B)
   auto s = std::make_shared<BodySurface>();
   s->V = B;
   s->N = vertex_normals(B, m_faces);
-  // How far the triangles around each vertex rise above or sink below its tangent plane.
+  // How far the triangles around each vertex rise above or sink below its tangent plane: the
+  // largest |(u − v)·n_v| over the corners u of v's faces, gathered face by face (each face's
+  // corners read once; the vertex's own corner adds 0).
   s->radius = Eigen::VectorXd::Zero(B.rows());
-  for (int v = 0; v < B.rows(); ++v) {
-    const Eigen::RowVector3d b = B.row(v), n = s->N.row(v);
-    double r = 0;
-    for (int f : m_vertex_faces[v])
-      for (int k = 0; k < 3; ++k) r = std::max(r, std::abs((B.row(m_faces(f, k)) - b).dot(n)));
-    s->radius[v] = r;
+  const double* P = B.data();
+  const double* Nv = s->N.data();
+  double* R = s->radius.data();
+  for (Eigen::Index f = 0; f < m_faces.rows(); ++f) {
+    const int c[3] = {m_faces(f, 0), m_faces(f, 1), m_faces(f, 2)};
+    for (int k = 0; k < 3; ++k) {
+      const double* pv = P + 3 * c[k];
+      const double* nv = Nv + 3 * c[k];
+      for (int o = 1; o < 3; ++o) {
+        const double* pu = P + 3 * c[(k + o) % 3];
+        const double h = std::abs((pu[0] - pv[0]) * nv[0] + (pu[1] - pv[1]) * nv[1] + (pu[2] - pv[2]) * nv[2]);
+        if (h > R[c[k]]) R[c[k]] = h;
+      }
+    }
   }
   return s;
 }
