@@ -16,6 +16,7 @@ using namespace vfit::sim;
 namespace {
 struct CusickResult {
   double dc = 0;
+  int nodes = 0;           ///< folds round the rim (drape_nodes)
   Eigen::VectorXd strain;  ///< per spring, (l − L)/L at rest
   int springs_along_z = 0, springs_along_x = 0;  ///< springs whose rest edge is within 10° of z / x
   double mean_k_along_z = 0, mean_k_along_x = 0;  ///< N/m
@@ -26,8 +27,9 @@ struct CusickResult {
 /// `rest_R` additionally rotates the rest shape alone (the cloth's material frame: a cloth
 /// whose rest shape lies in x–y but starts horizontal).
 CusickResult run_cusick(const std::string& scene_name, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity(),
-                        const Eigen::Matrix3d& rest_R = Eigen::Matrix3d::Identity()) {
+                        const Eigen::Matrix3d& rest_R = Eigen::Matrix3d::Identity(), double compression = -1) {
   Scene s = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes" / scene_name);
+  if (compression > 0) s.fabric.compression = compression;
   const RowMatrixX3d rest = s.rest * (R * rest_R).transpose(), start = s.start * R.transpose();
   const RowMatrixX3d grain = s.grain * (R * rest_R).transpose();
   TriMesh support = make_cylinder(Eigen::Vector3d(0, 0.5, 0), 0.09, 0.5);
@@ -54,8 +56,9 @@ CusickResult run_cusick(const std::string& scene_name, const Eigen::Matrix3d& R 
     out.strain(static_cast<Eigen::Index>(e)) = (X.row(sp.i) - X.row(sp.j)).norm() / sp.rest - 1;
   }
   out.dc = drape_coefficient(TriMesh{X, s.faces});
-  std::printf("[ cusick   ] %s: drape coefficient %.1f %%, max strain %.2f %%\n", scene_name.c_str(), 100 * out.dc,
-              100 * out.strain.maxCoeff());
+  out.nodes = drape_nodes(TriMesh{X, s.faces});
+  std::printf("[ cusick   ] %s: drape coefficient %.1f %%, %d nodes, max strain %.2f %%\n", scene_name.c_str(), 100 * out.dc,
+              out.nodes, 100 * out.strain.maxCoeff());
   return out;
 }
 double scene_dc(const std::string& scene_name) { return run_cusick(scene_name).dc; }
@@ -70,6 +73,20 @@ TEST(Cusick, KnitDrapesBelowWovenWithinPlausibleBands) {
   EXPECT_LT(knit, 0.80);
   EXPECT_GT(woven, 0.35);
   EXPECT_LT(woven, 0.95);
+}
+
+// Folds: a specimen that cannot shorten in-plane (the knit with its compressive stiffness equal to
+// its tension) must buckle into nodes round the rim, as real fabric does (commonly 4–10 in a
+// 30 cm Cusick test); measured 7 at the scene's 12 mm edges, 8 at 6 mm (bench_cusick). No folds
+// (a cloth that hangs as a smooth cone, or stays flat) or a rim crumpled into many tiny ones would
+// mean the bending, the gravity or the contact is wrong. (The shipped knit's soft compression, 0.1 %,
+// lets the rim shorten instead: 0 nodes, README "Cusick".)
+TEST(Cusick, ASpecimenThatCannotShortenInPlaneFoldsIntoNodes) {
+  const CusickResult r = run_cusick("cusick_knit.json", Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity(), 1.0);
+  EXPECT_GE(r.nodes, 4);
+  EXPECT_LE(r.nodes, 12);
+  EXPECT_GT(r.dc, 0.3);
+  EXPECT_LT(r.dc, 0.9);
 }
 
 // The material frame: the springs of a cloth depend on its rest shape and grain only, not on
