@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The simulator's validation report (issue 13 item 5), against independent numbers: the Cusick
+# drape test (ISO 9073-9 geometry) for both fabrics at 12 / 6 / 5 / 4 mm edges — drape
+# coefficient, folds (nodes), strain — and the cloth-on-sphere scene (1 m sheet, 64² vertices;
+# 128² too with --full) — lowest point, centre of mass, strain, penetrations, wall time — each
+# beside issue 13's target. The closed-form checks (free fall, a hanging chain, a pinned sheet,
+# the rolled sheet's bending energy) are tests: `ctest --test-dir build -R "ClothSim|Static|Energies"`.
+#
+#   bench/validation.sh [-o DIR] [--full]
+# Writes DIR (default out/validation/): validation.md (the report) with its sidecar
+# validation.md.json (revision, date, machine, options), cusick.json. About 1 minute
+# (--full: 2 minutes more for the 128² sheet), one thread per run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+VFIT=${VFIT:-build/apps/vfit}
+CUSICK=${CUSICK:-build/bench/bench_cusick}
+SPHERE=${SPHERE:-build/bench/bench_sphere}
+OUT=out/validation
+FULL=0
+. scripts/options.sh
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -o) value "$@"; OUT=$2; shift ;;
+    --full) FULL=1 ;;
+    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
+    *) echo "validation.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+[ -x "$VFIT" ] && [ -x "$CUSICK" ] && [ -x "$SPHERE" ] ||
+  { echo "validation.sh: build vfit, bench_cusick and bench_sphere first (scripts/build.sh)" >&2; exit 1; }
+mkdir -p "$OUT"
+start=$(date +%s)
+tmp=$(mktemp -d "$OUT/.validation.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+SIZES=(64)
+[ "$FULL" = 1 ] && SIZES=(64 128)
+echo "== Cusick drape test (bench_cusick) =="
+"$CUSICK" --json "$tmp/cusick.json" | tee "$tmp/cusick.md"
+echo "== cloth on a sphere (bench_sphere --n ${SIZES[*]}) =="
+"$SPHERE" --n "${SIZES[@]}" | tee "$tmp/sphere.md"
+revision=$("$VFIT" --version | head -1)
+machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+{
+  echo "# Simulator validation"
+  echo
+  echo "$revision, $(date -u +%Y-%m-%dT%H:%MZ), $machine; one thread per run."
+  echo
+  echo "## Cusick drape test (ISO 9073-9: 30 cm specimen, 18 cm support and top discs)"
+  echo
+  echo "Target (issue 13): each fabric within its published band (no band cited yet: the tests"
+  echo "ask knit below woven, knit 15–80 %, woven 35–95 %), resolution-independent within ±0.03"
+  echo "from 6 to 4 mm edges. Real fabric hangs in folds (nodes) round the rim."
+  echo
+  grep '^|' "$tmp/cusick.md"
+  echo
+  grep 'spans' "$tmp/cusick.md" | sed 's/^/- /'
+  echo
+  echo "## Cloth on a sphere (1 m sheet 0.4 m above a 0.3 m sphere, 0.2 kg/m², 1000 N/m per link, friction 0.5, 3 s)"
+  echo
+  echo "Target (issue 13): strain ≤ 2 %, 0 vertices inside, wall ≤ 1 s (64²) and ≤ 4 s (128²) on one core."
+  echo
+  grep '^|' "$tmp/sphere.md"
+} > "$tmp/validation.md"
+"${PY:-/usr/bin/python3}" - "$tmp/validation.md.json" "$revision" "$FULL" <<'PY'
+import json, sys, datetime
+out, revision, full = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
+json.dump({"files": ["validation.md", "cusick.json"], "vfit": revision, "created": datetime.datetime.utcnow().isoformat() + "Z",
+           "cusick": {"scenes": ["sim/scenes/cusick_knit.json", "sim/scenes/cusick_woven.json"], "edges_mm": [12, 6, 5, 4]},
+           "sphere": {"grids": [64, 128] if full else [64], "dt_s": 1 / 60, "duration_s": 3.0}}, open(out, "w"), indent=1)
+PY
+mv "$tmp/cusick.json" "$OUT/cusick.json"
+mv "$tmp/validation.md.json" "$OUT/validation.md.json"
+mv "$tmp/validation.md" "$OUT/validation.md"
+echo "validation.sh: wrote $OUT/validation.md in $(( $(date +%s) - start )) s"
