@@ -25,17 +25,14 @@ void add_sim_command(CLI::App& app) {
   cmd->add_option("--frames", a->frames, "folder for intermediate frames (frame_NNNN.ply, every 0.1 s)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
-    sim::Scene scene = sim::load_scene(a->scene);
-    sim::ClothModel model = sim::make_cloth_model(scene.rest, scene.faces, scene.grain, scene.fabric);
-    std::vector<const sim::Collider*> colliders;
-    for (const auto& o : scene.obstacles) colliders.push_back(o.get());
-    sim::ClothSimulator simulator(std::move(model), scene.start, colliders, scene.options);
-    for (int p : scene.pinned) simulator.pin(p);
-    if (!scene.stop_at_rest) scene.rule.rest_speed = -1;
-    ProgressBar bar("simulating", static_cast<long>(scene.rule.max_time * 1000), !a->quiet);
+    const sim::Scene scene = sim::load_scene(a->scene);
+    const auto sim_ptr = sim::make_simulator(scene);
+    sim::ClothSimulator& simulator = *sim_ptr;
+    const sim::RestRule rule = sim::run_rule(scene);
+    ProgressBar bar("simulating", static_cast<long>(rule.max_time * 1000), !a->quiet);
     FrameWriter frames(a->frames);
     long shown = 0;
-    const auto stats = sim::run_to_rest(simulator, scene.rule, [&](const sim::ClothStepper& s) {
+    const auto stats = sim::run_to_rest(simulator, rule, [&](const sim::ClothStepper& s) {
       const long now = static_cast<long>(s.time() * 1000);  // ms of simulated time
       bar.advance(now - shown);
       shown = now;

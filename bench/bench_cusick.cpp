@@ -45,15 +45,11 @@ int main(int argc, char** argv) {
       for (double e : edges_mm) {
         nlohmann::json d = doc;
         d["cloth"]["edge_length"] = e / 1000;
-        Scene s = scene_from_json(d, file);
-        ClothModel model = make_cloth_model(s.rest, s.faces, s.grain, s.fabric);
-        std::vector<const Collider*> colliders;
-        for (const auto& o : s.obstacles) colliders.push_back(o.get());
+        const Scene s = scene_from_json(d, file);
         const auto t0 = std::chrono::steady_clock::now();
-        ClothSimulator sim(std::move(model), s.start, colliders, s.options);
-        for (int p : s.pinned) sim.pin(p);
-        if (!s.stop_at_rest) s.rule.rest_speed = -1;
-        const RunStats stats = run_to_rest(sim, s.rule);
+        const auto sim_ptr = make_simulator(s);
+        ClothSimulator& sim = *sim_ptr;
+        const RunStats stats = run_to_rest(sim, run_rule(s));
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const TriMesh cloth{sim.positions(), s.faces};
         const double dc = drape_coefficient(cloth);

@@ -98,6 +98,20 @@ TriMesh make_cylinder(const Eigen::Vector3d& c0, double r, double hgt) {
 
 Scene load_scene(const fs::path& file) { return scene_from_json(read_json(file), file); }
 
+std::unique_ptr<ClothSimulator> make_simulator(const Scene& s) {
+  std::vector<const Collider*> colliders;
+  for (const auto& o : s.obstacles) colliders.push_back(o.get());
+  auto sim = std::make_unique<ClothSimulator>(make_cloth_model(s.rest, s.faces, s.grain, s.fabric), s.start, colliders, s.options);
+  for (int p : s.pinned) sim->pin(p);
+  return sim;
+}
+
+RestRule run_rule(const Scene& s) {
+  RestRule rule = s.rule;
+  if (!s.stop_at_rest) rule.rest_speed = -1;
+  return rule;
+}
+
 Scene scene_from_json(const json& doc, const fs::path& file) {
   const JsonFields j(doc, file);
   Scene s;

@@ -241,7 +241,9 @@ TEST(Continuation, RestartedFromItsOwnRestADrapeMovesSmoothlyWithTheBody) {
     body_moved[k] = (bn.skin.V - b.skin.V).rowwise().norm().mean();
     const Eigen::VectorXd d = (e.garment.V - e0.garment.V).rowwise().norm();
     moved[k] = d.mean();
-    if (k == 0) EXPECT_LT(d.maxCoeff(), 5e-4) << rec.id << ": largest garment change for the small nudge, m";
+    if (k == 0) {
+      EXPECT_LT(d.maxCoeff(), 5e-4) << rec.id << ": largest garment change for the small nudge, m";
+    }
   }
   std::printf("%s: body moved %.5f / %.5f mm, garment %.5f / %.5f mm (nudges 5e-4 / 5e-3)\n", rec.id.c_str(), 1e3 * body_moved[0],
               1e3 * body_moved[1], 1e3 * moved[0], 1e3 * moved[1]);

@@ -6,8 +6,8 @@
 /// first factorisation does it if analyze() was not called); each numeric factorisation reuses
 /// it, and the supernodal solvers of one process share it: a solver analysing a pattern that an
 /// earlier one analysed (the same garment mesh draped on another body) starts from a copy of that
-/// analysis, which factorises exactly as its own would (see shared_analyses()); a failed factorisation is a status, not an exception, on these hot paths. Used by the
-/// implicit integrator and the static solve (sim), the projective integrator (sim) and the
+/// analysis, which factorises exactly as its own would (see shared_analyses()). A failed
+/// factorisation is a status, not an exception, on these hot paths. Used by the implicit integrator and the static solve (sim), the projective integrator (sim) and the
 /// penetration removal (refine).
 #include <Eigen/Sparse>
 

@@ -49,6 +49,12 @@ Scene load_scene(const std::filesystem::path& file);
 /// The same from a parsed document; `file` names it in messages and anchors relative paths
 /// (e.g. a scene file read and then varied, as bench_cusick varies the edge length).
 Scene scene_from_json(const nlohmann::json& doc, const std::filesystem::path& file);
+/// The scene's simulator: its cloth model (rest shape, grain, fabric), start, obstacles (`scene`
+/// must outlive it) and pinned vertices.
+std::unique_ptr<ClothSimulator> make_simulator(const Scene& scene);
+/// The rest rule the scene runs under: its own, with the rest test off when it runs its whole
+/// duration (`"stop_at_rest": false`).
+RestRule run_rule(const Scene& scene);
 /// A horizontal rectangle (w along x, d along z) or disc meshed with CGAL at `edge_length`.
 void make_rectangle(double w, double d, double edge_length, RowMatrixX3d& V, RowMatrixX3i& F);
 void make_disc(double radius, double edge_length, RowMatrixX3d& V, RowMatrixX3i& F);
