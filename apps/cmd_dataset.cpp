@@ -81,6 +81,9 @@ void add_dataset_command(CLI::App& app) {
                 "cloth self-contact after the sewing (vertex-triangle repulsion, 2 mm thickness; sim/self_contact.hpp)");
   cmd->add_flag("--crossing-filter", a->opt.drape.sim.crossing_filter,
                 "experimental: after each step, hold back the vertices of triangle pairs that newly cross (SimOptions::crossing_filter; with --self-contact)");
+  cmd->add_flag("--direct-solve", [a](std::int64_t) { a->opt.drape.fine_bending_solve = sim::BendingSolve::Direct; },
+                "the fine relaxation of a coarse-to-fine drape factorises its steps' own matrix instead of their sparser "
+                "majorant (DrapeOptions::fine_bending_solve: the same equilibria, a cheaper factorisation); for comparisons");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   CLI::App* merge = cmd->add_subcommand("merge", "Join shard folders (or re-assemble one) into positions.npy & co.");
   merge->add_option("inputs", a->merge_inputs, "shard folders")->required()->check(CLI::ExistingDirectory);

@@ -42,6 +42,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   int iterations = 20;
   app.add_option("--iterations", iterations, "local/global iterations per step (projective; --solver applies to newton only)")->capture_default_str();
+  std::string bending = "direct";
+  app.add_option("--bending-solve", bending,
+                 "newton with cholmod (SimOptions::bending_solve): direct: the step's matrix factorised; preconditioned: CG on it "
+                 "preconditioned by the factor of its sparser majorant (the same step); majorant: the majorant as the step's matrix")
+      ->check(CLI::IsMember({"direct", "preconditioned", "majorant"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   set_blas_threads(1);
   std::printf("| grid | vertices | lowest point m | centre of mass y m | max strain %% | inside sphere | steps (rolled back) | wall s | assembly / factorisation / solve / collision s |\n"
@@ -78,6 +84,7 @@ int main(int argc, char** argv) {
     o.friction = 0.5;
     o.damping = 0.5;
     o.dt = dt;
+    o.bending_solve = bending == "preconditioned" ? BendingSolve::Preconditioned : bending == "majorant" ? BendingSolve::Majorant : BendingSolve::Direct;
     o.solver = solver == "simplicial" ? SolverKind::CholmodSimplicial
                : solver == "pcg"      ? SolverKind::Pcg
                : solver == "lagged"   ? SolverKind::LaggedCholmod

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <atomic>
 #include <deque>
+#include <limits>
+#include <stdexcept>
 #include <mutex>
 #include <vector>
 
@@ -106,6 +108,7 @@ public:
     analyzePattern(A);
     if (m_analysisIsOk && m_cholmodFactor) SymbolicCache::instance().store(A, m_cholmodFactor);
   }
+  bool analyzed() const { return m_analysisIsOk; }
 };
 
 /// An Eigen preconditioner that applies a (possibly outdated) Cholesky factorisation.
@@ -139,6 +142,11 @@ struct SpdSolver::Impl {
   bool analyzed = false, stale = true;
   mutable int iterations = 0;
   int factorizations = 0;
+  // SolverKind::Preconditioned: CG on A with the factor of P, and A's own factorisation for
+  // the rare solve where CG does not reach the tolerance.
+  mutable Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, FactorPreconditioner> preconditioned;
+  mutable Llt direct;
+  mutable int fallbacks = 0;
 };
 
 SpdSolver::SpdSolver(SolverKind kind, double tol) : m_impl(std::make_unique<Impl>()) {
@@ -171,8 +179,27 @@ bool SpdSolver::factorize(const Eigen::SparseMatrix<double>& A) {
   return I.ok;
 }
 
+bool SpdSolver::factorize(const Eigen::SparseMatrix<double>& A, const Eigen::SparseMatrix<double>& P) {
+  auto& I = *m_impl;
+  if (I.kind != SolverKind::Preconditioned) throw std::logic_error("SpdSolver::factorize(A, P) needs SolverKind::Preconditioned");
+  if (A.rows() != P.rows() || A.cols() != P.cols()) throw std::logic_error("SpdSolver::factorize(A, P): A and P differ in size");
+  if (!I.analyzed) analyze(P);
+  I.llt.factorize(P);
+  ++I.factorizations;
+  I.ok = I.llt.info() == Eigen::Success;
+  if (!I.ok) return false;
+  I.A = &A;
+  I.preconditioned.setTolerance(I.tolerance);
+  I.preconditioned.setMaxIterations(kMaxPreconditionedIterations);
+  I.preconditioned.compute(A);
+  I.preconditioned.preconditioner().llt = &I.llt;
+  return true;
+}
+
 bool SpdSolver::factorize_now(Impl& I, const Eigen::SparseMatrix<double>& A) {
   switch (I.kind) {
+    case SolverKind::Preconditioned:
+      throw std::logic_error("SolverKind::Preconditioned factorises with SpdSolver::factorize(A, P)");
     case SolverKind::Cholmod:
       I.llt.factorize(A);
       ++I.factorizations;
@@ -218,6 +245,19 @@ Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b, const Eigen::VectorXd
       I.iterations = static_cast<int>(I.cg.iterations());
       return x;
     }
+    case SolverKind::Preconditioned: {
+      Eigen::VectorXd x = warm ? Eigen::VectorXd(I.preconditioned.solveWithGuess(b, guess)) : Eigen::VectorXd(I.preconditioned.solve(b));
+      I.iterations = static_cast<int>(I.preconditioned.iterations());
+      if (I.preconditioned.info() != Eigen::Success) {
+        // Not within the tolerance: factorise A itself (its pattern analysed once, or shared).
+        if (!I.direct.analyzed()) I.direct.analyze_shared(*I.A);
+        I.direct.factorize(*I.A);
+        ++I.fallbacks;
+        if (I.direct.info() != Eigen::Success) return Eigen::VectorXd::Constant(b.size(), std::numeric_limits<double>::quiet_NaN());
+        x = I.direct.solve(b);
+      }
+      return x;
+    }
     case SolverKind::LaggedCholmod: {
       Eigen::VectorXd x = I.lagged.solve(b);
       I.iterations = static_cast<int>(I.lagged.iterations());
@@ -250,6 +290,7 @@ bool SpdSolver::analyzed() const { return m_impl->analyzed; }
 SolverKind SpdSolver::kind() const { return m_impl->kind; }
 int SpdSolver::last_iterations() const { return m_impl->iterations; }
 int SpdSolver::factorizations() const { return m_impl->factorizations; }
+int SpdSolver::fallbacks() const { return m_impl->fallbacks; }
 
 long shared_analyses() { return SymbolicCache::instance().hits(); }
 

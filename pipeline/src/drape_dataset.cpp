@@ -107,7 +107,10 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
           {"accept_edges_through", g.value("accept_edges_through", -1)},
           {"rest", g.value("rest", nlohmann::json())}, {"mode", g.value("mode", std::string("from_scratch"))},
           {"continuation", g.value("continuation", nlohmann::json())}, {"welded", g.value("welded", false)},
-          {"self_contact", g.value("self_contact", false)}, {"crossing_filter", g.value("crossing_filter", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())}};
+          {"self_contact", g.value("self_contact", false)}, {"crossing_filter", g.value("crossing_filter", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())},
+          // Written only when the garment drapes coarse to fine; absent reads as direct (a folder
+          // made before the fine relaxation could factorise the majorant, or one without it).
+          {"fine_bending_solve", g.value("fine_bending_solve", std::string("direct"))}};
 }
 
 void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
@@ -269,6 +272,8 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"drape_options", sim::to_json(opt.drape)},  // every option, with units (not part of the identity)
                       {"seed", nullptr},
                       {"vfit_version", version_string()}};
+  if (sim::coarse_garment(garment, opt.drape))
+    g["fine_bending_solve"] = sim::to_json(opt.drape).at("fine_bending_solve");
   if (!opt.from_scratch) {
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},

@@ -71,13 +71,14 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, con
   return m;
 }
 
-std::vector<std::pair<int, int>> interaction_pairs(const ClothModel& m) {
+std::vector<std::pair<int, int>> interaction_pairs(const ClothModel& m, bool bending_wings) {
   std::vector<std::pair<int, int>> pairs;
   for (const auto& s : m.springs) pairs.emplace_back(s.i, s.j);
   for (const auto& s : m.stitches) pairs.emplace_back(s.i, s.j);
   for (const auto& b : m.bends)
     for (int a = 0; a < 4; ++a)
-      for (int c = a + 1; c < 4; ++c) pairs.emplace_back(b.v[a], b.v[c]);
+      for (int c = a + 1; c < 4; ++c)
+        if (bending_wings || a < 2) pairs.emplace_back(b.v[a], b.v[c]);
   return pairs;
 }
 

@@ -31,6 +31,14 @@ struct ClothSimulator::Assembly {
   std::vector<std::array<int, 10>> bend_blk;          // 4 diagonal + 6 off-diagonal blocks
   std::vector<int> diag_blk;
   Eigen::SparseMatrix<double> A;
+  // SimOptions::bending_solve other than Direct: the majorant P's pattern (the model's pairs without the
+  // bending wings), where each of its nonzeros lies in A's values, the bends whose wing block P
+  // leaves out, and P's constant part (the wings' |h²·K₂·K₃| on their diagonals) for `constant_h`.
+  std::unique_ptr<BlockSparsity> reduced;
+  Eigen::SparseMatrix<double> P;
+  std::vector<int> p_gather;
+  std::vector<int> p_wing_bends;
+  std::vector<double> p_constant;
   std::vector<double> constant_values;  // M(1 + hα) + h²·H_bend for `constant_h`
   double constant_h = -1, constant_alpha = -1;
   SpdSolver solver;
@@ -123,8 +131,37 @@ void ClothSimulator::build_pattern(const std::vector<std::pair<int, int>>& extra
     }
   }
   A.A = A.sparsity->pattern();
-  A.solver = SpdSolver(n > m_opt.pcg_above ? SolverKind::Pcg : m_opt.solver, m_opt.pcg_tolerance);
-  A.solver.analyze(A.A);
+  const SolverKind kind = n > m_opt.pcg_above ? SolverKind::Pcg : m_opt.solver;
+  A.reduced.reset();
+  A.p_gather.clear();
+  A.p_wing_bends.clear();
+  if (m_opt.bending_solve != BendingSolve::Direct && kind == SolverKind::Cholmod) {
+    auto reduced_pairs = interaction_pairs(m_model, false);
+    reduced_pairs.insert(reduced_pairs.end(), extra.begin(), extra.end());
+    A.reduced = std::make_unique<BlockSparsity>(n, reduced_pairs);
+    for (size_t e = 0; e < m_model.bends.size(); ++e)
+      if (A.reduced->block(m_model.bends[e].v[2], m_model.bends[e].v[3]) < 0) A.p_wing_bends.push_back(static_cast<int>(e));
+    if (A.p_wing_bends.empty()) A.reduced.reset();  // no wing to leave out: factorise A itself
+  }
+  if (A.reduced) {
+    // P's lower-triangle pattern is a subset of A's: gather each nonzero's place in A, column by
+    // column (row indices sorted in both).
+    A.P = A.reduced->pattern();
+    A.p_gather.resize(static_cast<size_t>(A.P.nonZeros()));
+    for (Eigen::Index c = 0; c < A.P.outerSize(); ++c) {
+      Eigen::Index k = A.A.outerIndexPtr()[c];
+      for (Eigen::Index q = A.P.outerIndexPtr()[c]; q < A.P.outerIndexPtr()[c + 1]; ++q) {
+        while (A.A.innerIndexPtr()[k] != A.P.innerIndexPtr()[q]) ++k;
+        A.p_gather[static_cast<size_t>(q)] = static_cast<int>(k);
+      }
+    }
+    A.solver = m_opt.bending_solve == BendingSolve::Preconditioned ? SpdSolver(SolverKind::Preconditioned, m_opt.majorant_tolerance)
+                                                                     : SpdSolver(SolverKind::Cholmod);
+    A.solver.analyze(A.P);
+  } else {
+    A.solver = SpdSolver(kind, m_opt.pcg_tolerance);
+    A.solver.analyze(A.A);
+  }
   A.constant_h = -1;  // the constant part is laid out on the pattern
   A.last_y.resize(0);
 }
@@ -309,6 +346,18 @@ void ClothSimulator::assemble_constant(double h) {
       for (int a = 0; a < 4; ++a) A.sparsity->add(A.constant_values, A.bend_blk[e][a], h * h * b.K(a) * b.K(a) * Eigen::Matrix3d::Identity());
       for (int a = 0; a < 4; ++a)
         for (int c = a + 1; c < 4; ++c) A.sparsity->add(A.constant_values, A.bend_blk[e][k++], h * h * b.K(a) * b.K(c) * Eigen::Matrix3d::Identity());
+    }
+    if (A.reduced) {
+      // P = A − (the wing blocks it leaves out) + their diagonal majorants: each left-out block
+      // w·I (w = h²·K₂·K₃) of a bend becomes |w|·I on both wings' diagonal blocks, and
+      // |w|·(e₂ ∓ e₃)(e₂ ∓ e₃)ᵀ ⊗ I, positive semi-definite, is what P adds to A.
+      A.p_constant.assign(static_cast<size_t>(A.P.nonZeros()), 0.0);
+      for (int e : A.p_wing_bends) {
+        const auto& b = m_model.bends[static_cast<size_t>(e)];
+        const Eigen::Matrix3d W = std::abs(h * h * b.K(2) * b.K(3)) * Eigen::Matrix3d::Identity();
+        A.reduced->add(A.p_constant, A.reduced->block(b.v[2], b.v[2]), W);
+        A.reduced->add(A.p_constant, A.reduced->block(b.v[3], b.v[3]), W);
+      }
     }
     A.constant_h = h;
     A.constant_alpha = alpha;
@@ -542,7 +591,15 @@ bool ClothSimulator::filter_pins(std::vector<double>& values, Eigen::VectorXd& b
 bool ClothSimulator::solve_velocity_change(const Eigen::VectorXd& b, Eigen::VectorXd& dv) {
   auto& A = *m_asm;
   const auto t_fac = Clock::now();
-  const bool ok = A.solver.factorize(A.A);
+  bool ok;
+  if (A.reduced) {
+    const double* a = A.A.valuePtr();
+    double* p = A.P.valuePtr();
+    for (size_t q = 0; q < A.p_gather.size(); ++q) p[q] = a[A.p_gather[q]] + A.p_constant[q];
+    ok = m_opt.bending_solve == BendingSolve::Preconditioned ? A.solver.factorize(A.A, A.P) : A.solver.factorize(A.P);
+  } else {
+    ok = A.solver.factorize(A.A);
+  }
   m_timers.factorization += seconds_since(t_fac);
   if (!ok) return false;
   const auto t_sol = Clock::now();

@@ -177,6 +177,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   DrapeOptions fopt = opt;
   fopt.sim.dt = opt.fine_dt;
   fopt.sim.contact_rate = opt.fine_contact_rate;
+  fopt.sim.bending_solve = opt.fine_bending_solve;
   ClothSimulator fine(fsewn.model, fsewn.gather(Xf), {collider.get()}, stepper_options(fopt, g.fabric));
   r.fine = settle(fine, opt.continuation.fine_settle_time, opt.fine_rest, [&](const ClothStepper& s) {
     if (frame) frame("fine", s);

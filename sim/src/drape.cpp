@@ -149,6 +149,7 @@ DrapeResult drape(const Garment& g, const BodyShape& b, const DrapeOptions& opt,
       DrapeOptions fopt = opt;
       fopt.sim.dt = opt.fine_dt;
       fopt.sim.contact_rate = opt.fine_contact_rate;
+      fopt.sim.bending_solve = opt.fine_bending_solve;
       const auto sim = continue_from(fopt, X, RowMatrixX3d::Zero(X.rows(), 3), t);
       r.fine = run_to_rest(*sim, opt.fine_rest, [&](const ClothStepper& s) {
         if (frame) frame("fine", s);
@@ -217,7 +218,9 @@ nlohmann::json to_json(const SimOptions& o) {
                      : o.solver == SolverKind::CholmodSimplicial ? "cholmod_simplicial"
                      : o.solver == SolverKind::Pcg               ? "pcg"
                                                                  : "lagged_cholmod"},
-          {"pcg_tolerance", o.pcg_tolerance}};
+          {"pcg_tolerance", o.pcg_tolerance},
+          {"bending_solve", o.bending_solve == BendingSolve::Direct ? "direct" : o.bending_solve == BendingSolve::Preconditioned ? "preconditioned" : "majorant"},
+          {"majorant_tolerance", o.majorant_tolerance}};
 }
 
 nlohmann::json to_json(const DrapeOptions& o) {
@@ -255,6 +258,7 @@ nlohmann::json to_json(const DrapeOptions& o) {
           {"fine_rest", to_json(o.fine_rest)},
           {"fine_dt_s", o.fine_dt},
           {"fine_contact_rate_per_s2", o.fine_contact_rate},
+          {"fine_bending_solve", o.fine_bending_solve == BendingSolve::Direct ? "direct" : o.fine_bending_solve == BendingSolve::Preconditioned ? "preconditioned" : "majorant"},
           {"continuation",
            {{"stages", c.stages},
             {"steps_per_stage", c.steps_per_stage},

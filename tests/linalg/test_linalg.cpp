@@ -7,7 +7,10 @@
 
 #include <Eigen/Dense>
 
+#include <cmath>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 using namespace vfit::linalg;
 
@@ -33,6 +36,7 @@ std::string name(SolverKind k) {
     case SolverKind::CholmodSimplicial: return "CholmodSimplicial";
     case SolverKind::Pcg: return "Pcg";
     case SolverKind::LaggedCholmod: return "LaggedCholmod";
+    case SolverKind::Preconditioned: return "Preconditioned";
   }
   return "?";
 }
@@ -139,4 +143,67 @@ TEST(SpdSolver, ASecondSolverOfTheSamePatternSharesItsAnalysisAndGivesTheSameAns
   ASSERT_TRUE(other.factorize(P));
   EXPECT_EQ(shared_analyses(), before_other);
   EXPECT_LT((P * other.solve(b) - b).norm(), 1e-10 * b.norm());
+}
+
+namespace {
+/// The 2D grid Laplacian plus `shift`, with couplings of strength ±c (alternating signs) between
+/// every node and its diagonal neighbour (i + 1, j + 1), as A; and P, the same without those
+/// couplings but with |c| added to both nodes' diagonals: P − A = Σ |c|·(e_a ∓ e_b)(e_a ∓ e_b)ᵀ,
+/// positive semi-definite (the majorant of SimOptions::bending_solve).
+std::pair<Eigen::SparseMatrix<double>, Eigen::SparseMatrix<double>> coupled_grid(int n, double shift, double c) {
+  std::vector<int> natural(static_cast<size_t>(n * n));
+  for (int k = 0; k < n * n; ++k) natural[static_cast<size_t>(k)] = k;
+  const Eigen::SparseMatrix<double> G = grid(n, shift, natural);
+  std::vector<Eigen::Triplet<double>> a, p;
+  for (int i = 0; i + 1 < n; ++i)
+    for (int j = 0; j + 1 < n; ++j) {
+      const int u = i * n + j, v = (i + 1) * n + j + 1;
+      const double w = (i + j) % 2 ? c : -c;
+      a.emplace_back(u, v, w);
+      a.emplace_back(v, u, w);
+      p.emplace_back(u, u, std::abs(w));
+      p.emplace_back(v, v, std::abs(w));
+    }
+  Eigen::SparseMatrix<double> C(n * n, n * n), D(n * n, n * n);
+  C.setFromTriplets(a.begin(), a.end());
+  D.setFromTriplets(p.begin(), p.end());
+  return {Eigen::SparseMatrix<double>(G + C), Eigen::SparseMatrix<double>(G + D)};
+}
+}  // namespace
+
+// SolverKind::Preconditioned: CG on A with the factor of its sparser majorant P solves A's
+// system to the tolerance in a few iterations; a preconditioner too poor for the tolerance within
+// kMaxPreconditionedIterations falls back to factorising A, with the right answer; the two
+// factorize() forms refuse the other kind's matrices.
+TEST(SpdSolver, APreconditionedSolveAnswersForTheExactMatrix) {
+  const int n = 30;
+  const auto [A, P] = coupled_grid(n, 0.1, 0.1);
+  ASSERT_LT(P.nonZeros(), A.nonZeros());
+  const Eigen::VectorXd x_true = Eigen::VectorXd::LinSpaced(n * n, -1, 2);
+  const Eigen::VectorXd b = A * x_true;
+  SpdSolver solver(SolverKind::Preconditioned, 1e-12);
+  solver.analyze(P);
+  ASSERT_TRUE(solver.factorize(A, P));
+  const Eigen::VectorXd x = solver.solve(b);
+  EXPECT_LT((x - x_true).norm(), 1e-9 * x_true.norm());
+  EXPECT_GE(solver.last_iterations(), 2);  // P is not A
+  EXPECT_LT(solver.last_iterations(), kMaxPreconditionedIterations);
+  EXPECT_EQ(solver.fallbacks(), 0) << solver.last_iterations() << " iterations";
+  // P's own answer is another vector: the iterations are what makes it A's.
+  SpdSolver direct_p(SolverKind::Cholmod);
+  ASSERT_TRUE(direct_p.factorize(P));
+  EXPECT_GT((direct_p.solve(b) - x_true).norm(), 1e-3 * x_true.norm());
+  // A preconditioner that barely helps (a scaled identity): CG alone needs far more than the
+  // limit for 1e-12 on this grid, so A is factorised, once, and the answer is still exact.
+  Eigen::SparseMatrix<double> I(n * n, n * n);
+  I.setIdentity();
+  I *= 7.0;
+  SpdSolver poor(SolverKind::Preconditioned, 1e-12);
+  ASSERT_TRUE(poor.factorize(A, I));
+  const Eigen::VectorXd y = poor.solve(b);
+  EXPECT_EQ(poor.fallbacks(), 1);
+  EXPECT_LT((y - x_true).norm(), 1e-9 * x_true.norm());
+  EXPECT_THROW(poor.factorize(A), std::logic_error);
+  SpdSolver cholmod(SolverKind::Cholmod);
+  EXPECT_THROW(cholmod.factorize(A, P), std::logic_error);
 }

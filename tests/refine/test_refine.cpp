@@ -382,7 +382,9 @@ TEST(Refiner, BodyPointsTakeAFeatureOutOfALargeFace) {
       const Eigen::Vector3d x = p + t * nb;
       // Inside the face (same-side tests on its three edges).
       const bool in = (b - a).cross(x - a).dot(nt) >= 0 && (cc - b).cross(x - b).dot(nt) >= 0 && (a - cc).cross(x - cc).dot(nt) >= 0;
-      if (in && std::abs(t) < 0.01) EXPECT_GT(t, without.point_clearance - 1e-6) << "body vertex " << i << " face " << f;
+      if (in && std::abs(t) < 0.01) {
+        EXPECT_GT(t, without.point_clearance - 1e-6) << "body vertex " << i << " face " << f;
+      }
     }
   }
 }

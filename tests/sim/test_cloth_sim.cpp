@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <set>
 #include <map>
 #include <memory>
 
@@ -69,14 +70,25 @@ TEST(ClothSim, ReportsTheCompressionOfItsSprings) {
   EXPECT_EQ(sim.strain().first, 0.0);
 }
 
-TEST(ClothSim, EnergyDoesNotIncreaseUnderDampingWithoutExternalForces) {
-  const Sheet s = sheet(0.2, 0.04);
+namespace {
+/// A 20 × 4 cm sheet stretched by 15 % along x and rippled, released without gravity under mass
+/// damping 1/s: its start and its options.
+std::pair<RowMatrixX3d, SimOptions> released_sheet(const Sheet& s) {
   RowMatrixX3d x0 = s.V;
-  x0.col(0) *= 1.15;  // stretched sheet released
+  x0.col(0) *= 1.15;
   x0.col(1) += 0.02 * (x0.col(0).array() * 20).sin().matrix();
   SimOptions o;
   o.gravity.setZero();
   o.damping = 1.0;
+  return {x0, o};
+}
+}  // namespace
+
+// The exact steps (BendingSolve::Direct) of backward Euler dissipate ½·vᵀM·v + E.
+TEST(ClothSim, EnergyDoesNotIncreaseUnderDampingWithoutExternalForces) {
+  const Sheet s = sheet(0.2, 0.04);
+  const auto [x0, o] = released_sheet(s);
+  ASSERT_EQ(o.bending_solve, BendingSolve::Direct);
   ClothSimulator sim(make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey")), x0, {}, o);
   double e = sim.kinetic_energy() + sim.potential_energy();
   const double e0 = e;
@@ -592,4 +604,77 @@ TEST(SelfContact, TheCrossingFilterKeepsFastLayersFromPassingThroughEachOther) {
   EXPECT_EQ(crossings_filtered, 0);
   EXPECT_GT(top - bottom, 0.0005);
   EXPECT_LT(top - bottom, 0.01);
+}
+
+// SimOptions::bending_solve. Preconditioned takes the exact steps: a sheet dropped on a sphere
+// (contact, friction, bending) follows the Direct steps to well under a micrometre, while the
+// Majorant's modified steps (the same scene) move it by far more; and a hanging sheet relaxed to a
+// tight rest ends in the same equilibrium whichever matrix its steps factorise.
+TEST(ClothSim, BendingSolvesTakeTheExactStepsOrComeToTheSameRest) {
+  const Scene drop = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/sphere_drop.json");
+  std::vector<const Collider*> colliders;
+  for (const auto& o : drop.obstacles) colliders.push_back(o.get());
+  auto run = [&](BendingSolve mode) {
+    SimOptions o = drop.options;
+    o.bending_solve = mode;
+    ClothSimulator sim(make_cloth_model(drop.rest, drop.faces, drop.grain, drop.fabric), drop.start, colliders, o);
+    for (int i = 0; i < 25; ++i) sim.step();
+    return RowMatrixX3d(sim.positions());
+  };
+  const RowMatrixX3d direct = run(BendingSolve::Direct);
+  const double exact = (run(BendingSolve::Preconditioned) - direct).rowwise().norm().maxCoeff();
+  const double modified = (run(BendingSolve::Majorant) - direct).rowwise().norm().maxCoeff();
+  EXPECT_LT(exact, 1e-7);     // m
+  EXPECT_GT(modified, 1e-5);  // m: the majorant is another step, not a rounding of this one
+  const Scene hang = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/pinned_sheet.json");
+  auto rest = [&](BendingSolve mode) {
+    SimOptions o = hang.options;
+    o.bending_solve = mode;
+    ClothSimulator sim(make_cloth_model(hang.rest, hang.faces, hang.grain, hang.fabric), hang.start, {}, o);
+    for (int p : hang.pinned) sim.pin(p);
+    RestRule tight = hang.rule;
+    tight.rest_speed = 1e-5;  // m/s
+    tight.max_time = 30;
+    EXPECT_TRUE(run_to_rest(sim, tight).converged);
+    return RowMatrixX3d(sim.positions());
+  };
+  const RowMatrixX3d a = rest(BendingSolve::Direct), b = rest(BendingSolve::Majorant);
+  EXPECT_LT((a - b).rowwise().norm().maxCoeff(), 5e-5);  // m (measured 1.2e-5)
+  EXPECT_LT(a.col(1).minCoeff(), hang.start.col(1).maxCoeff() - 0.3);  // hanging, not where it started
+}
+
+// BendingSolve::Majorant is the exact backward-Euler step of a cloth whose wing modes carry the
+// extra inertia D = P − A (cloth_sim.hpp): without external forces and with damping, the energy
+// ½·vᵀ(M + D)·v + E, D's share being ½·h²·Σ|K₂K₃|·‖v₂ − sgn(K₂K₃)·v₃‖² over the bends whose wings
+// no spring joins, never increases, and the sheet comes to rest. (P with the wing blocks dropped
+// but without their diagonal majorant does not dominate A, and fails this at once.)
+TEST(ClothSim, MajorantStepsDissipateTheEnergyOfTheirAddedInertia) {
+  const Sheet s = sheet(0.2, 0.04);
+  auto [x0, o] = released_sheet(s);
+  o.bending_solve = BendingSolve::Majorant;
+  const ClothModel model = make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey"));
+  std::set<std::pair<int, int>> joined;
+  for (const auto& sp : model.springs) joined.insert({std::min(sp.i, sp.j), std::max(sp.i, sp.j)});
+  ClothSimulator sim(model, x0, {}, o);
+  auto energy = [&](double h) {
+    double d = 0;
+    for (const auto& b : model.bends) {
+      if (joined.count({std::min(b.v[2], b.v[3]), std::max(b.v[2], b.v[3])})) continue;
+      const double w = b.K(2) * b.K(3);
+      d += 0.5 * h * h * std::abs(w) * (sim.velocities().row(b.v[2]) - (w < 0 ? -1.0 : 1.0) * sim.velocities().row(b.v[3])).squaredNorm();
+    }
+    return sim.kinetic_energy() + sim.potential_energy() + d;
+  };
+  const double e0 = sim.kinetic_energy() + sim.potential_energy();
+  int checked = 0;
+  for (int i = 0; i < 60; ++i) {
+    const double h = o.dt;
+    const double before = energy(h);
+    const double taken = sim.step();
+    if (taken != h) continue;  // a rolled-back step halves h: compare like with like
+    EXPECT_LE(energy(h), before * (1 + 1e-9) + 1e-15) << "step " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+  EXPECT_LT(sim.kinetic_energy() + sim.potential_energy(), 0.2 * e0);
 }

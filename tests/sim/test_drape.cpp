@@ -129,7 +129,9 @@ TEST(Placement, TorsoWrapPutsEachPanelTopAtItsLandmarkOnAnyBody) {
     EXPECT_NEAR(r_min, 0.18, 1e-9) << name;  // never closer than the clearance
     // Material x = 0 (the panel's centre line) lands straight in front of / behind the axis.
     for (Eigen::Index i = 0; i < P.rows(); ++i)
-      if (std::abs(g.meshed.panels[p].X(i, 0)) < 1e-12 && band) EXPECT_NEAR(P(i, 2), front ? 0.18 : -0.18, 1e-9) << name;
+      if (std::abs(g.meshed.panels[p].X(i, 0)) < 1e-12 && band) {
+        EXPECT_NEAR(P(i, 2), front ? 0.18 : -0.18, 1e-9) << name;
+      }
   }
   // The flat strategy: the panel as drawn, in the plane clearance in front of the torso.
   const int f = g.pattern.panel_index("front");

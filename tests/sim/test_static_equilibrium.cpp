@@ -32,7 +32,7 @@ TEST(StaticEquilibrium, HangingChainMatchesTheClosedForm) {
   // Pinned at the top, each spring carries the weight below it: it stretches by (n−1−j)·m·g/k.
   const int n = 10;
   const double m = 0.01, k = 50, L = 0.1, g = 9.81;
-  for (const Eigen::Vector3d dir : {Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0.6, -0.8, 0)}) {
+  for (const Eigen::Vector3d& dir : {Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0.6, -0.8, 0)}) {
     const ClothModel c = chain(n, m, k, L);
     RowMatrixX3d x(n, 3);
     for (int i = 0; i < n; ++i) x.row(i) = (i * L * dir).transpose();

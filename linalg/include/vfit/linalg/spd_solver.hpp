@@ -26,7 +26,18 @@ enum class SolverKind {
   /// same pattern ("lagged" factorisation): refactorised only when PCG needs more than a few
   /// iterations, so most steps cost a handful of triangular solves instead of a factorisation.
   LaggedCholmod,
+  /// Conjugate gradient on A preconditioned by the CHOLMOD factorisation of another matrix P of
+  /// a sparser pattern that dominates A (P − A positive semi-definite, so every eigenvalue of
+  /// P⁻¹A lies in (0, 1] and most near 1 when P − A is small): a cheaper factorisation per
+  /// system and a few triangular solves, for the answer of A to the tolerance. analyze() takes
+  /// P's pattern and factorize(A, P) both matrices. Should CG not reach the tolerance within
+  /// `kMaxPreconditionedIterations`, A itself is factorised and solved directly (counted in
+  /// fallbacks()).
+  Preconditioned,
 };
+
+/// Most CG iterations of a SolverKind::Preconditioned solve before it falls back to factorising A.
+inline constexpr int kMaxPreconditionedIterations = 40;
 
 class SpdSolver {
 public:
@@ -40,6 +51,10 @@ public:
   /// Numeric factorisation of `A` (same pattern as analysed); false when A is not positive
   /// definite. PCG keeps a reference to A: it must outlive the solves.
   bool factorize(const Eigen::SparseMatrix<double>& A);
+  /// SolverKind::Preconditioned: factorises P (the pattern analysed) and keeps a reference to A
+  /// (both must outlive the solves); false when P is not positive definite. Throws
+  /// std::logic_error for the other kinds.
+  bool factorize(const Eigen::SparseMatrix<double>& A, const Eigen::SparseMatrix<double>& P);
   /// Solves A x = b; for PCG, `guess` (if sized) warm-starts the iteration.
   Eigen::VectorXd solve(const Eigen::VectorXd& b, const Eigen::VectorXd& guess = {}) const;
   /// Solves A X = B column by column (a direct factorisation solves all columns at once).
@@ -52,6 +67,8 @@ public:
   int last_iterations() const;
   /// Numeric factorisations done so far.
   int factorizations() const;
+  /// SolverKind::Preconditioned: solves that fell back to factorising A.
+  int fallbacks() const;
 
 private:
   struct Impl;

@@ -57,7 +57,9 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& faces,
                             double stitch_k = 0.0);
 
 /// The vertex pairs that interact through a spring, a stitch or a bending stencil (the
-/// off-diagonal blocks of the model's Hessian, for BlockSparsity).
-std::vector<std::pair<int, int>> interaction_pairs(const ClothModel& model);
+/// off-diagonal blocks of the model's Hessian, for BlockSparsity). `bending_wings` false leaves
+/// out each bending stencil's wing pair (v2, v3), the only pair of a stencil that is not a mesh
+/// edge (SimOptions::bending_solve).
+std::vector<std::pair<int, int>> interaction_pairs(const ClothModel& model, bool bending_wings = true);
 
 }  // namespace vfit::sim

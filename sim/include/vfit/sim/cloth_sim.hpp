@@ -31,6 +31,23 @@ namespace vfit::sim {
 using linalg::SolverKind;
 using linalg::SpdSolver;
 
+/// How an implicit step's linear system is solved (SimOptions::bending_solve).
+enum class BendingSolve {
+  Direct,  ///< the step's matrix A factorised: the exact step
+  /// conjugate gradients on A preconditioned by the factor of its majorant P, to
+  /// SimOptions::majorant_tolerance: the exact step (5 cm dress drapes within 1e-5 mm of Direct's),
+  /// 9–15 iterations when P is close to A (h²·|w| small against the masses: dynamics)
+  Preconditioned,
+  /// P itself as the step's matrix: a modified Newton step, (M(1 + hα) + h²·H + D)·Δv = the
+  /// exact right-hand side, D = P − A. Forces and right-hand side are exact, so a state at rest
+  /// stays at rest and the fixed points — the equilibria — are those of the exact step; the path
+  /// differs: it is the exact step of a cloth whose wing modes carry the extra inertia D (the
+  /// step is dissipative in ½·vᵀ(M + D)·v + E, not in ½·vᵀM·v + E). For quasi-static relaxation
+  /// (DrapeOptions::fine_bending_solve), where h²·|w| outweighs the masses and CG would need many
+  /// iterations.
+  Majorant,
+};
+
 struct SimOptions {
   double dt = 1.0 / 30.0;          ///< s, largest step
   double dt_min = 1.0 / 4000.0;    ///< s, below this a failing step throws
@@ -111,6 +128,18 @@ struct SimOptions {
   int pcg_above = 1 << 30;
   SolverKind solver = SolverKind::Cholmod;  ///< backend up to pcg_above vertices
   double pcg_tolerance = 1e-5;     ///< relative residual of the PCG solve
+  /// How the CHOLMOD solve treats the bending. The quadratic bending (Bergou, Wardetzky, Harmon,
+  /// Zorin & Grinspun 2006) of an interior edge (v0, v1) couples its two wing vertices v2, v3,
+  /// which no spring joins: those blocks widen the matrix's graph from the mesh's edges towards
+  /// its 2-ring, and the separators of CHOLMOD's ordering with it. The other two modes factorise
+  /// a majorant P of the step's matrix A instead: each wing block w·I (w = h²·K₂·K₃) left out and
+  /// |w|·I added to both wings' diagonal blocks, so that P − A = Σ |w|·(e₂ ∓ e₃)(e₂ ∓ e₃)ᵀ ⊗ I is
+  /// positive semi-definite. P keeps the mesh's edge graph, and factorises 1.6–1.8× faster on
+  /// the 64² sphere sheet (381 Mflop for A) and 2.5× on the 128² one (bench_sphere
+  /// --bending-solve).
+  BendingSolve bending_solve = BendingSolve::Direct;
+  /// Relative residual ‖b − A·Δv‖ / ‖b‖ of BendingSolve::Preconditioned.
+  double majorant_tolerance = 1e-10;
 };
 
 class ClothSimulator : public ClothStepper {

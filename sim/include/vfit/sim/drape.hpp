@@ -111,6 +111,15 @@ struct DrapeOptions {
   /// cloth point load (tension × edge length) over a contact stiffness ∝ vertex area sinks deeper
   /// as the mesh refines, so the fine mesh gets a stiffer contact than the coarse one.
   double fine_contact_rate = 1e8;
+  /// The fine relaxation's solve (SimOptions::bending_solve): a quasi-static relaxation to the
+  /// equilibrium, whose 0.5 s steps make h²·|w| outweigh the masses, so it factorises the
+  /// majorant instead of the step's matrix (the same equilibria; CG on the exact matrix would
+  /// need dozens of iterations there). Measured on the full-resolution T-shirt XL (body_005 of
+  /// the full run's bodies, one thread, a direct run between two majorant runs): the fine
+  /// relaxation 7.6 s → 4.5–5.4 s, the drape 15.2 → 10.8–12.8 s, both six 0.5 s steps to
+  /// fine_rest; the drape ends 0.79 mm from the direct one's on average (9.5 mm at most): the
+  /// fine relaxation stops at 2 mm/s, short of the static equilibrium, either way.
+  BendingSolve fine_bending_solve = BendingSolve::Majorant;
   ContinuationOptions continuation;  ///< schedule of drape_from (continuation.hpp)
   /// The finish of a continued drape (drape_from): once the dynamics has settled, Newton with a
   /// line search to the static equilibrium (static_equilibrium.hpp), on the sewn model with the
