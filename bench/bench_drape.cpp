@@ -3,7 +3,8 @@
 // and draping of the coarse meshing, relaxation of the fine one) steps, time per step, the
 // share of assembly / factorisation / solve / collision, and peak memory.
 //
-//   build/bench/bench_drape [--bodies out/bodies] [--body body_040] [--edge-cm 0]
+//   build/bench/bench_drape [--bodies out/bodies] [--body body_040] [--edge-cm 0] [--fine-solve majorant|direct]
+// (--fine-solve: DrapeOptions::fine_bending_solve, the fine relaxation's factorisation)
 #include "vfit/body/body_shape.hpp"
 #include "vfit/core/blas_threads.hpp"
 #include "vfit/body/body_dataset.hpp"
@@ -24,7 +25,16 @@ int main(int argc, char** argv) {
   vfit::set_blas_threads(1);
   std::string bodies = "out/bodies", id;
   double edge_cm = 0;
+  sim::DrapeOptions opt;
   for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--fine-solve")) {
+      if (!std::strcmp(argv[i + 1], "direct")) opt.fine_bending_solve = sim::BendingSolve::Direct;
+      else if (!std::strcmp(argv[i + 1], "majorant")) opt.fine_bending_solve = sim::BendingSolve::Majorant;
+      else {
+        std::fprintf(stderr, "bench_drape: --fine-solve: expected majorant or direct, got %s\n", argv[i + 1]);
+        return 2;
+      }
+    }
     if (!std::strcmp(argv[i], "--bodies")) bodies = argv[i + 1];
     else if (!std::strcmp(argv[i], "--body")) id = argv[i + 1];
     else if (!std::strcmp(argv[i], "--edge-cm")) edge_cm = std::stod(argv[i + 1]);
@@ -43,7 +53,7 @@ int main(int argc, char** argv) {
                 100 * rec->measurements.bust);
     for (const auto& [garment, size] : {std::pair{"tshirt", "XL"}, std::pair{"dress", "M"}}) {
       const sim::Garment g = sim::make_garment(pattern_dir() / (std::string(garment) + ".json"), size, edge_cm / 100);
-      const auto r = sim::drape(g, body::body_shape(b));
+      const auto r = sim::drape(g, body::body_shape(b), opt);
       struct rusage ru;
       getrusage(RUSAGE_SELF, &ru);
       std::printf("%-6s %-2s %6d vertices: %.1f s wall, %s, %s, seam gap %.2f mm, %d penetrating, peak RSS %.0f MB\n",

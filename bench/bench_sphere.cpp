@@ -50,8 +50,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   set_blas_threads(1);
-  std::printf("| grid | vertices | lowest point m | centre of mass y m | max strain %% | inside sphere | steps (rolled back) | wall s | assembly / factorisation / solve / collision s |\n"
-              "|---|---|---|---|---|---|---|---|---|\n");
+  const std::string solve = integrator == "projective" ? "projective, " + std::to_string(iterations) + " iterations" : solver == "cholmod" ? bending : solver;
+  std::printf("| grid | solve | vertices | lowest point m | centre of mass y m | max strain %% | inside sphere | steps (rolled back) | wall s | assembly / factorisation / solve / collision s |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n");
   for (int n : sizes) {
     const double L = 1.0 / (n - 1);
     RowMatrixX3d rest(n * n, 3);
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
     int inside = 0;
     for (int i = 0; i < X.rows(); ++i) inside += X.row(i).norm() < 0.3;
     const SimTimers& t = sim.timers();
-    std::printf("| %d² | %d | %.4f | %.4f | %.2f | %d | %d (%d) | %.2f | %.2f / %.2f / %.2f / %.2f |\n", n, n * n,
+    std::printf("| %d² | %s | %d | %.4f | %.4f | %.2f | %d | %d (%d) | %.2f | %.2f / %.2f / %.2f / %.2f |\n", n, solve.c_str(), n * n,
                 X.col(1).minCoeff(), X.col(1).mean(), 100 * sim.strain().first, inside, st.steps, sim.rollbacks(), wall,
                 t.assembly, t.factorization, t.solve, t.collision);
     std::fflush(stdout);

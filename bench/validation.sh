@@ -8,8 +8,8 @@
 #
 #   bench/validation.sh [-o DIR] [--full]
 # Writes DIR (default out/validation/): validation.md (the report) with its sidecar
-# validation.md.json (revision, date, machine, options), cusick.json. About 1 minute
-# (--full: 2 minutes more for the 128² sheet), one thread per run.
+# validation.md.json (revision, date, machine, options), cusick.json. About 1.5 minutes
+# (--full: 3 minutes more for the 128² sheet), one thread per run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VFIT=${VFIT:-build/apps/vfit}
@@ -37,8 +37,11 @@ SIZES=(64)
 [ "$FULL" = 1 ] && SIZES=(64 128)
 echo "== Cusick drape test (bench_cusick) =="
 "$CUSICK" --json "$tmp/cusick.json" | tee "$tmp/cusick.md"
-echo "== cloth on a sphere (bench_sphere --n ${SIZES[*]}) =="
+echo "== cloth on a sphere (bench_sphere --n ${SIZES[*]}, direct and preconditioned solves) =="
 "$SPHERE" --n "${SIZES[@]}" | tee "$tmp/sphere.md"
+# The same exact steps solved by CG with the factor of the matrix's sparser majorant
+# (SimOptions::bending_solve): the same figures to the digits shown, another wall time.
+"$SPHERE" --n "${SIZES[@]}" --bending-solve preconditioned | tail -n +3 | tee -a "$tmp/sphere.md"
 revision=$("$VFIT" --version | head -1)
 machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
 {
@@ -67,7 +70,7 @@ import json, sys, datetime
 out, revision, full = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
 json.dump({"files": ["validation.md", "cusick.json"], "vfit": revision, "created": datetime.datetime.utcnow().isoformat() + "Z",
            "cusick": {"scenes": ["sim/scenes/cusick_knit.json", "sim/scenes/cusick_woven.json"], "edges_mm": [12, 6, 5, 4]},
-           "sphere": {"grids": [64, 128] if full else [64], "dt_s": 1 / 60, "duration_s": 3.0}}, open(out, "w"), indent=1)
+           "sphere": {"grids": [64, 128] if full else [64], "dt_s": 1 / 60, "duration_s": 3.0, "bending_solves": ["direct", "preconditioned"]}}, open(out, "w"), indent=1)
 PY
 mv "$tmp/cusick.json" "$OUT/cusick.json"
 mv "$tmp/validation.md.json" "$OUT/validation.md.json"
