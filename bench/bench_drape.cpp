@@ -3,7 +3,7 @@
 // and draping of the coarse meshing, relaxation of the fine one) steps, time per step, the
 // share of assembly / factorisation / solve / collision, and peak memory.
 //
-//   build/bench/bench_drape [--bodies out/bodies] [--body body_040] [--edge-cm 0] [--fine-solve majorant|direct]
+//   build/bench/bench_drape [--bodies out/bodies] [--body body_040] [--edge-cm 0] [--fine-solve majorant|direct|preconditioned]
 // (--fine-solve: DrapeOptions::fine_bending_solve, the fine relaxation's factorisation)
 #include "vfit/body/body_shape.hpp"
 #include "vfit/core/blas_threads.hpp"
@@ -25,21 +25,16 @@ int main(int argc, char** argv) {
   vfit::set_blas_threads(1);
   std::string bodies = "out/bodies", id;
   double edge_cm = 0;
-  sim::DrapeOptions opt;
+  std::string fine_solve = sim::to_string(sim::DrapeOptions{}.fine_bending_solve);
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--fine-solve")) {
-      if (!std::strcmp(argv[i + 1], "direct")) opt.fine_bending_solve = sim::BendingSolve::Direct;
-      else if (!std::strcmp(argv[i + 1], "majorant")) opt.fine_bending_solve = sim::BendingSolve::Majorant;
-      else {
-        std::fprintf(stderr, "bench_drape: --fine-solve: expected majorant or direct, got %s\n", argv[i + 1]);
-        return 2;
-      }
-    }
-    if (!std::strcmp(argv[i], "--bodies")) bodies = argv[i + 1];
+    if (!std::strcmp(argv[i], "--fine-solve")) fine_solve = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--bodies")) bodies = argv[i + 1];
     else if (!std::strcmp(argv[i], "--body")) id = argv[i + 1];
     else if (!std::strcmp(argv[i], "--edge-cm")) edge_cm = std::stod(argv[i + 1]);
   }
   try {
+    sim::DrapeOptions opt;
+    opt.fine_bending_solve = sim::bending_solve_from_string(fine_solve);
     const auto ds = body::read_body_manifest(bodies);
     // The medium body: the M-class test body (or the first M body), unless named.
     const body::BodyRecord* rec = nullptr;

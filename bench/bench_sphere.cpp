@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     o.friction = 0.5;
     o.damping = 0.5;
     o.dt = dt;
-    o.bending_solve = bending == "preconditioned" ? BendingSolve::Preconditioned : bending == "majorant" ? BendingSolve::Majorant : BendingSolve::Direct;
+    o.bending_solve = bending_solve_from_string(bending);
     o.solver = solver == "simplicial" ? SolverKind::CholmodSimplicial
                : solver == "pcg"      ? SolverKind::Pcg
                : solver == "lagged"   ? SolverKind::LaggedCholmod

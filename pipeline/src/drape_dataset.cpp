@@ -273,7 +273,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"seed", nullptr},
                       {"vfit_version", version_string()}};
   if (sim::coarse_garment(garment, opt.drape))
-    g["fine_bending_solve"] = sim::to_json(opt.drape).at("fine_bending_solve");
+    g["fine_bending_solve"] = sim::to_string(opt.drape.fine_bending_solve);
   if (!opt.from_scratch) {
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},

@@ -744,4 +744,19 @@ double ClothSimulator::potential_energy() const {
 }
 
 
+const char* to_string(BendingSolve mode) {
+  switch (mode) {
+    case BendingSolve::Direct: return "direct";
+    case BendingSolve::Preconditioned: return "preconditioned";
+    case BendingSolve::Majorant: return "majorant";
+  }
+  return "?";
+}
+
+BendingSolve bending_solve_from_string(const std::string& name) {
+  for (BendingSolve m : {BendingSolve::Direct, BendingSolve::Preconditioned, BendingSolve::Majorant})
+    if (name == to_string(m)) return m;
+  throw Error("bending solve: expected direct, preconditioned or majorant, got \"" + name + "\"");
+}
+
 }  // namespace vfit::sim

@@ -174,10 +174,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   const RowMatrixX3d Xf = upsample(upsampling_matrix(c, g), X);
   const ClothModel fmodel = make_cloth_model(g.rest, g.faces, g.grain, g.fabric, g.stitches, opt.stitch_stiffness);
   const SewnModel fsewn = sew_model(fmodel, g.rest, g.fabric);
-  DrapeOptions fopt = opt;
-  fopt.sim.dt = opt.fine_dt;
-  fopt.sim.contact_rate = opt.fine_contact_rate;
-  fopt.sim.bending_solve = opt.fine_bending_solve;
+  const DrapeOptions fopt = fine_relaxation_options(opt);
   ClothSimulator fine(fsewn.model, fsewn.gather(Xf), {collider.get()}, stepper_options(fopt, g.fabric));
   r.fine = settle(fine, opt.continuation.fine_settle_time, opt.fine_rest, [&](const ClothStepper& s) {
     if (frame) frame("fine", s);

@@ -97,6 +97,14 @@ void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const
   std::tie(r.max_compression, r.mean_compression) = sim.compression();
 }
 
+DrapeOptions fine_relaxation_options(const DrapeOptions& opt) {
+  DrapeOptions f = opt;
+  f.sim.dt = opt.fine_dt;
+  f.sim.contact_rate = opt.fine_contact_rate;
+  f.sim.bending_solve = opt.fine_bending_solve;
+  return f;
+}
+
 std::optional<Garment> coarse_garment(const Garment& g, const DrapeOptions& opt) {
   if (opt.coarse_edge <= 0) return std::nullopt;
   Garment coarse = make_garment(g.pattern, opt.coarse_edge);
@@ -146,11 +154,7 @@ DrapeResult drape(const Garment& g, const BodyShape& b, const DrapeOptions& opt,
       r.coarse_vertices = static_cast<int>(coarse.rest.rows());
       const RowMatrixX3d X = upsample(upsampling_matrix(coarse, g), coarse.welding.unweld(rc.garment.V));
       const double t = rc.sewing.simulated_time + rc.draping.simulated_time;
-      DrapeOptions fopt = opt;
-      fopt.sim.dt = opt.fine_dt;
-      fopt.sim.contact_rate = opt.fine_contact_rate;
-      fopt.sim.bending_solve = opt.fine_bending_solve;
-      const auto sim = continue_from(fopt, X, RowMatrixX3d::Zero(X.rows(), 3), t);
+      const auto sim = continue_from(fine_relaxation_options(opt), X, RowMatrixX3d::Zero(X.rows(), 3), t);
       r.fine = run_to_rest(*sim, opt.fine_rest, [&](const ClothStepper& s) {
         if (frame) frame("fine", s);
         return true;
@@ -219,7 +223,7 @@ nlohmann::json to_json(const SimOptions& o) {
                      : o.solver == SolverKind::Pcg               ? "pcg"
                                                                  : "lagged_cholmod"},
           {"pcg_tolerance", o.pcg_tolerance},
-          {"bending_solve", o.bending_solve == BendingSolve::Direct ? "direct" : o.bending_solve == BendingSolve::Preconditioned ? "preconditioned" : "majorant"},
+          {"bending_solve", to_string(o.bending_solve)},
           {"majorant_tolerance", o.majorant_tolerance}};
 }
 
@@ -258,7 +262,7 @@ nlohmann::json to_json(const DrapeOptions& o) {
           {"fine_rest", to_json(o.fine_rest)},
           {"fine_dt_s", o.fine_dt},
           {"fine_contact_rate_per_s2", o.fine_contact_rate},
-          {"fine_bending_solve", o.fine_bending_solve == BendingSolve::Direct ? "direct" : o.fine_bending_solve == BendingSolve::Preconditioned ? "preconditioned" : "majorant"},
+          {"fine_bending_solve", to_string(o.fine_bending_solve)},
           {"continuation",
            {{"stages", c.stages},
             {"steps_per_stage", c.steps_per_stage},

@@ -611,32 +611,27 @@ TEST(SelfContact, TheCrossingFilterKeepsFastLayersFromPassingThroughEachOther) {
 // Majorant's modified steps (the same scene) move it by far more; and a hanging sheet relaxed to a
 // tight rest ends in the same equilibrium whichever matrix its steps factorise.
 TEST(ClothSim, BendingSolvesTakeTheExactStepsOrComeToTheSameRest) {
-  const Scene drop = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/sphere_drop.json");
-  std::vector<const Collider*> colliders;
-  for (const auto& o : drop.obstacles) colliders.push_back(o.get());
+  Scene drop = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/sphere_drop.json");
   auto run = [&](BendingSolve mode) {
-    SimOptions o = drop.options;
-    o.bending_solve = mode;
-    ClothSimulator sim(make_cloth_model(drop.rest, drop.faces, drop.grain, drop.fabric), drop.start, colliders, o);
-    for (int i = 0; i < 25; ++i) sim.step();
-    return RowMatrixX3d(sim.positions());
+    drop.options.bending_solve = mode;
+    const auto sim = make_simulator(drop);
+    for (int i = 0; i < 25; ++i) sim->step();
+    return RowMatrixX3d(sim->positions());
   };
   const RowMatrixX3d direct = run(BendingSolve::Direct);
   const double exact = (run(BendingSolve::Preconditioned) - direct).rowwise().norm().maxCoeff();
   const double modified = (run(BendingSolve::Majorant) - direct).rowwise().norm().maxCoeff();
   EXPECT_LT(exact, 1e-7);     // m
   EXPECT_GT(modified, 1e-5);  // m: the majorant is another step, not a rounding of this one
-  const Scene hang = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/pinned_sheet.json");
+  Scene hang = load_scene(std::filesystem::path(VFIT_SOURCE_DIR) / "sim/scenes/pinned_sheet.json");
   auto rest = [&](BendingSolve mode) {
-    SimOptions o = hang.options;
-    o.bending_solve = mode;
-    ClothSimulator sim(make_cloth_model(hang.rest, hang.faces, hang.grain, hang.fabric), hang.start, {}, o);
-    for (int p : hang.pinned) sim.pin(p);
+    hang.options.bending_solve = mode;
+    const auto sim = make_simulator(hang);
     RestRule tight = hang.rule;
     tight.rest_speed = 1e-5;  // m/s
     tight.max_time = 30;
-    EXPECT_TRUE(run_to_rest(sim, tight).converged);
-    return RowMatrixX3d(sim.positions());
+    EXPECT_TRUE(run_to_rest(*sim, tight).converged);
+    return RowMatrixX3d(sim->positions());
   };
   const RowMatrixX3d a = rest(BendingSolve::Direct), b = rest(BendingSolve::Majorant);
   EXPECT_LT((a - b).rowwise().norm().maxCoeff(), 5e-5);  // m (measured 1.2e-5)

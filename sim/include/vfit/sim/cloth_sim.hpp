@@ -24,6 +24,7 @@
 #include "vfit/linalg/spd_solver.hpp"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace vfit::sim {
@@ -47,6 +48,11 @@ enum class BendingSolve {
   /// iterations.
   Majorant,
 };
+
+/// "direct", "preconditioned", "majorant" (sidecars, command lines).
+const char* to_string(BendingSolve mode);
+/// The inverse of to_string; throws Error naming `name` for anything else.
+BendingSolve bending_solve_from_string(const std::string& name);
 
 struct SimOptions {
   double dt = 1.0 / 30.0;          ///< s, largest step

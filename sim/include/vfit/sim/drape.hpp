@@ -172,6 +172,9 @@ struct DrapeResult {
 /// The coarser meshing a garment is sewn and draped at when `options.coarse_edge` applies (the
 /// coarse-to-fine drape), or nothing when it drapes at its own mesh.
 std::optional<Garment> coarse_garment(const Garment& garment, const DrapeOptions& options);
+/// The options of a coarse-to-fine drape's fine relaxation: `options` with the stepper's step,
+/// contact stiffness and solve replaced by fine_dt, fine_contact_rate and fine_bending_solve.
+DrapeOptions fine_relaxation_options(const DrapeOptions& options);
 
 /// Moves `sim`'s state to the static equilibrium of its model on `body` (velocities zeroed), with
 /// the stepper's contact, friction and gravity and `options`' tolerance; returns the solve's
