@@ -27,9 +27,10 @@ patterns::Pattern polygon_pattern(const std::vector<Eigen::Vector2d>& ring, int 
   const int n = static_cast<int>(ring.size());
   for (int e = 0; e < edges; ++e) {
     patterns::Edge edge;
-    edge.name = "e" + std::to_string(e);
-    edge.from = "p" + std::to_string(e);
-    edge.to = "p" + std::to_string((e + 1) % edges);
+    // Appended rather than "e" + std::to_string(e): GCC 12 warns falsely (-Wrestrict) on that.
+    (edge.name = "e") += std::to_string(e);
+    (edge.from = "p") += std::to_string(e);
+    (edge.to = "p") += std::to_string((e + 1) % edges);
     for (int k = e * n / edges; k <= (e + 1) * n / edges; ++k) edge.dense.push_back(ring[k % n]);
     edge.cumulative.assign(1, 0.0);
     for (size_t k = 1; k < edge.dense.size(); ++k) edge.cumulative.push_back(edge.cumulative.back() + (edge.dense[k] - edge.dense[k - 1]).norm());

@@ -345,9 +345,15 @@ TEST(BodyRegions, LieAtTheirMeasurementLevelsOnTheDefaultBody) {
     if (label[i] < 0) continue;
     ++count[label[i]];
     const double y = b.skin.V(i, 1);
-    if (label[i] == static_cast<int>(body::Region::Bust)) EXPECT_LE(std::abs(y - m.bust_level), 0.04 + 1e-12);
-    if (label[i] == static_cast<int>(body::Region::Waist)) EXPECT_LE(std::abs(y - m.waist_level), 0.04 + 1e-12);
-    if (label[i] == static_cast<int>(body::Region::Hips)) EXPECT_LE(std::abs(y - m.hips_level), 0.05 + 1e-12);
+    if (label[i] == static_cast<int>(body::Region::Bust)) {
+      EXPECT_LE(std::abs(y - m.bust_level), 0.04 + 1e-12);
+    }
+    if (label[i] == static_cast<int>(body::Region::Waist)) {
+      EXPECT_LE(std::abs(y - m.waist_level), 0.04 + 1e-12);
+    }
+    if (label[i] == static_cast<int>(body::Region::Hips)) {
+      EXPECT_LE(std::abs(y - m.hips_level), 0.05 + 1e-12);
+    }
     if (label[i] == static_cast<int>(body::Region::UpperArms)) {
       EXPECT_LT(y, b.joint("l-shoulder").y());
       EXPECT_GT(y, b.joint("l-elbow").y() - 0.05);

@@ -48,9 +48,9 @@ pipeline::DrapeDataset planted() {
     const Eigen::Vector4d g(std::tanh(2 * z[0]), z[1] * z[2], std::sin(2 * z[2]), z[0] * z[0]);
     d.garments.row(k) = (g.transpose() * Ug).array() + 0.5;
     pipeline::DrapeRecord r;
-    r.id = "b" + std::to_string(k);
+    r.id = std::to_string(k).insert(0, 1, 'b');  // not "b" + …: GCC 12 warns falsely (-Wrestrict)
     r.split = k < 30 ? "train" : "test";
-    r.size_class = "SML"[k % 3] == 'S' ? "S" : ("SML"[k % 3] == 'M' ? "M" : "L");
+    r.size_class = std::string(1, "SML"[k % 3]);
     r.status = "ok";
     d.rows.push_back(r);
   }
