@@ -11,7 +11,6 @@
 int main(int argc, char** argv) {
   CLI::App app{"vfit — learned garment simulation for virtual fitting.\n"
                "Bodies, sewing patterns, cloth simulation, learned deformation rules and refinement."};
-  vfit::limit_openmp_threads(argv);  // CHOLMOD's OpenMP teams (see blas_threads.hpp)
   vfit::set_blas_threads(1);  // parallel across jobs, not inside BLAS calls (see blas_threads.hpp)
   app.set_version_flag("--version", [] {
     return "vfit " + vfit::version_string() + "\ndata: " + vfit::data_dir().string() + "\npatterns: " + vfit::pattern_dir().string();

@@ -28,7 +28,6 @@
 using namespace vfit;
 
 int main(int argc, char** argv) {
-  vfit::limit_openmp_threads(argv);
   vfit::set_blas_threads(1);
   CLI::App app{"Self-intersecting triangle pairs of a continued drape, step by step and where they end up."};
   std::string drapes, id;

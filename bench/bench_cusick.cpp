@@ -24,7 +24,6 @@ using namespace vfit;
 using namespace vfit::sim;
 
 int main(int argc, char** argv) {
-  limit_openmp_threads(argv);
   set_blas_threads(1);
   CLI::App app("Cusick drape test at several mesh resolutions: drape coefficient, nodes, strain, time.");
   std::vector<std::string> scenes = {VFIT_SOURCE_DIR "/sim/scenes/cusick_knit.json", VFIT_SOURCE_DIR "/sim/scenes/cusick_woven.json"};

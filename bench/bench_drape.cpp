@@ -21,7 +21,6 @@
 using namespace vfit;
 
 int main(int argc, char** argv) {
-  vfit::limit_openmp_threads(argv);  // see core/blas_threads.hpp
   vfit::set_blas_threads(1);
   std::string bodies = "out/bodies", id;
   double edge_cm = 0;

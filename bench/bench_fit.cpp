@@ -26,7 +26,6 @@
 using namespace vfit;
 
 int main(int argc, char** argv) {
-  limit_openmp_threads(argv);
   set_blas_threads(1);
   CLI::App app{"Learned fit report vs the PBS drapes' fit, per region and size; recommended-size agreement; timing."};
   std::string rules_dir, drapes_dir, garment, split = "test", json_out;

@@ -69,7 +69,6 @@ void run(const char* label, const learn::Rule& rule, const std::vector<RowMatrix
 }  // namespace
 
 int main(int argc, char** argv) {
-  limit_openmp_threads(argv);
   set_blas_threads(1);
   std::string rule_file, drapes;
   int reps = 21;

@@ -58,7 +58,6 @@ std::string fmt_pair(double mean, double max) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  limit_openmp_threads(argv);
   CLI::App app("PBS repeatability: garment change under tiny body changes (the noise floor of Table 1).");
   std::string bodies = "out/bodies", pattern = (pattern_dir() / "dress.json").string(), size = "M", only, json_out, drapes;
   double edge_cm = 5;

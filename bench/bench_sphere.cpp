@@ -24,7 +24,6 @@ using namespace vfit;
 using namespace vfit::sim;
 
 int main(int argc, char** argv) {
-  limit_openmp_threads(argv);
   CLI::App app("Cloth on a sphere: 1 m sheet, N×N grid, 3 s (validation figures).");
   std::vector<int> sizes = {64, 128};
   double duration = 3.0;

@@ -8,8 +8,7 @@ function(vfit_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;SLOW" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main vfit_warnings)
-  # OMP_THREAD_LIMIT: see core/blas_threads.hpp (CHOLMOD's OpenMP teams on 2 cores).
-  set(props TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1")
+  set(props TIMEOUT 600)
   if(T_SLOW)
     list(JOIN T_SLOW ":" slow)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${slow}" PROPERTIES ${props} LABELS slow)
@@ -38,7 +37,7 @@ vfit_add_test(test_pipeline SOURCES pipeline/test_pipeline.cpp LIBS vfit::pipeli
 target_compile_definitions(test_pipeline PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The CLI on bad inputs (issue 17): exit code 1, a clear message, nothing written.
 add_test(NAME Cli.BadInputsFailCleanly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_bad_input.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})
-set_tests_properties(Cli.BadInputsFailCleanly PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_THREAD_LIMIT=1" LABELS slow)
+set_tests_properties(Cli.BadInputsFailCleanly PROPERTIES TIMEOUT 600 LABELS slow)
 add_test(NAME Cli.VersionNamesTheBuiltRevision COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/version_revision.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Cli.VersionNamesTheBuiltRevision PROPERTIES LABELS fast)
 # Install and export (issue 16): cmake --install into a temporary prefix, a consumer project built
@@ -50,19 +49,18 @@ set_tests_properties(Install.ConsumerBuildsAgainstAnInstalledPrefix PROPERTIES T
 if(TARGET vfit_python)
   add_test(NAME Python.Module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 LABELS slow
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;VFIT=$<TARGET_FILE:vfit>;VFIT_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_THREAD_LIMIT=1")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;VFIT=$<TARGET_FILE:vfit>;VFIT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endif()
 # A real single-node Slurm (issue 16): the drape array, merge, train, scancel and resume.
 # Skipped (exit 77) where Slurm or munge is missing or cannot start.
 add_test(NAME Slurm.ArrayMergesToTheSerialDatasetAndResumesAfterScancel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR})
-set_tests_properties(Slurm.ArrayMergesToTheSerialDatasetAndResumesAfterScancel PROPERTIES TIMEOUT 900 LABELS slow SKIP_RETURN_CODE 77
-                     ENVIRONMENT "OMP_THREAD_LIMIT=1")
+set_tests_properties(Slurm.ArrayMergesToTheSerialDatasetAndResumesAfterScancel PROPERTIES TIMEOUT 900 LABELS slow SKIP_RETURN_CODE 77)
 # The fitting page (issue 15): a fixture that trains the dress's four sizes on 6 bodies, the API
 # tests (pytest), and a real browser (headless Chromium + puppeteer-core; skipped without them).
 set(VFIT_WEB_TEST_DIR ${CMAKE_BINARY_DIR}/test-web)
 add_test(NAME Web.Rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/make_rules.sh $<TARGET_FILE:vfit> ${CMAKE_SOURCE_DIR} ${VFIT_WEB_TEST_DIR})
-set_tests_properties(Web.Rules PROPERTIES FIXTURES_SETUP web_rules TIMEOUT 900 LABELS slow ENVIRONMENT "OMP_THREAD_LIMIT=1")
+set_tests_properties(Web.Rules PROPERTIES FIXTURES_SETUP web_rules TIMEOUT 900 LABELS slow)
 if(Python3_EXECUTABLE)
   add_test(NAME Web.Api COMMAND ${Python3_EXECUTABLE} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/web/test_serve.py)
   set_tests_properties(Web.Api PROPERTIES FIXTURES_REQUIRED web_rules TIMEOUT 600 LABELS slow

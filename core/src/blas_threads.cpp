@@ -13,16 +13,3 @@ bool set_blas_threads(int threads) {
 }
 
 }  // namespace vfit
-
-#include <cstdlib>
-#include <unistd.h>
-
-namespace vfit {
-
-void limit_openmp_threads(char** argv) {
-  if (std::getenv("OMP_THREAD_LIMIT")) return;
-  if (setenv("OMP_THREAD_LIMIT", "1", 1) != 0) return;
-  execv("/proc/self/exe", argv);  // returns only on failure; then carry on as we are
-}
-
-}  // namespace vfit

@@ -1,6 +1,7 @@
 // The one SPD solver: every backend solves a known system to its tolerance, multiple right-hand
 // sides at once, refactorises on a new matrix of the same pattern, and reports a matrix that is
 // not positive definite as a status.
+#include "vfit/linalg/openmp_regions.hpp"
 #include "vfit/linalg/spd_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -143,6 +144,30 @@ TEST(SpdSolver, ASecondSolverOfTheSamePatternSharesItsAnalysisAndGivesTheSameAns
   ASSERT_TRUE(other.factorize(P));
   EXPECT_EQ(shared_analyses(), before_other);
   EXPECT_LT((P * other.solve(b) - b).norm(), 1e-10 * b.norm());
+}
+
+// CHOLMOD's OpenMP regions reach vfit's GOMP_parallel (openmp_regions.hpp) and run there in the
+// calling thread, whole: a supernodal factorisation of a 1,600-unknown grid opens some (its row
+// map alone is cleared in one for n > 128), and its answer is that of the simplicial
+// factorisation, which opens none. A program where libgomp's definition bound first counts no
+// region; a body run for thread 0 of a larger team would leave most of the factor unset.
+TEST(SpdSolver, CholmodsOpenMpRegionsRunWholeInTheCallingThread) {
+  ASSERT_TRUE(openmp_regions_inline()) << "OMP_THREAD_LIMIT above 1 in the test's environment";
+  const int n = 40;
+  std::vector<int> natural(n * n);
+  for (int k = 0; k < n * n; ++k) natural[k] = k;
+  const Eigen::SparseMatrix<double> A = grid(n, 0.01, natural);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n * n, -1, 2);
+  const long before = inline_openmp_regions();
+  SpdSolver supernodal(SolverKind::Cholmod);
+  ASSERT_TRUE(supernodal.factorize(A));
+  const Eigen::VectorXd x = supernodal.solve(b);
+  EXPECT_GT(inline_openmp_regions(), before);
+  SpdSolver simplicial(SolverKind::CholmodSimplicial);
+  ASSERT_TRUE(simplicial.factorize(A));
+  const Eigen::VectorXd y = simplicial.solve(b);
+  EXPECT_LT((A * x - b).norm(), 1e-10 * b.norm());
+  EXPECT_LT((x - y).norm(), 1e-10 * y.norm());
 }
 
 namespace {
