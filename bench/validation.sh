@@ -8,8 +8,8 @@
 #
 #   bench/validation.sh [-o DIR] [--full]
 # Writes DIR (default out/validation/): validation.md (the report) with its sidecar
-# validation.md.json (revision, date, machine, options), cusick.json. About 1.5 minutes
-# (--full: 3 minutes more for the 128² sheet), one thread per run.
+# validation.md.json (revision, date, machine, options), cusick.json. About 40 s
+# (--full: about a minute more for the 128² sheet), one thread per run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VFIT=${VFIT:-build/apps/vfit}

@@ -7,7 +7,7 @@
 /// each supernode (clearing it, building its row map, copying A's columns into it). vfit runs one
 /// solver per thread (parallel drapes, bodies, sizes), so those teams only compete with it: teams
 /// of 4 made small factorisations 2× slower on 2 cores, and even a team of one (libgomp capped by
-/// `OMP_THREAD_LIMIT=1`, what vfit did before) costs libgomp a team set-up and a futex wake per
+/// `OMP_THREAD_LIMIT=1`, as vfit used to set) costs libgomp a team set-up and a futex wake per
 /// region — some 2,000 system calls per factorisation of a 5 cm garment's 2,538-unknown system.
 ///
 /// vfit_linalg therefore defines `GOMP_parallel`, the libgomp entry point that GCC compiles
@@ -19,9 +19,9 @@
 /// thread, where omp_get_num_threads() is 1 and omp_get_thread_num() 0: the whole loop, what a
 /// team of one computes, with the same arithmetic, so results are bit for bit those of
 /// `OMP_THREAD_LIMIT=1`. Inside an active OpenMP region (a caller's own), when the user asks for
-/// teams with `OMP_THREAD_LIMIT` above 1, or with `VFIT_OPENMP_REGIONS=libgomp` (to compare: with
-/// `OMP_THREAD_LIMIT=1` too, it is the code before this change), it hands the region to
-/// libgomp's own `GOMP_parallel`.
+/// teams with `OMP_THREAD_LIMIT` above 1, or with `VFIT_OPENMP_REGIONS=libgomp` (for comparisons:
+/// with `OMP_THREAD_LIMIT=1` too, libgomp's one-thread teams), it hands the region to libgomp's
+/// own `GOMP_parallel`.
 namespace vfit::linalg {
 
 /// Whether OpenMP regions opened outside any other run in the calling thread: false when the
