@@ -2,6 +2,7 @@
 # colliders (CGAL AABB tree), integrators (solves by vfit::linalg), placement, sewing and draping.
 add_library(vfit_sim
   src/block_sparsity.cpp
+  src/cantilever.cpp
   src/body_point_search.cpp
   src/cloth_model.cpp
   src/cloth_sim.cpp

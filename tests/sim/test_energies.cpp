@@ -217,6 +217,48 @@ TEST(Bending, SheetBentToACylinderStoresHalfBKappaSquaredPerArea) {
     }
 }
 
+TEST(Bending, DoublyCurvedSheetsFollowTheEdgeStencilsPlateLaw) {
+  // The quadratic bending sums, per interior edge, the square of its 4-point stencil Σ K_i x_i,
+  // which on a small bend y = ½(κ1 u² + κ2 w²) measures 3κ_n − κ_t (κ_n across the edge, κ_t
+  // along it: the stencil's opposite vertices sit √3/2 of an edge off it, its own vertices ½ an
+  // edge along it). Averaged over an isotropic meshing's edge directions that is
+  // 3κ1² + 3κ2² − 2κ1κ2: relative to the cylinder (κ2 = 0), E/E_cyl = 1 + r² − 2r/3 with
+  // r = κ2/κ1 — a plate whose Poisson's ratio is −1/3, so a dome costs 4/3 of the cylinder and a
+  // saddle 8/3 (∫H² would give 4 and 0). Bergou et al. build it for inextensible (isometric)
+  // bending, where κ1·κ2 = 0, so only the cylinder's calibration matters for cloth that does not
+  // stretch. The same in any in-plane orientation of the principal directions, to the meshing's
+  // own variation.
+  vfit::RowMatrixX3d V;
+  vfit::RowMatrixX3i F;
+  make_rectangle(0.3, 0.3, 0.004, V, F);
+  Fabric fab;
+  fab.bending = 2e-5;
+  const ClothModel m = make_cloth_model(V, F, grain_field(V, F, Eigen::Vector3d::UnitX()), fab);
+  auto energy = [&](double k1, double k2, double turn) {
+    vfit::RowMatrixX3d X = V;
+    const double c = std::cos(turn), s = std::sin(turn);
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      const double u = c * V(i, 0) + s * V(i, 2), w = -s * V(i, 0) + c * V(i, 2);
+      X(i, 1) = 0.5 * (k1 * u * u + k2 * w * w);
+    }
+    double E = 0;
+    for (const auto& b : m.bends) {
+      Eigen::Matrix<double, 4, 3> P;
+      for (int a = 0; a < 4; ++a) P.row(a) = X.row(b.v[a]);
+      E += bending_energy(P, b.K);
+    }
+    return E;
+  };
+  const double k1 = 5.0, cylinder = energy(k1, 0, 0);  // 1/m: slopes under 0.75 at the border
+  EXPECT_NEAR(cylinder / (0.5 * fab.bending * 0.09 * k1 * k1), 1.0, 0.1);  // the calibration
+  for (double turn : {0.0, 30 * M_PI / 180, 45 * M_PI / 180})
+    for (double r : {-1.0, -0.5, 0.0, 0.5, 1.0})
+      // within 8 %: a Delaunay meshing's stencils are not all equilateral (measured: the saddle
+      // 2.50–2.73 against 2.67); ∫H² or a hinge-angle energy (dome 8/3, saddle 4/3) are far off
+      EXPECT_NEAR(energy(k1, r * k1, turn) / cylinder, 1 + r * r - 2 * r / 3, 0.08 * (1 + r * r - 2 * r / 3))
+          << "r " << r << ", turned " << turn;
+}
+
 // The stepper's spring Hessian with a soft compression (bound_compression): along the spring
 // it keeps the tensile k at the rest length, blends down (continuously) to the true
 // compression·k at compression_bound_strain, and is the true one beyond; the force is the
