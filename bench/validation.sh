@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
 # The simulator's validation report (issue 13 item 5), against independent numbers: the Cusick
 # drape test (ISO 9073-9 geometry) for both fabrics at 12 / 6 / 5 / 4 mm edges — drape
-# coefficient, folds (nodes), strain — and the cloth-on-sphere scene (1 m sheet, 64² vertices;
+# coefficient, folds (nodes), strain —, Peirce's cantilever (BS 3356) for both fabrics at 4 / 2 mm
+# edges — the bending length the standard's rule measures on the simulated strip against the one
+# the fabric's parameters imply, the heavy elastica — and the cloth-on-sphere scene (1 m sheet, 64² vertices;
 # 128² too with --full) — lowest point, centre of mass, strain, penetrations, wall time — each
 # beside issue 13's target. The closed-form checks (free fall, a hanging chain, a pinned sheet,
-# the rolled sheet's bending energy) are tests: `ctest --test-dir build -R "ClothSim|Static|Energies"`.
+# the rolled sheet's bending energy, the cantilever against the elastica) are tests:
+# `ctest --test-dir build -R "ClothSim|Static|Energies|Cantilever"`.
 #
 #   bench/validation.sh [-o DIR] [--full]
 # Writes DIR (default out/validation/): validation.md (the report) with its sidecar
-# validation.md.json (revision, date, machine, options), cusick.json. About 40 s
+# validation.md.json (revision, date, machine, options), cusick.json, cantilever.json. About 45 s
 # (--full: about a minute more for the 128² sheet), one thread per run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VFIT=${VFIT:-build/apps/vfit}
 CUSICK=${CUSICK:-build/bench/bench_cusick}
 SPHERE=${SPHERE:-build/bench/bench_sphere}
+CANTILEVER=${CANTILEVER:-build/bench/bench_cantilever}
 OUT=out/validation
 FULL=0
 . scripts/options.sh
@@ -22,13 +26,13 @@ while [ $# -gt 0 ]; do
   case "$1" in
     -o) value "$@"; OUT=$2; shift ;;
     --full) FULL=1 ;;
-    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
     *) echo "validation.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
 done
-[ -x "$VFIT" ] && [ -x "$CUSICK" ] && [ -x "$SPHERE" ] ||
-  { echo "validation.sh: build vfit, bench_cusick and bench_sphere first (scripts/build.sh)" >&2; exit 1; }
+[ -x "$VFIT" ] && [ -x "$CUSICK" ] && [ -x "$SPHERE" ] && [ -x "$CANTILEVER" ] ||
+  { echo "validation.sh: build vfit, bench_cusick, bench_cantilever and bench_sphere first (scripts/build.sh)" >&2; exit 1; }
 mkdir -p "$OUT"
 start=$(date +%s)
 tmp=$(mktemp -d "$OUT/.validation.XXXXXX")
@@ -37,6 +41,8 @@ SIZES=(64)
 [ "$FULL" = 1 ] && SIZES=(64 128)
 echo "== Cusick drape test (bench_cusick) =="
 "$CUSICK" --json "$tmp/cusick.json" | tee "$tmp/cusick.md"
+echo "== Peirce's cantilever (bench_cantilever) =="
+"$CANTILEVER" --edges-mm 4 2 --json "$tmp/cantilever.json" | tee "$tmp/cantilever.md"
 echo "== cloth on a sphere (bench_sphere --n ${SIZES[*]}, direct and preconditioned solves) =="
 "$SPHERE" --n "${SIZES[@]}" | tee "$tmp/sphere.md"
 # The same exact steps solved by CG with the factor of the matrix's sparser majorant
@@ -59,6 +65,15 @@ machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | s
   echo
   grep 'spans' "$tmp/cusick.md" | sed 's/^/- /'
   echo
+  echo "## Peirce's cantilever (BS 3356 / ASTM D1388: a 25 mm strip overhanging a clamp, bending under its weight)"
+  echo
+  echo "Reference: the heavy elastica B·θ'' = −ρg·(l − s)·cos θ (an ODE integrated independently of the"
+  echo "simulator), whose chord from the clamp edge to the tip falls 41.5° at l = 2c, c = (B/ρg)^⅓ the"
+  echo "bending length the fabric's parameters imply. The standard's rule (the overhang at 41.5°, halved)"
+  echo "run on the simulated strip measures the bending length the simulator gives the fabric."
+  echo
+  grep '^|' "$tmp/cantilever.md"
+  echo
   echo "## Cloth on a sphere (1 m sheet 0.4 m above a 0.3 m sphere, 0.2 kg/m², 1000 N/m per link, friction 0.5, 3 s)"
   echo
   echo "Target (issue 13): strain ≤ 2 %, 0 vertices inside, wall ≤ 1 s (64²) and ≤ 4 s (128²) on one core."
@@ -68,11 +83,13 @@ machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | s
 "${PY:-/usr/bin/python3}" - "$tmp/validation.md.json" "$revision" "$FULL" <<'PY'
 import json, sys, datetime
 out, revision, full = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
-json.dump({"files": ["validation.md", "cusick.json"], "vfit": revision, "created": datetime.datetime.utcnow().isoformat() + "Z",
+json.dump({"files": ["validation.md", "cusick.json", "cantilever.json"], "vfit": revision, "created": datetime.datetime.utcnow().isoformat() + "Z",
            "cusick": {"scenes": ["sim/scenes/cusick_knit.json", "sim/scenes/cusick_woven.json"], "edges_mm": [12, 6, 5, 4]},
+           "cantilever": {"fabrics": ["cotton_jersey", "woven_cotton_poly"], "edges_mm": [4, 2], "width_mm": 25, "clamp_mm": 20},
            "sphere": {"grids": [64, 128] if full else [64], "dt_s": 1 / 60, "duration_s": 3.0, "bending_solves": ["direct", "preconditioned"]}}, open(out, "w"), indent=1)
 PY
 mv "$tmp/cusick.json" "$OUT/cusick.json"
+mv "$tmp/cantilever.json" "$OUT/cantilever.json"
 mv "$tmp/validation.md.json" "$OUT/validation.md.json"
 mv "$tmp/validation.md" "$OUT/validation.md"
 echo "validation.sh: wrote $OUT/validation.md in $(( $(date +%s) - start )) s"
