@@ -60,7 +60,7 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, con
     const double c = std::clamp(std::abs(d.dot(g)) / L, 0.0, 1.0), s2 = 1.0 - c * c;
     const double Y = fab.stretch_warp * c * c * c * c + fab.stretch_weft * s2 * s2 + 4 * fab.shear * s2 * c * c;
     const double k = Y * info.area / (L * L);
-    m.springs.push_back({i, j, L, k, fab.stiffening * k, fab.stretch_limit, fab.compression});
+    m.springs.push_back({i, j, L, k, fab.stiffening * k, fab.stretch_limit, fab.compression, fab.jamming});
     if (info.opposite.size() == 2) {
       Bend b{{i, j, info.opposite[0], info.opposite[1]}, Eigen::Vector4d::Zero()};
       b.K = bending_weights(rest.row(i), rest.row(j), rest.row(b.v[2]), rest.row(b.v[3]), fab.bending);

@@ -374,10 +374,10 @@ void ClothSimulator::add_internal_forces(double h, std::vector<double>& values, 
   for (int i = 0; i < n; ++i) f.row(i) = m_model.mass(i) * (g - alpha * m_v.row(i));
   auto add_spring = [&](const Spring& s, int blk) {
     const Eigen::Vector3d xi = m_x.row(s.i), xj = m_x.row(s.j);
-    const Vector6d gr = spring_gradient(xi, xj, s.rest, s.k, s.k2, s.limit, s.compression);
+    const Vector6d gr = spring_gradient(xi, xj, s.rest, s.k, s.k2, s.limit, s.compression, s.jamming);
     f.row(s.i) -= gr.head<3>().transpose();
     f.row(s.j) -= gr.tail<3>().transpose();
-    const Eigen::Matrix3d H = spring_hessian_block(xi, xj, s.rest, s.k, true, s.k2, s.limit, s.compression, true);
+    const Eigen::Matrix3d H = spring_hessian_block(xi, xj, s.rest, s.k, true, s.k2, s.limit, s.compression, true, s.jamming);
     const Eigen::RowVector3d dv = (H * (m_v.row(s.i) - m_v.row(s.j)).transpose()).transpose();
     Hv.row(s.i) += dv;
     Hv.row(s.j) -= dv;
@@ -731,7 +731,7 @@ double ClothSimulator::kinetic_energy() const {
 
 double ClothSimulator::potential_energy() const {
   double e = 0;
-  for (const auto& s : m_model.springs) e += spring_energy(m_x.row(s.i), m_x.row(s.j), s.rest, s.k, s.k2, s.limit, s.compression);
+  for (const auto& s : m_model.springs) e += spring_energy(m_x.row(s.i), m_x.row(s.j), s.rest, s.k, s.k2, s.limit, s.compression, s.jamming);
   for (const auto& s : m_model.stitches) e += spring_energy(m_x.row(s.i), m_x.row(s.j), 0.0, m_stitch_scale * s.k);
   for (const auto& b : m_model.bends) {
     Eigen::Matrix<double, 4, 3> X;

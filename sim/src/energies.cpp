@@ -8,15 +8,16 @@
 namespace vfit::sim {
 
 double spring_energy(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2,
-                     double limit, double compression) {
+                     double limit, double compression, double jamming) {
   const double l = (xi - xj).norm();
   const double s = l - rest, s2 = std::max(0.0, l - (1 + limit) * rest);
   const double kk = s < 0 ? compression * k : k;
-  return 0.5 * kk * s * s + (k2 > 0 ? 0.5 * k2 * s2 * s2 : 0.0);
+  const double s3 = std::min(0.0, l - (1 - jamming) * rest);  // beyond the jamming strain
+  return 0.5 * kk * s * s + (k2 > 0 ? 0.5 * k2 * s2 * s2 : 0.0) + 0.5 * (1 - compression) * k * s3 * s3;
 }
 
 Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2,
-                         double limit, double compression) {
+                         double limit, double compression, double jamming) {
   const Eigen::Vector3d d = xi - xj;
   const double l = d.norm();
   Eigen::Vector3d gi = Eigen::Vector3d::Zero();
@@ -25,7 +26,8 @@ Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, d
   } else if (l > 0) {
     const double s2 = std::max(0.0, l - (1 + limit) * rest);
     const double kk = l < rest ? compression * k : k;
-    gi = (kk * (l - rest) + k2 * s2) / l * d;
+    const double s3 = std::min(0.0, l - (1 - jamming) * rest);
+    gi = (kk * (l - rest) + k2 * s2 + (1 - compression) * k * s3) / l * d;
   }
   Vector6d g;
   g << gi, -gi;
@@ -33,10 +35,13 @@ Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, d
 }
 
 Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
-                                     bool project, double k2, double limit, double compression, bool bound_compression) {
+                                     bool project, double k2, double limit, double compression, bool bound_compression,
+                                     double jamming) {
   const Eigen::Vector3d d = xi - xj;
   const double l = d.norm();
   if (rest == 0.0 || l == 0.0) return k * Eigen::Matrix3d::Identity();
+  // Beyond the jamming strain the tensile stiffness is back: (1 − compression)·k on top.
+  const double L3 = (1 - jamming) * rest, k3 = l < L3 ? (1 - compression) * k : 0.0;
   // The force of a compressed spring is compression·k·(l − L) (kf); with bound_compression its
   // axial stiffness is the tensile k at the rest length, blending (smoothstep) down to the true
   // compression·k at compression_bound_strain and beyond: an upper bound (energies.hpp).
@@ -53,15 +58,15 @@ Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vec
   const Eigen::Matrix3d uu = u * u.transpose();
   const double L2 = (1 + limit) * rest;
   const bool stiff = k2 > 0 && l > L2;
-  double axial = k + (stiff ? k2 : 0.0);
-  double transverse = kf * (1.0 - rest / l) + (stiff ? k2 * (1.0 - L2 / l) : 0.0);
+  double axial = k + (stiff ? k2 : 0.0) + k3;
+  double transverse = kf * (1.0 - rest / l) + (stiff ? k2 * (1.0 - L2 / l) : 0.0) + k3 * (1.0 - L3 / l);
   if (project) transverse = std::max(0.0, transverse);
   return axial * uu + transverse * (Eigen::Matrix3d::Identity() - uu);
 }
 
 Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, bool project,
-                        double k2, double limit, double compression) {
-  const Eigen::Matrix3d H = spring_hessian_block(xi, xj, rest, k, project, k2, limit, compression);
+                        double k2, double limit, double compression, double jamming) {
+  const Eigen::Matrix3d H = spring_hessian_block(xi, xj, rest, k, project, k2, limit, compression, false, jamming);
   Matrix6d out;
   out << H, -H, -H, H;
   return out;

@@ -29,11 +29,12 @@ Fabric load_fabric(const std::string& name) {
   f.stretch_limit = j.number("stretch_limit", 1e-4, 10, f.stretch_limit);
   f.stiffening = j.number("stiffening", 0, 1e4, f.stiffening);
   f.compression = j.number("compression", 1e-6, 1, f.compression);
+  f.jamming = j.number("jamming_strain", 1e-3, 1, f.jamming);
   return f;
 }
 
 nlohmann::json to_json(const Fabric& f) {
-  return {{"name", f.name},
+  nlohmann::json j = {{"name", f.name},
           {"density_kg_per_m2", f.density},
           {"stretch_warp_N_per_m", f.stretch_warp},
           {"stretch_weft_N_per_m", f.stretch_weft},
@@ -45,6 +46,9 @@ nlohmann::json to_json(const Fabric& f) {
           {"stretch_limit", f.stretch_limit},
           {"stiffening", f.stiffening},
           {"compression", f.compression}};
+  // Only where it acts: a fabric without it keeps the parameters (and the datasets' identity) it had.
+  if (f.jamming < 1) j["jamming_strain"] = f.jamming;
+  return j;
 }
 
 }  // namespace vfit::sim

@@ -272,7 +272,7 @@ public:
 
   double energy(const RowMatrixX3d& x, const Contacts& c) const {
     double e = 0;
-    for (const auto& s : m_.springs) e += spring_energy(x.row(s.i), x.row(s.j), s.rest, s.k, s.k2, s.limit, s.compression);
+    for (const auto& s : m_.springs) e += spring_energy(x.row(s.i), x.row(s.j), s.rest, s.k, s.k2, s.limit, s.compression, s.jamming);
     for (const auto& s : m_.stitches) e += spring_energy(x.row(s.i), x.row(s.j), 0.0, s.k);
     for (const auto& b : m_.bends) e += bending_energy(stencil(x, b), b.K);
     for (int i = 0; i < n_; ++i) {
@@ -290,7 +290,7 @@ public:
     RowMatrixX3d f(n_, 3);
     for (int i = 0; i < n_; ++i) f.row(i) = m_.mass(i) * o_.gravity.transpose() + contact_force_of(c, i).transpose();
     auto spring = [&](const Spring& s, double rest) {
-      const Vector6d g = spring_gradient(x.row(s.i), x.row(s.j), rest, s.k, s.k2, s.limit, s.compression);
+      const Vector6d g = spring_gradient(x.row(s.i), x.row(s.j), rest, s.k, s.k2, s.limit, s.compression, s.jamming);
       f.row(s.i) -= g.head<3>().transpose();
       f.row(s.j) -= g.tail<3>().transpose();
     };
@@ -434,7 +434,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
     const RowMatrixX3d f = P.force(x, contacts) + P.friction_force(x);
     std::vector<double> values = bending;
     auto spring = [&](const Spring& s, double rest, int blk) {
-      const Eigen::Matrix3d H = spring_hessian_block(x.row(s.i), x.row(s.j), rest, s.k, true, s.k2, s.limit, s.compression);
+      const Eigen::Matrix3d H = spring_hessian_block(x.row(s.i), x.row(s.j), rest, s.k, true, s.k2, s.limit, s.compression, false, s.jamming);
       sparsity.add(values, diag_blk[s.i], H);
       sparsity.add(values, diag_blk[s.j], H);
       if (blk >= 0) sparsity.add(values, blk, -H);

@@ -93,6 +93,18 @@ TEST(Cusick, ASpecimenThatCannotShortenInPlaneFoldsIntoNodes) {
 // the plane the rest shape lies in or on the scene's orientation. A cloth lying in x–z must
 // have as stiff edges along z as along x (an earlier bug read the grain angle from the rest
 // edge's x and y, giving z-edges zero stiffness: 137 % strain in the sphere scene).
+// The knit with its soft compression ending where its loops jam (cotton_jersey_jamming: the
+// tensile stiffness back beyond 20 % compressive strain) cannot shorten its rim in-plane, so it
+// folds: nodes round the rim, a DC above the plain knit's (measured at 12 mm: 31.9 % with 7
+// nodes, the plain knit 23.2 % with none) and below the woven's.
+TEST(Cusick, AKnitWhoseLoopsJamFoldsIntoNodes) {
+  const CusickResult jam = run_cusick("cusick_knit_jamming.json"), knit = run_cusick("cusick_knit.json");
+  EXPECT_GE(jam.nodes, 4);
+  EXPECT_LE(jam.nodes, 12);
+  EXPECT_GT(jam.dc, knit.dc + 0.03);
+  EXPECT_LT(jam.dc, 0.6);
+}
+
 TEST(Cusick, SameDrapeWhateverPlaneOrOrientationTheClothLiesIn) {
   const CusickResult xz = run_cusick("cusick_knit.json");
   ASSERT_GT(xz.springs_along_z, 20);

@@ -45,34 +45,61 @@ Eigen::VectorXd random_vector(int n, unsigned seed, double scale = 0.05) {
 }
 }  // namespace
 
-class SpringFd : public ::testing::TestWithParam<std::tuple<double, double, double>> {};
+class SpringFd : public ::testing::TestWithParam<std::tuple<double, double, double, double>> {};
 
 TEST_P(SpringFd, GradientAndHessianMatchFiniteDifferences) {
-  const auto [k2, limit, compression] = GetParam();
+  const auto [k2, limit, compression, jamming] = GetParam();
   const double rest = 0.04, k = 25.0;
   for (unsigned seed = 0; seed < 20; ++seed) {
     Eigen::VectorXd x = random_vector(6, seed);
     x.tail<3>() += Eigen::Vector3d(0.045, 0.0, 0.0);  // stretched or compressed around the rest length
-    auto E = [&](const Eigen::VectorXd& y) { return spring_energy(y.head<3>(), y.tail<3>(), rest, k, k2, limit, compression); };
-    auto G = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return spring_gradient(y.head<3>(), y.tail<3>(), rest, k, k2, limit, compression); };
+    auto E = [&](const Eigen::VectorXd& y) { return spring_energy(y.head<3>(), y.tail<3>(), rest, k, k2, limit, compression, jamming); };
+    auto G = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+      return spring_gradient(y.head<3>(), y.tail<3>(), rest, k, k2, limit, compression, jamming);
+    };
     const Eigen::VectorXd g = G(x);
     EXPECT_LT((g - fd_gradient(E, x)).norm(), 1e-6 * (1 + g.norm())) << seed;
-    const Matrix6d H = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, false, k2, limit, compression);
+    const Matrix6d H = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, false, k2, limit, compression, jamming);
     EXPECT_LT((H - fd_jacobian(G, x)).norm(), 1e-4 * (1 + H.norm())) << seed;
     // The projected Hessian is positive semi-definite.
-    const Matrix6d P = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, true, k2, limit, compression);
+    const Matrix6d P = spring_hessian(x.head<3>(), x.tail<3>(), rest, k, true, k2, limit, compression, jamming);
     EXPECT_GE(Eigen::SelfAdjointEigenSolver<Matrix6d>(P).eigenvalues().minCoeff(), -1e-9);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Laws, SpringFd,
-                         ::testing::Values(std::make_tuple(0.0, 0.0, 1.0), std::make_tuple(400.0, 0.05, 1.0),
-                                           std::make_tuple(0.0, 0.0, 0.1)),
+                         ::testing::Values(std::make_tuple(0.0, 0.0, 1.0, 1.0), std::make_tuple(400.0, 0.05, 1.0, 1.0),
+                                           std::make_tuple(0.0, 0.0, 0.1, 1.0), std::make_tuple(0.0, 0.0, 0.1, 0.2)),
                          [](const auto& info) {
-                           // (stiffening k2, stretch limit, compression ratio)
+                           // (stiffening k2, stretch limit, compression ratio, jamming strain)
                            if (std::get<0>(info.param) > 0) return std::string("Stiffening");
+                           if (std::get<3>(info.param) < 1) return std::string("JammedCompression");
                            return std::string(std::get<2>(info.param) < 1 ? "SoftCompression" : "Linear");
                          });
+
+TEST(Spring, JammingBringsBackTheTensileStiffnessBeyondItsStrain) {
+  // compression c = 0.001, jamming at 20 %: the force is c·k·(l − L) down to l = 0.8·L, and
+  // c·k·(l − L) + (1 − c)·k·(l − 0.8·L) below — continuous at 0.8·L, with the tensile k as the
+  // axial stiffness beyond (the stepper's bounded Hessian too); jamming 1 is the plain law.
+  const double k = 100, L = 0.02, c = 0.001;
+  auto force = [&](double strain, double jam) {
+    return spring_gradient(Eigen::Vector3d::Zero(), Eigen::Vector3d((1 + strain) * L, 0, 0), L, k, 0, 0, c, jam)(3);
+  };
+  EXPECT_NEAR(force(0.05, 0.2), k * 0.05 * L, 1e-12);  // tension: unchanged
+  for (double strain : {-0.1, -0.2, -0.3, -0.5})
+    EXPECT_NEAR(force(strain, 0.2), c * k * strain * L + (strain < -0.2 ? (1 - c) * k * (strain + 0.2) * L : 0.0), 1e-12) << strain;
+  EXPECT_NEAR(force(-0.2 - 1e-9, 0.2), force(-0.2 + 1e-9, 0.2), 1e-8);  // no jump (2e-9 m of spring at k)
+  EXPECT_NEAR(force(-0.3, 1.0), c * k * -0.3 * L, 1e-12);
+  auto axial = [&](double strain, double jam, bool bound) {
+    return spring_hessian_block(Eigen::Vector3d::Zero(), Eigen::Vector3d((1 + strain) * L, 0, 0), L, k, true, 0, 0, c, bound, jam)(0, 0);
+  };
+  EXPECT_NEAR(axial(-0.1, 0.2, false), c * k, 1e-9);
+  EXPECT_NEAR(axial(-0.3, 0.2, false), k, 1e-9);
+  EXPECT_NEAR(axial(-0.3, 0.2, true), k, 1e-9);
+  EXPECT_NEAR(axial(-0.3, 1.0, false), c * k, 1e-9);
+  const double e = spring_energy(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.7 * L, 0, 0), L, k, 0, 0, c, 0.2);
+  EXPECT_NEAR(e, 0.5 * c * k * 0.09 * L * L + 0.5 * (1 - c) * k * 0.01 * L * L, 1e-15);
+}
 
 TEST(SpringFd, ZeroRestLengthStitch) {
   const Eigen::VectorXd x = random_vector(6, 3);

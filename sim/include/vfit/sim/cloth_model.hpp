@@ -28,6 +28,7 @@ struct Spring {
   double k2 = 0;      ///< N/m, extra stiffness beyond `limit` stretch (biphasic law)
   double limit = 0;   ///< stretch fraction where the stiffening starts
   double compression = 1;  ///< stiffness factor when compressed (buckling)
+  double jamming = 1;      ///< compressive strain beyond which the tensile stiffness returns (1: never)
 };
 
 struct Bend {

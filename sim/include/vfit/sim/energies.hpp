@@ -45,14 +45,17 @@ using Matrix12d = Eigen::Matrix<double, 12, 12>;
 /// law that mimics the steep rise of measured fabric stretch curves (Wang et al. 2011); and a
 /// compressed spring (|xi − xj| < L) has stiffness `compression`·k: woven and knitted fabrics
 /// buckle rather than shorten, so their in-plane compressive stiffness is far below the tensile.
+/// Beyond a compressive strain of `jamming` (a fraction of L) the tensile stiffness returns,
+/// E += ½·(1 − compression)·k·(|xi − xj| − (1 − jamming)·L)²: a knit's loops shorten easily
+/// until they jam (jamming = 1, the default, never: the soft compression holds to zero length).
 double spring_energy(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2 = 0,
-                     double limit = 0, double compression = 1);
+                     double limit = 0, double compression = 1, double jamming = 1);
 /// dE/d(xi, xj), stacked.
 Vector6d spring_gradient(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, double k2 = 0,
-                         double limit = 0, double compression = 1);
+                         double limit = 0, double compression = 1, double jamming = 1);
 /// d²E/d(xi, xj)², optionally projected to positive semi-definite.
 Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k, bool project,
-                        double k2 = 0, double limit = 0, double compression = 1);
+                        double k2 = 0, double limit = 0, double compression = 1, double jamming = 1);
 /// The 3×3 block H such that the spring Hessian is [H −H; −H H]. With `bound_compression` a
 /// compressed spring near its rest length keeps the tensile k along its axis, blending down to
 /// the true compression·k at compression_bound_strain (an upper bound of its stiffness where a
@@ -63,7 +66,7 @@ Matrix6d spring_hessian(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, do
 inline constexpr double compression_bound_strain = 0.03;
 Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double rest, double k,
                                      bool project, double k2 = 0, double limit = 0, double compression = 1,
-                                     bool bound_compression = false);
+                                     bool bound_compression = false, double jamming = 1);
 
 /// Quadratic-bending weights of an edge stencil from rest positions (2D material space or 3D):
 /// returns K (length 4) scaled so that E = ½ · |Σ K_i x_i|² already includes B/c·3/(A0+A1).

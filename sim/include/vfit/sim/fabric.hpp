@@ -22,6 +22,10 @@ struct Fabric {
   double stretch_limit = 0.05;   ///< stretch fraction beyond which the fabric stiffens
   double stiffening = 20;        ///< stiffness factor added beyond stretch_limit
   double compression = 1.0;      ///< compressive / tensile stiffness ratio (below 1: easier buckling)
+  /// Compressive strain (fraction) beyond which a compressed spring's tensile stiffness returns:
+  /// the soft compression ends where a knit's loops jam, so larger excess must fold. 1 (the
+  /// default; key `jamming_strain` absent): never.
+  double jamming = 1.0;
 };
 
 /// Loads `name` from data_dir()/fabrics/<name>.json, or a path to a JSON file. Throws
