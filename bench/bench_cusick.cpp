@@ -26,7 +26,8 @@ using namespace vfit::sim;
 int main(int argc, char** argv) {
   set_blas_threads(1);
   CLI::App app("Cusick drape test at several mesh resolutions: drape coefficient, nodes, strain, time.");
-  std::vector<std::string> scenes = {VFIT_SOURCE_DIR "/sim/scenes/cusick_knit.json", VFIT_SOURCE_DIR "/sim/scenes/cusick_woven.json"};
+  std::vector<std::string> scenes = {VFIT_SOURCE_DIR "/sim/scenes/cusick_knit.json", VFIT_SOURCE_DIR "/sim/scenes/cusick_knit_jamming.json",
+                                     VFIT_SOURCE_DIR "/sim/scenes/cusick_woven.json"};
   std::vector<double> edges_mm = {12, 6, 5, 4};
   std::string json_out;
   app.add_option("--scene", scenes, "Cusick scene files (their cloth's edge_length is replaced)")->capture_default_str();

@@ -22,7 +22,7 @@
 // body ID of the dataset; the mean difference field over the bodies is the systematic part (the
 // same for every body, learnable), what is left each body's own (which folds its path chose);
 // --png F draws the body whose own difference is largest (both drapes, the difference map).
-// The model knobs (--compression, --friction, --dt, --slip-speed, --rest-speed,
+// The model knobs (--compression, --jamming, --friction, --dt, --slip-speed, --rest-speed,
 // --no-equilibrium, --eq-tol, --eq-iters) change the drape of every variant and of the
 // reference, to study where the noise comes from; --dump DIR keeps every drape (.npy) to look at.
 #include "vfit/body/body_shape.hpp"
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
                  "a vfit dataset folder of this garment, size and meshing: its reference and its drapes of the bodies "
                  "are the unperturbed drapes (continued drapes only)");
   // Model knobs, to study where the noise comes from (defaults: the shipped settings).
-  double compression = -1, friction = -1;
+  double compression = -1, friction = -1, jamming = -1;
   const sim::DrapeOptions shipped;
   double dt = shipped.sim.dt, slip_speed = shipped.sim.friction_slip_speed;
   double rest_speed = shipped.rest.rest_speed, eq_tol = shipped.equilibrium_tolerance;
@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
   std::string dump;
   app.add_option("--compression", compression,
                  "override the fabric's compressive / tensile stiffness ratio (default: the fabric file's)");
+  app.add_option("--jamming", jamming,
+                 "override the fabric's jamming strain: the compressive strain beyond which its tensile stiffness returns (1: never; default: the fabric file's)")
+      ->check(CLI::Range(1e-3, 1.0));
   app.add_option("--friction", friction, "override the fabric's Coulomb friction coefficient (default: the fabric file's)");
   app.add_option("--dt", dt, "implicit step while continuing, s")->capture_default_str();
   app.add_option("--slip-speed", slip_speed, "friction: tangential speed below which a vertex sticks, m/s")->capture_default_str();
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
   sim::Garment g = sim::make_garment(pattern, size, edge_cm / 100);
   if (friction >= 0) g.fabric.friction = friction;
   if (compression >= 0) g.fabric.compression = compression;
+  if (jamming > 0) g.fabric.jamming = jamming;
   sim::DrapeOptions opt;
   opt.sim.dt = dt;
   opt.sim.friction_slip_speed = slip_speed;
@@ -139,7 +143,7 @@ int main(int argc, char** argv) {
   opt.continuation.stages = stages;
   opt.continuation.steps_per_stage = steps;
   std::optional<sim::DrapeReference> ref;
-  const bool knobs = compression >= 0 || friction >= 0 || dt != shipped.sim.dt || slip_speed != shipped.sim.friction_slip_speed ||
+  const bool knobs = compression >= 0 || jamming > 0 || friction >= 0 || dt != shipped.sim.dt || slip_speed != shipped.sim.friction_slip_speed ||
                      rest_speed != shipped.rest.rest_speed || no_equilibrium || eq_tol != shipped.equilibrium_tolerance ||
                      eq_iters != shipped.equilibrium_iterations;
   if (!drapes.empty() && knobs) {
@@ -337,7 +341,7 @@ int main(int argc, char** argv) {
   double mean[3] = {0, 0, 0}, max[3] = {0, 0, 0};
   nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"vertices", g.welded_vertices()},
                       {"mode", from_scratch ? "from_scratch" : "continuation"}, {"bodies", nlohmann::json::array()},
-                      {"fabric", {{"compression", g.fabric.compression}, {"friction", g.fabric.friction}}},
+                      {"fabric", {{"compression", g.fabric.compression}, {"jamming_strain", g.fabric.jamming}, {"friction", g.fabric.friction}}},
                       {"dt_s", dt}, {"friction_slip_speed_m_s", slip_speed}, {"rest_speed_m_s", rest_speed},
                       {"equilibrium", !no_equilibrium}, {"equilibrium_tolerance", eq_tol}, {"nudge", nudge},
                       {"local", local}, {"local_settle_s", local ? local_settle_s : 0.0}};

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The simulator's validation report (issue 13 item 5), against independent numbers: the Cusick
-# drape test (ISO 9073-9 geometry) for both fabrics at 12 / 6 / 5 / 4 mm edges — drape
+# drape test (ISO 9073-9 geometry) for both fabrics and the jamming knit at 12 / 6 / 5 / 4 mm edges — drape
 # coefficient, folds (nodes), strain —, Peirce's cantilever (BS 3356) for both fabrics at 4 / 2 mm
 # edges — the bending length the standard's rule measures on the simulated strip against the one
 # the fabric's parameters imply, the heavy elastica — and the cloth-on-sphere scene (1 m sheet, 64² vertices;
@@ -11,7 +11,7 @@
 #
 #   bench/validation.sh [-o DIR] [--full]
 # Writes DIR (default out/validation/): validation.md (the report) with its sidecar
-# validation.md.json (revision, date, machine, options), cusick.json, cantilever.json. About 45 s
+# validation.md.json (revision, date, machine, options), cusick.json, cantilever.json. About 70 s
 # (--full: about a minute more for the 128² sheet), one thread per run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -84,7 +84,7 @@ machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | s
 import json, sys, datetime
 out, revision, full = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
 json.dump({"files": ["validation.md", "cusick.json", "cantilever.json"], "vfit": revision, "created": datetime.datetime.utcnow().isoformat() + "Z",
-           "cusick": {"scenes": ["sim/scenes/cusick_knit.json", "sim/scenes/cusick_woven.json"], "edges_mm": [12, 6, 5, 4]},
+           "cusick": {"scenes": ["sim/scenes/cusick_knit.json", "sim/scenes/cusick_knit_jamming.json", "sim/scenes/cusick_woven.json"], "edges_mm": [12, 6, 5, 4]},
            "cantilever": {"fabrics": ["cotton_jersey", "woven_cotton_poly"], "edges_mm": [4, 2], "width_mm": 25, "clamp_mm": 20},
            "sphere": {"grids": [64, 128] if full else [64], "dt_s": 1 / 60, "duration_s": 3.0, "bending_solves": ["direct", "preconditioned"]}}, open(out, "w"), indent=1)
 PY
