@@ -151,6 +151,7 @@ DrapeRecord drape_one(const sim::Garment& garment, const fs::path& bodies, const
     r.edges_through = d.edges_through;
     r.self_intersections = d.self_intersections;
     if (d.equilibrium) r.static_residual = d.equilibrium->residual;
+    else if (d.final_residual) r.static_residual = d.final_residual->max;
     r.steps = d.sewing.steps + d.draping.steps + d.fine.steps;
     r.window_speed = last_phase(d).window_speed;
     if (!d.garment.V.allFinite()) throw Error("non-finite garment positions");

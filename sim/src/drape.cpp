@@ -86,6 +86,17 @@ StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& so, doub
   return r;
 }
 
+StaticResidual final_static_residual(const ClothStepper& sim, const SimOptions& so, double friction, const DrapeOptions& opt,
+                                     const MeshCollider& body) {
+  const auto t0 = std::chrono::steady_clock::now();
+  DrapeOptions own = opt;
+  own.equilibrium_contact_scale = 1;  // the contact the state was relaxed with, not the finish's stiffer one
+  StaticResidual r;
+  std::tie(r.max, r.mean) = static_residual(sim.model(), sim.positions(), {&body}, static_options(so, friction, own));
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
 void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim, const MeshCollider& body) {
   r.garment = g.welded(X);
   r.max_seam_gap = 0;
@@ -294,6 +305,11 @@ nlohmann::json to_json(const DrapeResult& r) {
                       {"sewing", to_json(r.sewing)},
                       {"draping", to_json(r.draping)}};
   if (r.equilibrium) j["equilibrium"] = to_json(*r.equilibrium);
+  if (r.final_residual)
+    j["static_residual"] = {{"max_residual_per_weight", r.final_residual->max},
+                            {"mean_residual_per_weight", r.final_residual->mean},
+                            {"wall_time_s", r.final_residual->wall_time},
+                            {"finish", "skipped: more vertices than equilibrium_max_vertices"}};
   if (r.coarse_vertices > 0) {
     j["coarse_vertices"] = r.coarse_vertices;
     j["fine"] = to_json(r.fine);

@@ -210,6 +210,35 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   EXPECT_THROW(sim::drape_from(g, bad, body::BodyModel::shipped().build({}).skin, opt), Error);
 }
 
+// A mesh too large for the Newton finish (DrapeOptions::equilibrium_max_vertices) still reports
+// how far from equilibrium it ended: the static residual of its relaxed state, measured without
+// moving it (the same garment as with the finish switched off), above what the finish leaves.
+TEST(Continuation, ADrapeTooLargeForTheFinishReportsItsStaticResidual) {
+  const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "L", 0.05);
+  const sim::DrapeOptions opt;
+  const sim::DrapeReference ref = sim::make_drape_reference(g, body::body_shape(body::BodyModel::shipped().build({})), opt);
+  const BodyShape b = body::body_shape(body::BodyModel::shipped().build(bodies().bodies[0].params));
+  sim::DrapeOptions skip = opt, off = opt;
+  skip.equilibrium_max_vertices = 0;
+  off.equilibrium = false;
+  const sim::DrapeResult finished = sim::drape_from(g, ref, b.skin, opt), skipped = sim::drape_from(g, ref, b.skin, skip),
+                         plain = sim::drape_from(g, ref, b.skin, off);
+  ASSERT_TRUE(finished.equilibrium.has_value());
+  EXPECT_FALSE(finished.final_residual.has_value());
+  EXPECT_FALSE(skipped.equilibrium.has_value());
+  EXPECT_FALSE(plain.final_residual.has_value());
+  ASSERT_TRUE(skipped.final_residual.has_value());
+  const double largest = skipped.final_residual->max, mean = skipped.final_residual->mean;
+  EXPECT_TRUE(std::isfinite(largest));
+  EXPECT_GE(largest, mean);
+  EXPECT_GT(mean, 0.0);
+  EXPECT_GT(largest, finished.equilibrium->residual) << "the dynamics stops at its rest rule, short of the finish's equilibrium";
+  EXPECT_EQ((skipped.garment.V - plain.garment.V).cwiseAbs().maxCoeff(), 0.0) << "measuring moved the cloth";
+  const nlohmann::json j = sim::to_json(skipped);
+  EXPECT_DOUBLE_EQ(j.at("static_residual").at("max_residual_per_weight").get<double>(), largest);
+  EXPECT_FALSE(sim::to_json(plain).contains("static_residual"));
+}
+
 // The drape near its own rest is a smooth function of the body (bench_sensitivity --local): the
 // 5 cm dress M continued onto a body becomes the reference of a continuation onto the same body
 // and onto it with the weight slider nudged by 5e-4 and 5e-3 (no morph steps: the static finish

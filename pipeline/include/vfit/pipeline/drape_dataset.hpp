@@ -71,7 +71,10 @@ struct DrapeRecord {
   int penetrations = 0, steps = 0;
   int edges_through = 0;         ///< garment edges through the body (sim::count_edges_through)
   int self_intersections = 0;    ///< intersecting triangle pairs of the drape (sim::count_self_intersections; −1: not recorded)
-  double static_residual = -1;   ///< largest static residual, vertex weights (-1: no Newton finish)
+  /// Largest static residual of the final drape, vertex weights: after the Newton finish (with
+  /// its stiffer contact), or of the relaxed state where the finish is skipped for the mesh's size
+  /// (DrapeResult::final_residual); -1: neither (finish off).
+  double static_residual = -1;
   bool usable() const { return status == "ok"; }
 };
 

@@ -151,6 +151,12 @@ struct DrapeOptions {
   int equilibrium_max_vertices = 10000;
 };
 
+/// The static residual of a state, measured without a solve (final_static_residual).
+struct StaticResidual {
+  double max = 0, mean = 0;  ///< shares of each vertex's weight
+  double wall_time = 0;      ///< s, the measurement
+};
+
 struct DrapeResult {
   /// The draped garment, welded (welding.hpp: each seam vertex once; Garment::welded_faces,
   /// a fixed vertex order for every body).
@@ -158,6 +164,11 @@ struct DrapeResult {
   RunStats sewing, draping;  ///< of the coarse garment when draped coarse to fine
   RunStats fine;             ///< the relaxation on the garment's own mesh (coarse to fine only)
   std::optional<StaticResult> equilibrium;  ///< the Newton finish of the final mesh, when it ran (DrapeOptions::equilibrium)
+  /// Where the finish did not run because the mesh has more than equilibrium_max_vertices: the
+  /// static residual of the final state (largest, mean; shares of each vertex's weight) under the
+  /// last stepper's own contact and friction (final_static_residual), so that every drape says
+  /// how far from a static equilibrium it ended. (The sidecar's "static_residual".)
+  std::optional<StaticResidual> final_residual;
   int coarse_vertices = 0;   ///< vertices of the coarse meshing (0: draped at its own mesh)
   bool seams_closed = false, converged = false;
   double max_seam_gap = 0;  ///< m
@@ -183,6 +194,11 @@ DrapeOptions fine_relaxation_options(const DrapeOptions& options);
 /// than the dynamics did (else the state stays as it was and StaticResult::kept is false).
 StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& stepper, double friction,
                                    const DrapeOptions& options, const MeshCollider& body);
+
+/// The static residual of `sim`'s state on `body` (static_residual: largest and mean, shares of
+/// each vertex's weight), with the stepper's own contact stiffness, friction and gravity; no solve.
+StaticResidual final_static_residual(const ClothStepper& sim, const SimOptions& stepper, double friction,
+                                     const DrapeOptions& options, const MeshCollider& body);
 
 /// Fills the final-state statistics of `r` (garment mesh, seam gap, penetrations, strain) from
 /// garment positions X of `sim`'s last state.
