@@ -120,11 +120,26 @@ CantileverResult cantilever(const Fabric& fabric, const CantileverOptions& o) {
 
 double peirce_overhang(const Fabric& fabric, CantileverOptions o, double rel_tol) {
   const double c = bending_length(fabric), target = 41.5 * M_PI / 180;
-  // The chord angle grows with the overhang; 41.5° lies near l = 2c.
+  auto chord = [&](double l) {
+    o.overhang = l;
+    return cantilever(fabric, o).chord_angle;
+  };
+  // The chord angle grows with the overhang; 41.5° lies near l = 2c for a strip that bends as its
+  // B says. The bracket widens (at most 6 times) for one that does not.
   double lo = 1.2 * c, hi = 3.0 * c;
+  for (int k = 0; chord(lo) > target; ++k) {
+    if (k == 6) throw Error("peirce_overhang: the strip's chord exceeds 41.5° even at an overhang of " + std::to_string(lo) + " m");
+    hi = lo;
+    lo /= 1.5;
+  }
+  for (int k = 0; chord(hi) < target; ++k) {
+    if (k == 6) throw Error("peirce_overhang: the strip's chord stays under 41.5° even at an overhang of " + std::to_string(hi) + " m");
+    lo = hi;
+    hi *= 1.5;
+  }
   while (hi - lo > rel_tol * c) {
-    o.overhang = (lo + hi) / 2;
-    (cantilever(fabric, o).chord_angle > target ? hi : lo) = o.overhang;
+    const double mid = (lo + hi) / 2;
+    (chord(mid) > target ? hi : lo) = mid;
   }
   return (lo + hi) / 2;
 }

@@ -66,7 +66,9 @@ struct CantileverResult {
 CantileverResult cantilever(const Fabric& fabric, const CantileverOptions& options);
 
 /// BS 3356: the overhang (m) at which the simulated strip's chord falls 41.5° (bisection to
-/// `rel_tol` of the bending length); the measured bending length is half of it.
+/// `rel_tol` of the bending length, from [1.2c, 3c], widened by 1.5× at a time where the chord at
+/// an end is already past, or not yet at, 41.5°); the measured bending length is half of it.
+/// Throws Error when six widenings do not bracket it.
 double peirce_overhang(const Fabric& fabric, CantileverOptions options, double rel_tol = 1e-3);
 
 }  // namespace vfit::sim
