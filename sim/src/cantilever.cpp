@@ -1,6 +1,7 @@
 #include "vfit/sim/cantilever.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/mesh.hpp"
 #include "vfit/sim/cloth_model.hpp"
 #include "vfit/sim/scene.hpp"
 #include "vfit/sim/static_equilibrium.hpp"
@@ -71,8 +72,7 @@ CantileverResult cantilever(const Fabric& fabric, const CantileverOptions& o) {
     std::vector<std::vector<int>> faces_of(V.rows());
     for (int f = 0; f < F.rows(); ++f)
       for (int k = 0; k < 3; ++k) faces_of[F(f, k)].push_back(f);
-    std::vector<double> area0(F.rows());
-    for (int f = 0; f < F.rows(); ++f) area0[f] = face_area(V, F, f);
+    const Eigen::VectorXd area0 = face_areas(V, F);
     std::vector<int> near;
     for (int i = 0; i < V.rows(); ++i)
       if (std::abs(V(i, 0) - x_edge) < 0.45 * o.edge) near.push_back(i);

@@ -161,11 +161,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
     finish_drape(r, g, X, s, *collider);
     r.garment.V.rowwise() += centre;
   };
-  if (!coarse_to_fine && opt.equilibrium && sewn.model.num_vertices <= opt.equilibrium_max_vertices) {
-    r.equilibrium = settle_to_equilibrium(sim, stepper_options(opt, c.fabric), c.fabric.friction, opt, *collider);
-  } else if (!coarse_to_fine && opt.equilibrium) {
-    r.final_residual = final_static_residual(sim, stepper_options(opt, c.fabric), c.fabric.friction, opt, *collider);
-  }
+  if (!coarse_to_fine) finish_at_rest(r, sim, stepper_options(opt, c.fabric), c.fabric.friction, opt, *collider);
   const RowMatrixX3d X = sewn.scatter(sim.positions());
   if (!coarse_to_fine) {
     finish(X, sim);
@@ -183,11 +179,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
     return true;
   });
   r.converged = r.converged && r.fine.converged;
-  if (opt.equilibrium && fsewn.model.num_vertices <= opt.equilibrium_max_vertices) {
-    r.equilibrium = settle_to_equilibrium(fine, stepper_options(fopt, g.fabric), g.fabric.friction, opt, *collider);
-  } else if (opt.equilibrium) {
-    r.final_residual = final_static_residual(fine, stepper_options(fopt, g.fabric), g.fabric.friction, fopt, *collider);
-  }
+  finish_at_rest(r, fine, stepper_options(fopt, g.fabric), g.fabric.friction, opt, *collider);
   finish(fsewn.scatter(fine.positions()), fine);
   r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;

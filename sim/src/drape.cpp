@@ -97,6 +97,15 @@ StaticResidual final_static_residual(const ClothStepper& sim, const SimOptions& 
   return r;
 }
 
+void finish_at_rest(DrapeResult& r, ClothStepper& sim, const SimOptions& so, double friction, const DrapeOptions& opt,
+                    const MeshCollider& body) {
+  if (!opt.equilibrium) return;
+  if (sim.model().num_vertices <= opt.equilibrium_max_vertices)
+    r.equilibrium = settle_to_equilibrium(sim, so, friction, opt, body);
+  else
+    r.final_residual = final_static_residual(sim, so, friction, opt, body);
+}
+
 void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim, const MeshCollider& body) {
   r.garment = g.welded(X);
   r.max_seam_gap = 0;

@@ -200,6 +200,13 @@ StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& stepper,
 StaticResidual final_static_residual(const ClothStepper& sim, const SimOptions& stepper, double friction,
                                      const DrapeOptions& options, const MeshCollider& body);
 
+/// The end of a drape at rest, with `options.equilibrium` on: the Newton finish
+/// (settle_to_equilibrium, into r.equilibrium) where the model has at most
+/// equilibrium_max_vertices vertices, else the residual of the state as it is
+/// (final_static_residual, into r.final_residual). Nothing with the finish off.
+void finish_at_rest(DrapeResult& r, ClothStepper& sim, const SimOptions& stepper, double friction,
+                    const DrapeOptions& options, const MeshCollider& body);
+
 /// Fills the final-state statistics of `r` (garment mesh, seam gap, penetrations, strain) from
 /// garment positions X of `sim`'s last state.
 void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const ClothStepper& sim,
