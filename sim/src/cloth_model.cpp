@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <map>
 
 namespace vfit::sim {
@@ -68,7 +70,41 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& F, con
     }
   }
   for (auto [a, b] : stitches) m.stitches.push_back({a, b, 0.0, stitch_k});
+  cover_faces_with_bending(m, area);
   return m;
+}
+
+void cover_faces_with_bending(ClothModel& m, const Eigen::VectorXd& face_rest_area) {
+  if (face_rest_area.size() != m.faces.rows()) throw Error("cover_faces_with_bending: one rest area per face expected");
+  auto key = [](int a, int b, int c) {
+    std::array<int, 3> t{a, b, c};
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::map<std::array<int, 3>, int> face_of;
+  for (int f = 0; f < m.faces.rows(); ++f) face_of.emplace(key(m.faces(f, 0), m.faces(f, 1), m.faces(f, 2)), f);
+  std::vector<std::array<int, 2>> faces_of_bend(m.bends.size());
+  std::vector<int> stencils(m.faces.rows(), 0);
+  for (size_t e = 0; e < m.bends.size(); ++e) {
+    const auto& v = m.bends[e].v;
+    for (int side = 0; side < 2; ++side) {
+      const auto it = face_of.find(key(v[0], v[1], v[2 + side]));
+      if (it == face_of.end())
+        throw Error("cover_faces_with_bending: bending stencil " + std::to_string(e) + " has no face (" + std::to_string(v[0]) +
+                    ", " + std::to_string(v[1]) + ", " + std::to_string(v[2 + side]) + ")");
+      faces_of_bend[e][side] = it->second;
+      ++stencils[it->second];
+    }
+  }
+  for (size_t e = 0; e < m.bends.size(); ++e) {
+    const int f0 = faces_of_bend[e][0], f1 = faces_of_bend[e][1];
+    const double A0 = face_rest_area[f0], A1 = face_rest_area[f1];
+    if (!(A0 + A1 > 0)) continue;
+    const double share = 3.0 * (A0 / stencils[f0] + A1 / stencils[f1]) / (A0 + A1);
+    Bend& b = m.bends[e];
+    b.K *= std::sqrt(share / b.area_share);
+    b.area_share = share;
+  }
 }
 
 std::vector<std::pair<int, int>> interaction_pairs(const ClothModel& m, bool bending_wings) {

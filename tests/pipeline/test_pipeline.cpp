@@ -169,7 +169,7 @@ std::pair<body::BodyDataset, pipeline::DatasetOptions> small_dataset(const fs::p
   o.size = "M";
   o.bodies = root / "bodies";
   o.output = root / "drapes";
-  o.edge_length = 0.08;
+  o.edge_length = 0.07;  // at 8 cm the reference T-shirt ends with a vertex inside the body (since B's relaxed calibration)
   o.threads = 1;
   o.drape.continuation.stages = 4;
   o.drape.continuation.settle_time = 0.5;

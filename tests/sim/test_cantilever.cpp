@@ -49,13 +49,13 @@ TEST(Cantilever, ElasticaMatchesBeamTheoryAndTheBendingLengthRule) {
 
 TEST(Cantilever, SimulatedStripBendsAsTheHeavyElastica) {
   // The shipped fabrics' rigidities and densities (cotton_jersey, woven_cotton_poly), at the BS
-  // 3356 overhang l = 2c and at l = c, 3 mm edges. The discrete strip sags more than the
-  // elastica (measured: the chord 3–5° steeper at 2c, 1.6° at c): B's calibration (energies.hpp)
-  // is measured on a sheet whose vertices are placed on a cylinder, and a bent sheet that relaxes
-  // its vertices stores 6–8 % less; and the clamp edge, where the pinned flat triangles meet the
-  // bent ones, takes an extra turn of about 1°. A wrong unit or calibration of B, of the density
-  // or of gravity moves the chord by 10° or more (B twice or half as stiff: 31° / 52° at 2c
-  // instead of 41.5°; the uncalibrated energy fails this test).
+  // 3356 overhang l = 2c and at l = c, 3 mm edges. The discrete strip sags a little more than
+  // the elastica (measured: the chord 0.7-1.3° steeper at 2c, 0.4-0.8° at c, the tip within
+  // 2 % of l; 3-5° and 1.6° before B's calibration was measured on a relaxed cylinder and the
+  // border's triangles were given their share of bending, energies.hpp and cloth_model.hpp). A
+  // wrong unit or calibration of B, of the density or of gravity moves the chord by 10° or more
+  // (B twice or half as stiff: 31° / 52° at 2c instead of 41.5°; the uncalibrated energy fails
+  // this test).
   for (const auto& [bending, density] : {std::pair{1.5e-5, 0.187}, std::pair{6e-5, 0.15}}) {
     const Fabric fab = strip_fabric(bending, density);
     const double c = bending_length(fab);
@@ -67,11 +67,11 @@ TEST(Cantilever, SimulatedStripBendsAsTheHeavyElastica) {
       const CantileverResult s = cantilever(fab, o);
       const ElasticaTip e = heavy_elastica(lambda);
       EXPECT_TRUE(s.converged) << "B " << bending << ", λ " << lambda;
-      EXPECT_NEAR(s.tip_along, c * e.x, 0.08 * o.overhang) << "B " << bending << ", λ " << lambda;
-      EXPECT_NEAR(s.tip_up, c * e.y, 0.08 * o.overhang) << "B " << bending << ", λ " << lambda;
+      EXPECT_NEAR(s.tip_along, c * e.x, 0.03 * o.overhang) << "B " << bending << ", λ " << lambda;
+      EXPECT_NEAR(s.tip_up, c * e.y, 0.03 * o.overhang) << "B " << bending << ", λ " << lambda;
       const double steeper = (s.chord_angle - e.chord_angle()) / kDeg;
       EXPECT_GT(steeper, -0.5) << "B " << bending << ", λ " << lambda;
-      EXPECT_LT(steeper, lambda == 2.0 ? 6.0 : 2.5) << "B " << bending << ", λ " << lambda;
+      EXPECT_LT(steeper, lambda == 2.0 ? 2.5 : 1.5) << "B " << bending << ", λ " << lambda;
     }
   }
 }
@@ -109,12 +109,12 @@ TEST(Cantilever, SameBendWhateverFrameTheStripLiesIn) {
 
 TEST(Cantilever, BendingLengthRuleRecoversTheFabricsBendingLength) {
   // BS 3356 run on the simulated strip: the overhang whose chord falls 41.5°, halved, against
-  // c = (B/(ρg))^(1/3) — within 7 % at 4 mm edges (measured 5 % short: B 15 % low, the same
-  // for strips 25 or 100 mm wide).
+  // c = (B/(ρg))^(1/3) — within 3 % at 4 mm edges (measured 1.6 % short: B 5 % low; 5 % short,
+  // B 15 % low, before the relaxed calibration and the border's share of bending).
   const Fabric fab = strip_fabric(6e-5, 0.15);
   CantileverOptions o;
   o.edge = 0.004;
   const double c = bending_length(fab), measured = peirce_overhang(fab, o, 5e-3) / 2;
-  EXPECT_NEAR(measured / c, 1.0, 0.07) << "measured " << measured << " m, nominal " << c << " m";
+  EXPECT_NEAR(measured / c, 1.0, 0.03) << "measured " << measured << " m, nominal " << c << " m";
   EXPECT_LT(measured, c * 1.01);  // the discrete strip is, if anything, softer
 }

@@ -1,6 +1,7 @@
 #include "vfit/sim/energies.hpp"
 #include "vfit/sim/cloth_model.hpp"
 #include "vfit/sim/scene.hpp"
+#include "vfit/sim/static_equilibrium.hpp"
 
 #include <gtest/gtest.h>
 
@@ -214,10 +215,47 @@ TEST(SelfContactEnergy, DerivativesMatchAndConserveMomentum) {
   }
 }
 
+namespace {
+// The relaxed cylinder's share of the sampled one's energy that bending_calibration assumes.
+constexpr double kRelaxed = 0.935;
+
+// The bending energy of `X` summed over the stencils whose four vertices pass `keep`.
+double bending_sum(const ClothModel& m, const vfit::RowMatrixX3d& X, const std::function<bool(int)>& keep = {}) {
+  double E = 0;
+  for (const auto& b : m.bends) {
+    bool in = true;
+    for (int a = 0; a < 4 && keep; ++a) in = in && keep(b.v[a]);
+    if (!in) continue;
+    Eigen::Matrix<double, 4, 3> P;
+    for (int a = 0; a < 4; ++a) P.row(a) = X.row(b.v[a]);
+    E += bending_energy(P, b.K);
+  }
+  return E;
+}
+
+// Sheet lying in x–z, rolled onto a cylinder of radius R (up +y) whose circumference runs along
+// the in-plane direction at `turn` from x: the vertices placed on it, the sheet unstretched.
+ClothModel bare_of(ClothModel m) {
+  for (auto& b : m.bends) b.K /= std::sqrt(b.area_share);
+  return m;
+}
+
+vfit::RowMatrixX3d rolled(const vfit::RowMatrixX3d& V, double R, double turn) {
+  vfit::RowMatrixX3d X = V;
+  const double c = std::cos(turn), s = std::sin(turn);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double u = c * V(i, 0) + s * V(i, 2), w = -s * V(i, 0) + c * V(i, 2), xu = R * std::sin(u / R);
+    X.row(i) << c * xu - s * w, R * (1 - std::cos(u / R)), s * xu + c * w;
+  }
+  return X;
+}
+}  // namespace
+
 TEST(Bending, SheetBentToACylinderStoresHalfBKappaSquaredPerArea) {
-  // B is the bending rigidity in N·m: a 60 × 60 cm sheet (CGAL meshing, 2 cm edges) rolled
-  // onto a cylinder of radius R, about either material axis, stores ½·B·A/R² (within 10 %:
-  // the missing stencils along the border and the triangulation's own variation).
+  // B is the bending rigidity in N·m: a 60 × 60 cm sheet (CGAL meshing, 2 cm edges) with its
+  // vertices placed on a cylinder of radius R, about either material axis, stores ½·B·A/R² over
+  // the relaxed share (kRelaxed, the next test): within 5 % (the triangulation's own variation
+  // with the axis). Its border's triangles count in full (cover_faces_with_bending).
   vfit::RowMatrixX3d V, rest;
   vfit::RowMatrixX3i F;
   make_rectangle(0.6, 0.6, 0.02, V, F);
@@ -234,14 +272,87 @@ TEST(Bending, SheetBentToACylinderStoresHalfBKappaSquaredPerArea) {
         const double u = rest(i, axis), w = rest(i, 1 - axis), th = u / R;
         X.row(i) << R * std::sin(th), w, R * (1 - std::cos(th));
       }
-      double E = 0;
-      for (const auto& b : m.bends) {
-        Eigen::Matrix<double, 4, 3> P;
-        for (int a = 0; a < 4; ++a) P.row(a) = X.row(b.v[a]);
-        E += bending_energy(P, b.K);
-      }
-      EXPECT_NEAR(E / (0.5 * fab.bending * 0.36 / (R * R)), 1.0, 0.1) << "axis " << axis << ", R " << R;
+      EXPECT_NEAR(bending_sum(m, X) / (0.5 * fab.bending * 0.36 / (R * R)) * kRelaxed, 1.0, 0.05) << "axis " << axis << ", R " << R;
     }
+}
+
+TEST(Bending, ACylinderRelaxedWithItsBorderHeldStoresHalfBKappaSquared) {
+  // The calibration itself (energies.hpp): an 8 cm sheet of 4 mm edges rolled onto a 10 cm
+  // cylinder, its border (two edges wide) held there and the inside solved to equilibrium,
+  // stores ½·B·A/R² inside (within 4 %, the mean over four axis directions 45° apart). The
+  // inside moves by micrometres from the sampled cylinder and sheds about 6 % of its energy:
+  // the stencils' own slack, which the calibration takes into account. The uncalibrated (3.45)
+  // energy of the earlier versions fails this test (0.935 of it).
+  vfit::RowMatrixX3d V;
+  vfit::RowMatrixX3i F;
+  const double W = 0.08, e = 0.004, R = 0.1;
+  make_rectangle(W, W, e, V, F);
+  Fabric fab;
+  fab.bending = 1.5e-5;
+  fab.density = 0.187;
+  fab.stretch_warp = 140;
+  fab.stretch_weft = 90;
+  fab.shear = 30;
+  const ClothModel m = make_cloth_model(V, F, grain_field(V, F, Eigen::Vector3d::UnitX()), fab);
+  auto within = [&](int i, double margin) { return std::abs(V(i, 0)) < W / 2 - margin && std::abs(V(i, 2)) < W / 2 - margin; };
+  auto inside = [&](int i) { return within(i, 4 * e); };
+  double area = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (inside(F(f, 0)) && inside(F(f, 1)) && inside(F(f, 2))) {
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+      area += 0.5 * (b - a).cross(c - a).norm();
+    }
+  ASSERT_GT(area, 0.3 * W * W);
+  StaticOptions so;
+  so.gravity = Eigen::Vector3d(0, -1e-6, 0);  // weightless, but with a weight for the residual's scale
+  so.tolerance = 1e-3;
+  so.max_iterations = 60;
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (!within(static_cast<int>(i), 2 * e)) so.pinned.push_back(static_cast<int>(i));
+  double sampled = 0, relaxed = 0;
+  for (double turn : {0.0, 45.0, 90.0, 135.0}) {
+    const vfit::RowMatrixX3d X0 = rolled(V, R, turn * M_PI / 180);
+    vfit::RowMatrixX3d X = X0;
+    static_equilibrium(m, X, {}, so);
+    EXPECT_LT((X - X0).rowwise().norm().maxCoeff(), 5e-4) << turn;  // it stays on the cylinder
+    sampled += bending_sum(m, X0, inside) / 4;
+    relaxed += bending_sum(m, X, inside) / 4;
+  }
+  const double expected = 0.5 * fab.bending * area / (R * R);
+  EXPECT_NEAR(relaxed / expected, 1.0, 0.04);
+  EXPECT_GT(relaxed / sampled, 0.90);
+  EXPECT_LT(relaxed / sampled, 0.97);
+}
+
+TEST(Bending, TheStencilsCoverTheTrianglesOfTheClothsBorder) {
+  // A 25 × 60 mm strip of 4 mm edges (BS 3356's width) rolled along its length: without the
+  // border's share (cover_faces_with_bending) its stencils stand for 95.5 % of its area and it
+  // stores 4 % less (measured); with it, the whole strip stores ½·B·A/R² (over kRelaxed, within
+  // 4 %), as a wide sheet does. And the share is idempotent.
+  vfit::RowMatrixX3d V;
+  vfit::RowMatrixX3i F;
+  make_rectangle(0.06, 0.025, 0.004, V, F);
+  Fabric fab;
+  fab.bending = 2e-5;
+  ClothModel m = make_cloth_model(V, F, grain_field(V, F, Eigen::Vector3d::UnitX()), fab);
+  const double R = 0.1, expected = 0.5 * fab.bending * 0.06 * 0.025 / (R * R) / kRelaxed;
+  const vfit::RowMatrixX3d X = rolled(V, R, 0);
+  const double covered = bending_sum(m, X);
+  EXPECT_NEAR(covered / expected, 1.0, 0.04);
+  EXPECT_LT(bending_sum(bare_of(m), X), 0.97 * covered);
+  const Eigen::VectorXd area = vfit::face_areas(V, F);
+  cover_faces_with_bending(m, area);
+  EXPECT_NEAR(bending_sum(m, X), covered, 1e-12 * covered);
+  // Each stencil's share: A0/n0 + A1/n1, summing to the area of every face with a stencil.
+  double shares = 0;
+  for (const auto& b : m.bends) {
+    Eigen::Matrix<double, 4, 3> P;
+    for (int a = 0; a < 4; ++a) P.row(a) = V.row(b.v[a]);
+    const double A0 = 0.5 * (P.row(1) - P.row(0)).cross(P.row(2) - P.row(0)).norm(),
+                 A1 = 0.5 * (P.row(1) - P.row(0)).cross(P.row(3) - P.row(0)).norm();
+    shares += b.area_share * (A0 + A1) / 3;
+  }
+  EXPECT_NEAR(shares, area.sum(), 1e-9 * area.sum());
 }
 
 TEST(Bending, DoublyCurvedSheetsFollowTheEdgeStencilsPlateLaw) {
@@ -277,7 +388,7 @@ TEST(Bending, DoublyCurvedSheetsFollowTheEdgeStencilsPlateLaw) {
     return E;
   };
   const double k1 = 5.0, cylinder = energy(k1, 0, 0);  // 1/m: slopes under 0.75 at the border
-  EXPECT_NEAR(cylinder / (0.5 * fab.bending * 0.09 * k1 * k1), 1.0, 0.1);  // the calibration
+  EXPECT_NEAR(cylinder / (0.5 * fab.bending * 0.09 * k1 * k1) * kRelaxed, 1.0, 0.05);  // the calibration
   for (double turn : {0.0, 30 * M_PI / 180, 45 * M_PI / 180})
     for (double r : {-1.0, -0.5, 0.0, 0.5, 1.0})
       // within 8 %: a Delaunay meshing's stencils are not all equilateral (measured: the saddle

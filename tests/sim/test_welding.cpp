@@ -2,6 +2,9 @@
 #include "vfit/core/paths.hpp"
 #include "vfit/sim/garment.hpp"
 #include "vfit/sim/garment_upsampling.hpp"
+#include "vfit/sim/sewn_model.hpp"
+
+#include <Eigen/Geometry>
 
 #include <gtest/gtest.h>
 
@@ -91,6 +94,36 @@ TEST_P(WeldedGarment, IsOneSurfaceWithTheGarmentsOpeningsAsItsBoundary) {
     const RowMatrixX3d Y = RowMatrixX3d::Random(g.welded_vertices(), 3);
     EXPECT_LT((g.welding.weld(g.welding.unweld(Y)) - Y).cwiseAbs().maxCoeff(), 1e-15);
   }
+}
+
+// The sewn garment bends everywhere: its stencils (the panels' and those across the seams)
+// stand for shares of their triangles that add up to the garment's whole rest area, each triangle
+// counted once (cover_faces_with_bending) — a free border's triangles and the seams' included.
+TEST_P(WeldedGarment, BendingStencilsCoverEveryTriangleOnce) {
+  const auto [garment, size] = GetParam();
+  const sim::Garment g = sim::make_garment(pattern_dir() / (std::string(garment) + ".json"), size, 0.05);
+  const sim::ClothModel model = sim::make_cloth_model(g.rest, g.faces, g.grain, g.fabric, g.stitches, 1.0);
+  const sim::SewnModel sewn = sim::sew_model(model, g.rest, g.fabric);
+  const Eigen::VectorXd area = face_areas(g.rest, g.faces);
+  double panels = 0, seams = 0;
+  int across = 0;
+  for (const auto& b : sewn.model.bends) {
+    // The stencil's two triangles at rest: from the sewn faces that hold (v0, v1, v2) and (v0, v1, v3).
+    double A = 0;
+    for (int side = 0; side < 2; ++side)
+      for (Eigen::Index f = 0; f < sewn.model.faces.rows(); ++f) {
+        const auto row = sewn.model.faces.row(f);
+        auto has = [&](int v) { return row(0) == v || row(1) == v || row(2) == v; };
+        if (has(b.v[0]) && has(b.v[1]) && has(b.v[2 + side])) {
+          A += area[f];
+          break;
+        }
+      }
+    (b.area_share > 1.0 + 1e-12 ? seams : panels) += b.area_share * A / 3;
+    across += b.area_share > 1.0 + 1e-12;
+  }
+  EXPECT_GT(across, 0);  // the border's and the seams' neighbours get more than a third
+  EXPECT_NEAR(panels + seams, area.sum(), 1e-9 * area.sum()) << garment << " " << size;
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, WeldedGarment,

@@ -33,7 +33,10 @@ struct Spring {
 
 struct Bend {
   std::array<int, 4> v;  ///< edge (v0, v1), opposite vertices v2, v3
-  Eigen::Vector4d K;     ///< weights, with the stiffness folded in (see energies.hpp)
+  Eigen::Vector4d K;     ///< weights, with the stiffness and `area_share` folded in (see energies.hpp)
+  /// The stencil's area over the (A0 + A1)/3 that energies.hpp's weights assume, folded into K
+  /// as its square root (cover_faces_with_bending).
+  double area_share = 1;
 };
 
 struct ClothModel {
@@ -56,6 +59,17 @@ RowMatrixX3d grain_field(const RowMatrixX3d& rest, const RowMatrixX3i& faces, co
 ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& faces, const RowMatrixX3d& face_grain,
                             const Fabric& fabric, const std::vector<std::pair<int, int>>& stitches = {},
                             double stitch_k = 0.0);
+
+/// Bergou et al.'s stencil of an edge stands for a third of each of its two triangles, (A0 + A1)/3,
+/// so a triangle with an edge on the cloth's free border, where no stencil lies, is bent over
+/// two thirds of its area only (a 5 cm garment loses 3-5 % of its bending area that way, the
+/// patterns' own resolution 0.7 %, a 25 mm strip at 4 mm edges 4.5 %). This scales each stencil to
+/// the area A0/n0 + A1/n1 (n_t: the stencils on triangle t's edges), so that the stencils together
+/// cover every triangle with a stencil once: the energy of an interior edge is unchanged.
+/// `face_rest_area` holds each face's rest area (m²); faces are found by the stencil's vertex
+/// triples (v0, v1, v2) and (v0, v1, v3) in `model.faces`. Idempotent: it replaces any earlier
+/// share. make_cloth_model and sew_model call it; throws Error if a stencil's triangle is missing.
+void cover_faces_with_bending(ClothModel& model, const Eigen::VectorXd& face_rest_area);
 
 /// The vertex pairs that interact through a spring, a stitch or a bending stencil (the
 /// off-diagonal blocks of the model's Hessian, for BlockSparsity). `bending_wings` false leaves

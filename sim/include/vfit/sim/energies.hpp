@@ -20,9 +20,18 @@
 ///   from the flat rest state. The Hessian is constant; Σ K_i x_i = 0 for any flat state.
 ///   c = bending_calibration makes B the plate's bending rigidity in N·m (moment B·κ): summed
 ///   over a CGAL Delaunay meshing, the uncalibrated energy of a flat sheet bent to a cylinder of
-///   radius R is 3.45 × ½·B·A/R² (measured, independent of R and the edge length; the edge
+///   radius R — its vertices placed on the cylinder, the axis's direction averaged — is
+///   3.45 × ½·B·A/R² (measured, independent of R and the edge length within 2 %; the edge
 ///   Laplacian's cotangents lack the ½ of the vertex Laplacian and a generic triangulation
-///   adds its own constant). tests/sim/test_energies.cpp checks the calibrated cylinder.
+///   adds its own constant). But that sampled cylinder is not the discrete energy's minimum:
+///   with the sheet's border held on the cylinder and its inside free, the vertices move by
+///   micrometres off it and the inside's energy falls to 0.935 of it (0.932-0.940 measured at 2
+///   and 4 mm edges, for axes along and across the edges, the same for the knit and the woven:
+///   it is the stencils' own slack, not a trade with the membrane). Cloth at rest is so relaxed,
+///   so c = 3.45 × 0.935 = 3.23. (With 3.45 Peirce's cantilever measured 0.80-0.87 of each
+///   fabric's B.) Each stencil stands for the area its triangles share with it
+///   (cloth_model.hpp, cover_faces_with_bending), so the cloth's free borders bend too.
+///   tests/sim/test_energies.cpp checks the sampled and the relaxed cylinder.
 /// - Contact penalty against a plane (n, c) at thickness δ (the tangent plane at the closest
 ///   obstacle point; ClothSimulator's body contact), of the depth p = δ − n·(x − c): 0 for
 ///   p ≤ 0, k·p³/(6w) on [0, w] and k·(p²/2 − w·p/2 + w²/6) beyond: twice continuously
@@ -69,8 +78,9 @@ Eigen::Matrix3d spring_hessian_block(const Eigen::Vector3d& xi, const Eigen::Vec
                                      bool bound_compression = false, double jamming = 1);
 
 /// Quadratic-bending weights of an edge stencil from rest positions (2D material space or 3D):
-/// returns K (length 4) scaled so that E = ½ · |Σ K_i x_i|² already includes B/c·3/(A0+A1).
-inline constexpr double bending_calibration = 3.45;
+/// returns K (length 4) scaled so that E = ½ · |Σ K_i x_i|² already includes B/c·3/(A0+A1)
+/// (the stencil standing for (A0 + A1)/3; cover_faces_with_bending rescales it to its share).
+inline constexpr double bending_calibration = 3.23;
 Eigen::Vector4d bending_weights(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                                 const Eigen::Vector3d& x3, double bending_stiffness);
 double bending_energy(const Eigen::Matrix<double, 4, 3>& X, const Eigen::Vector4d& K);
