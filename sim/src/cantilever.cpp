@@ -18,7 +18,9 @@ namespace vfit::sim {
 double ElasticaTip::chord_angle() const { return std::atan2(-y, x); }
 
 ElasticaTip heavy_elastica(double lambda) {
-  if (!(lambda > 0)) throw Error("heavy_elastica: the overhang must be positive, got " + std::to_string(lambda));
+  if (!(lambda > 0 && lambda <= elastica_max_overhang))
+    throw Error("heavy_elastica: the overhang must lie in (0, " + std::to_string(elastica_max_overhang) + "] bending lengths, got " +
+                std::to_string(lambda));
   const int n = 4000;
   const double h = lambda / n;
   // State (θ, θ', x, y) along σ = s/c: θ'' = −(λ − σ)·cos θ, x' = cos θ, y' = −sin θ.
@@ -49,6 +51,21 @@ ElasticaTip heavy_elastica(double lambda) {
   tip.angle = u[0];
   return tip;
 }
+
+double elastica_overhang(double chord) {
+  const double top = heavy_elastica(elastica_max_overhang).chord_angle();
+  if (!(chord > 0 && chord <= top))
+    throw Error("elastica_overhang: the chord angle must lie in (0°, " + std::to_string(top * 180 / M_PI) + "°], got " +
+                std::to_string(chord * 180 / M_PI) + "°");
+  double lo = 0, hi = elastica_max_overhang;  // the chord grows with λ
+  while (hi - lo > 1e-9) {
+    const double mid = (lo + hi) / 2;
+    (heavy_elastica(mid).chord_angle() > chord ? hi : lo) = mid;
+  }
+  return (lo + hi) / 2;
+}
+
+double bending_ratio_from_chord(double chord) { return std::pow(2.0 / elastica_overhang(chord), 3); }
 
 double bending_length(const Fabric& fabric, double g) { return std::cbrt(fabric.bending / (fabric.density * g)); }
 

@@ -39,12 +39,23 @@ TEST(Cantilever, ElasticaMatchesBeamTheoryAndTheBendingLengthRule) {
   // BS 3356 / Peirce: an overhang of twice the bending length bends the chord 41.5°.
   EXPECT_NEAR(heavy_elastica(2.0).chord_angle() / kDeg, 41.5, 0.5);
   // Inextensible: the tip stays within the overhang's reach, and bends more with λ.
-  for (double lambda : {0.5, 1.0, 2.0, 4.0}) {
+  for (double lambda : {0.5, 1.0, 2.0, 4.0, elastica_max_overhang}) {
     const ElasticaTip t = heavy_elastica(lambda);
     EXPECT_LE(std::hypot(t.x, t.y), lambda * (1 + 1e-9));
     EXPECT_GT(t.chord_angle(), heavy_elastica(0.9 * lambda).chord_angle());
+    EXPECT_LT(t.y, 0);  // the tip hangs below the clamp
+    EXPECT_GT(t.x, 0);
+    EXPECT_LT(t.angle, M_PI / 2);
   }
   EXPECT_THROW(heavy_elastica(0), Error);
+  EXPECT_THROW(heavy_elastica(5.0), Error);  // past the shooting's reach: a curled branch, not an answer
+  // The inverse: the overhang whose chord falls a given angle, and the rigidity it implies.
+  for (double lambda : {0.5, 2.0, 4.0}) EXPECT_NEAR(elastica_overhang(heavy_elastica(lambda).chord_angle()), lambda, 1e-6);
+  EXPECT_NEAR(elastica_overhang(41.5 * kDeg), 2.0, 0.02);
+  EXPECT_NEAR(bending_ratio_from_chord(heavy_elastica(2.0).chord_angle()), 1.0, 1e-6);
+  EXPECT_LT(bending_ratio_from_chord(45 * kDeg), 1.0);  // a strip that sags more is softer
+  EXPECT_THROW(elastica_overhang(0), Error);
+  EXPECT_THROW(elastica_overhang(85 * kDeg), Error);
 }
 
 TEST(Cantilever, SimulatedStripBendsAsTheHeavyElastica) {
@@ -116,5 +127,9 @@ TEST(Cantilever, BendingLengthRuleRecoversTheFabricsBendingLength) {
   o.edge = 0.004;
   const double c = bending_length(fab), measured = peirce_overhang(fab, o, 5e-3) / 2;
   EXPECT_NEAR(measured / c, 1.0, 0.03) << "measured " << measured << " m, nominal " << c << " m";
+  // The same from the chord at 2c on one meshing: within 8 % of B (measured 0.95 ± 0.01 over
+  // nine meshings at 4 mm edges).
+  o.overhang = 2 * c;
+  EXPECT_NEAR(bending_ratio_from_chord(cantilever(fab, o).chord_angle), 1.0, 0.08);
   EXPECT_LT(measured, c * 1.01);  // the discrete strip is, if anything, softer
 }

@@ -32,8 +32,24 @@ struct ElasticaTip {
   double chord_angle() const;
 };
 
-/// The cantilever of overhang λ = l/c (λ > 0). Throws Error for λ ≤ 0.
+/// The longest overhang heavy_elastica solves, in bending lengths (the chord then falls 79.8°).
+/// Beyond it the tip hangs within half a degree of the vertical and shooting from the clamp is
+/// ill-conditioned: it lands on curled branches (measured: at λ = 5 a "tip" above the clamp).
+inline constexpr double elastica_max_overhang = 4.5;
+
+/// The cantilever of overhang λ = l/c. Throws Error unless 0 < λ ≤ elastica_max_overhang.
 ElasticaTip heavy_elastica(double lambda);
+
+/// The overhang λ = l/c at which the heavy elastica's chord falls `chord` rad below the
+/// horizontal: the inverse of heavy_elastica(λ).chord_angle() (bisection to 1e-9 in λ). Throws
+/// Error unless 0 < chord ≤ the chord at elastica_max_overhang (79.8°).
+double elastica_overhang(double chord);
+
+/// The bending rigidity, as a share of B, with which the heavy elastica bends as far as a strip
+/// whose chord falls `chord` at the standard's overhang l = 2c: (2/λ)³, λ = elastica_overhang(chord)
+/// (1 for a strip that bends as its B says, below 1 for a softer one). One solve on one meshing,
+/// where the 41.5° rule (peirce_overhang) meshes a strip for each overhang it tries.
+double bending_ratio_from_chord(double chord);
 
 /// c = (B / (ρ·g))^(1/3), m: the fabric's bending length under gravity `g` (m/s²).
 double bending_length(const Fabric& fabric, double g = 9.81);
