@@ -39,7 +39,11 @@ void print_summary(const body::BodyDataset& ds) {
         }
       }
       std::printf("%-5s %-6s %5d  ", row.name, split, n);
-      for (int k = 0; k < 4; ++k) std::printf(" %6.1f – %-6.1f", lo[k], hi[k]);
+      for (int k = 0; k < 4; ++k)
+        if (n > 0)
+          std::printf(" %6.1f – %-6.1f", lo[k], hi[k]);
+        else
+          std::printf(" %-17s", "     —");  // no body in this class and split (17 bytes: "—" is 3)
       std::printf("\n");
     }
   std::printf("%zu bodies from %d candidates (seed %llu)\n", ds.bodies.size(), ds.candidates_drawn,
