@@ -61,6 +61,9 @@ void add_dataset_command(CLI::App& app) {
       ->transform(thousandths(0.0, 100.0))
       ->default_str("2");
   cmd->add_option("--max-drape-s", a->opt.drape.rest.max_time, "longest draping phase, simulated s")->capture_default_str()->check(in_range(0.1, 100.0));
+  cmd->add_option("--max-relax-s", a->opt.drape.fine_rest.max_time,
+                  "longest fine relaxation of a drape made coarse to fine (the default at full resolution), simulated s")
+      ->capture_default_str()->check(in_range(0.1, 100.0));
   cmd->add_option("--rest-speed-mm-s", a->opt.drape.rest.rest_speed,
                   "at rest when the net motion over the 1 s rest window stays below this (99.5% of vertices), mm/s; "
                   "drapes coarse to fine (the default at full resolution) are judged by their fine relaxation (2 mm/s)")

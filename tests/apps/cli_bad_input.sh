@@ -74,6 +74,7 @@ expect hang-pattern-tiny-edge "mesh.edge_length_cm = 0.001: allowed 0.2 to 20" "
 expect accepted-edge-cm-nan "--edge-cm: nan: not a finite number" "$T/d1" -- "$VFIT" dataset --pattern "$T/dress.json" -o "$T/d1" --edge-cm nan
 expect accepted-clearance-negative "--clearance-mm: -3: allowed: 0 to 50" "$T/o7.ply" -- "$VFIT" refine --body "$T/body.obj" --garment "$T/body.obj" -o "$T/o7.ply" --clearance-mm -3
 expect accepted-max-drape-nan "--max-drape-s: nan" "$T/d2" -- "$VFIT" dataset --pattern "$T/dress.json" -o "$T/d2" --max-drape-s nan
+expect accepted-max-relax-nan "--max-relax-s: nan" "$T/d2" -- "$VFIT" dataset --pattern "$T/dress.json" -o "$T/d2" --max-relax-s nan
 expect accepted-shard-1/2/3 "--shard: 1/2/3: expected K/N" "$T/d3" -- "$VFIT" dataset --pattern "$T/dress.json" -o "$T/d3" --shard 1/2/3
 expect accepted-shard-1/2x "--shard: 1/2x: expected K/N" "$T/d4" -- "$VFIT" dataset --pattern "$T/dress.json" -o "$T/d4" --shard 1/2x
 scene "$T/neg_duration.json" '{"type": "rectangle", "size": [0.3, 0.3]}' ', "duration": -1'
