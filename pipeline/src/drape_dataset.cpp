@@ -74,6 +74,13 @@ std::pair<std::string, std::string> judge_drape(const sim::DrapeResult& d, const
   const sim::RunStats& last = last_phase(d);
   char why[160];
   if (!d.converged) {
+    // A continued drape also needs its coarse stage at rest: name that stage when it is the one
+    // that did not settle (its fine relaxation did).
+    if (d.coarse_vertices > 0 && d.fine.converged) {
+      std::snprintf(why, sizeof why, "coarse drape not at rest after %.1f s (window speed %.2f mm/s); its fine relaxation was",
+                    d.draping.simulated_time, 1000 * d.draping.window_speed);
+      return {"not_at_rest", why};
+    }
     std::snprintf(why, sizeof why, "not at rest after %.1f s of %s (window speed %.1f mm/s)", last.simulated_time,
                   d.coarse_vertices > 0 ? "fine relaxation" : "draping", 1000 * last.window_speed);
     return {"not_at_rest", why};

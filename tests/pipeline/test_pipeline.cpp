@@ -152,11 +152,24 @@ TEST(DrapeDataset, ADrapeWithAGarmentEdgeThroughTheBodyIsNotUsable) {
   EXPECT_EQ(pipeline::judge_drape(d, opt).first, "penetrating");
   d.converged = false;
   EXPECT_EQ(pipeline::judge_drape(d, opt).first, "not_at_rest");
+  // The reason names the stage that did not settle: the fine relaxation, or — a continued drape's
+  // fine relaxation at rest — its coarse stage (it was once reported as the fine relaxation's).
+  d.coarse_vertices = 900;
+  d.draping.simulated_time = 20;
+  d.draping.window_speed = 0.00106;
+  d.fine.simulated_time = 10;
+  d.fine.window_speed = 0.0015;
+  d.fine.converged = false;
+  EXPECT_NE(pipeline::judge_drape(d, opt).second.find("after 10.0 s of fine relaxation"), std::string::npos);
+  d.fine.converged = true;
+  const auto [coarse_status, coarse_reason] = pipeline::judge_drape(d, opt);
+  EXPECT_EQ(coarse_status, "not_at_rest");
+  EXPECT_NE(coarse_reason.find("coarse drape not at rest after 20.0 s (window speed 1.06 mm/s)"), std::string::npos) << coarse_reason;
 }
 
 namespace {
 /// A three-body dataset written under a fresh `root` (removed first), and options that drape an
-/// 8 cm T-shirt M on it into root/drapes, one thread, on a short continuation schedule.
+/// 7 cm T-shirt M on it into root/drapes, one thread, on a short continuation schedule.
 std::pair<body::BodyDataset, pipeline::DatasetOptions> small_dataset(const fs::path& root) {
   fs::remove_all(root);
   body::BodyDatasetOptions bo;
