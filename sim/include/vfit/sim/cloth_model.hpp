@@ -62,8 +62,10 @@ ClothModel make_cloth_model(const RowMatrixX3d& rest, const RowMatrixX3i& faces,
 
 /// Bergou et al.'s stencil of an edge stands for a third of each of its two triangles, (A0 + A1)/3,
 /// so a triangle with an edge on the cloth's free border, where no stencil lies, is bent over
-/// two thirds of its area only (a 5 cm garment loses 3-5 % of its bending area that way, the
-/// patterns' own resolution 0.7 %, a 25 mm strip at 4 mm edges 4.5 %). This scales each stencil to
+/// two thirds of its area only (a 25 mm strip at 4 mm edges loses 4.5 % of its bending area that
+/// way; a sewn garment, whose seams' stencils cover the panels' sewn borders, 1.3-1.6 % at 5 cm —
+/// its hem, cuffs, neck and armholes — and 0.2-0.3 % at the patterns' own resolution; its
+/// panels unsewn 3-5 % and 0.7 %). This scales each stencil to
 /// the area A0/n0 + A1/n1 (n_t: the stencils on triangle t's edges), so that the stencils together
 /// cover every triangle with a stencil once: the energy of an interior edge is unchanged.
 /// `face_rest_area` holds each face's rest area (m²); faces are found by the stencil's vertex
