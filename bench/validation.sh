@@ -11,7 +11,7 @@
 #
 #   bench/validation.sh [-o DIR] [--full]
 # Writes DIR (default out/validation/): validation.md (the report) with its sidecar
-# validation.md.json (revision, date, machine, options), cusick.json, cantilever.json. About 70 s
+# validation.md.json (revision, date, machine, options), cusick.json, cantilever.json. About 95 s
 # (--full: about a minute more for the 128² sheet), one thread per run.
 set -euo pipefail
 cd "$(dirname "$0")/.."

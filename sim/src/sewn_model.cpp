@@ -2,8 +2,6 @@
 
 #include "vfit/sim/energies.hpp"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -74,12 +72,7 @@ SewnModel sew_model(const ClothModel& in, const RowMatrixX3d& rest, const Fabric
     m.bends.push_back(b);
   }
   // The seams' stencils cover the triangles beside them, which the panels' shares left short.
-  Eigen::VectorXd area(in.faces.rows());
-  for (Eigen::Index f = 0; f < in.faces.rows(); ++f) {
-    const Eigen::Vector3d a = rest.row(in.faces(f, 0)), b = rest.row(in.faces(f, 1)), c = rest.row(in.faces(f, 2));
-    area[f] = 0.5 * (b - a).cross(c - a).norm();
-  }
-  cover_faces_with_bending(m, area);
+  cover_faces_with_bending(m, face_areas(rest, in.faces));
   return out;
 }
 

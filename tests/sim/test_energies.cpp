@@ -233,13 +233,14 @@ double bending_sum(const ClothModel& m, const vfit::RowMatrixX3d& X, const std::
   return E;
 }
 
-// Sheet lying in x–z, rolled onto a cylinder of radius R (up +y) whose circumference runs along
-// the in-plane direction at `turn` from x: the vertices placed on it, the sheet unstretched.
+// The model with each stencil back at the (A0 + A1)/3 of bending_weights (no border's share).
 ClothModel bare_of(ClothModel m) {
   for (auto& b : m.bends) b.K /= std::sqrt(b.area_share);
   return m;
 }
 
+// Sheet lying in x–z, rolled onto a cylinder of radius R (up +y) whose circumference runs along
+// the in-plane direction at `turn` from x: the vertices placed on it, the sheet unstretched.
 vfit::RowMatrixX3d rolled(const vfit::RowMatrixX3d& V, double R, double turn) {
   vfit::RowMatrixX3d X = V;
   const double c = std::cos(turn), s = std::sin(turn);
@@ -296,12 +297,10 @@ TEST(Bending, ACylinderRelaxedWithItsBorderHeldStoresHalfBKappaSquared) {
   const ClothModel m = make_cloth_model(V, F, grain_field(V, F, Eigen::Vector3d::UnitX()), fab);
   auto within = [&](int i, double margin) { return std::abs(V(i, 0)) < W / 2 - margin && std::abs(V(i, 2)) < W / 2 - margin; };
   auto inside = [&](int i) { return within(i, 4 * e); };
+  const Eigen::VectorXd face_area = vfit::face_areas(V, F);
   double area = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
-    if (inside(F(f, 0)) && inside(F(f, 1)) && inside(F(f, 2))) {
-      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-      area += 0.5 * (b - a).cross(c - a).norm();
-    }
+    if (inside(F(f, 0)) && inside(F(f, 1)) && inside(F(f, 2))) area += face_area[f];
   ASSERT_GT(area, 0.3 * W * W);
   StaticOptions so;
   so.gravity = Eigen::Vector3d(0, -1e-6, 0);  // weightless, but with a weight for the residual's scale
@@ -379,13 +378,7 @@ TEST(Bending, DoublyCurvedSheetsFollowTheEdgeStencilsPlateLaw) {
       const double u = c * V(i, 0) + s * V(i, 2), w = -s * V(i, 0) + c * V(i, 2);
       X(i, 1) = 0.5 * (k1 * u * u + k2 * w * w);
     }
-    double E = 0;
-    for (const auto& b : m.bends) {
-      Eigen::Matrix<double, 4, 3> P;
-      for (int a = 0; a < 4; ++a) P.row(a) = X.row(b.v[a]);
-      E += bending_energy(P, b.K);
-    }
-    return E;
+    return bending_sum(m, X);
   };
   const double k1 = 5.0, cylinder = energy(k1, 0, 0);  // 1/m: slopes under 0.75 at the border
   EXPECT_NEAR(cylinder / (0.5 * fab.bending * 0.09 * k1 * k1) * kRelaxed, 1.0, 0.05);  // the calibration
