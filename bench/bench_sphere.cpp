@@ -7,8 +7,14 @@
 // solves, collision). Figures are printed, never asserted. `--integrator projective` runs the
 // same scene with the local/global integrator (projective_sim.hpp) for comparison.
 //
+// `--reference-dt S` first runs the scene with the direct solve at steps of S (small: the
+// converged trajectory) and reports how far the measured run's sheet is from it, every vertex
+// compared at each half second (positions interpolated linearly between steps): the mean over the
+// vertices at 3 s, the largest of those means over the half seconds, and the largest vertex
+// distance at 3 s. It is how a step size is chosen by accuracy, not only by stability.
+//
 //   build/bench/bench_sphere [--n 64 128] [--dt S] [--solver cholmod|simplicial|pcg|lagged]
-//                            [--integrator newton|projective] [--iterations N]
+//                            [--integrator newton|projective] [--iterations N] [--reference-dt S]
 #include "vfit/core/blas_threads.hpp"
 #include "vfit/sim/cloth_sim.hpp"
 #include "vfit/sim/projective_sim.hpp"
@@ -16,12 +22,45 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 using namespace vfit;
 using namespace vfit::sim;
+
+namespace {
+/// The sheet at every multiple of `every` seconds up to `duration`, interpolated linearly
+/// between the steps around each instant; filled from a run_to_rest frame callback.
+struct Snapshots {
+  double every = 0.5;
+  std::vector<RowMatrixX3d> at;
+  RowMatrixX3d previous;
+  double previous_time = 0;
+  void start(const ClothStepper& sim) {
+    previous = sim.positions();
+    previous_time = sim.time();
+  }
+  void after_step(const ClothStepper& sim) {
+    for (;;) {
+      const double t = every * static_cast<double>(at.size() + 1);
+      if (sim.time() < t - 1e-9) break;
+      const double span = sim.time() - previous_time;
+      const double a = span > 0 ? std::clamp((t - previous_time) / span, 0.0, 1.0) : 1.0;
+      at.push_back((1 - a) * previous + a * sim.positions());
+    }
+    previous = sim.positions();
+    previous_time = sim.time();
+  }
+};
+/// Mean and largest vertex distance between two sheets, m.
+std::pair<double, double> distance(const RowMatrixX3d& a, const RowMatrixX3d& b) {
+  const Eigen::VectorXd d = (a - b).rowwise().norm();
+  return {d.mean(), d.maxCoeff()};
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app("Cloth on a sphere: 1 m sheet, N×N grid, 3 s (validation figures).");
@@ -33,8 +72,10 @@ int main(int argc, char** argv) {
   app.add_option("--solver", solver, "linear solver of the implicit steps")
       ->check(CLI::IsMember({"cholmod", "simplicial", "pcg", "lagged"}))
       ->capture_default_str();
-  double dt = 1.0 / 60;
-  app.add_option("--dt", dt, "largest step, s")->check(CLI::Range(1e-4, 0.5))->capture_default_str();
+  std::vector<double> steps = {1.0 / 60};
+  app.add_option("--dt", steps, "largest step, s (several: one run each, for a step-size study)")
+      ->check(CLI::Range(1e-4, 0.5))
+      ->capture_default_str();
   std::string integrator = "newton";
   app.add_option("--integrator", integrator, "newton: implicit Euler, one Newton step per step (cloth_sim.hpp); projective: local/global (projective_sim.hpp)")
       ->check(CLI::IsMember({"newton", "projective"}))
@@ -47,12 +88,32 @@ int main(int argc, char** argv) {
                  "preconditioned by the factor of its sparser majorant (the same step); majorant: the majorant as the step's matrix")
       ->check(CLI::IsMember({"direct", "preconditioned", "majorant"}))
       ->capture_default_str();
+  double friction = 0.5;
+  app.add_option("--friction", friction, "Coulomb friction against the sphere (the scene's 0.5; 0 for comparisons)")
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
+  double reference_dt = 0;
+  app.add_option("--reference-dt", reference_dt,
+                 "also run the scene with the direct solve at steps of this size (s; e.g. 1/480) and report the distance of "
+                 "each run's sheet from it (0: off)")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   set_blas_threads(1);
   const std::string solve = integrator == "projective" ? "projective, " + std::to_string(iterations) + " iterations" : solver == "cholmod" ? bending : solver;
-  std::printf("| grid | solve | vertices | lowest point m | centre of mass y m | max strain %% | inside sphere | steps (rolled back) | wall s | assembly / factorisation / solve / collision s |\n"
-              "|---|---|---|---|---|---|---|---|---|---|\n");
-  for (int n : sizes) {
+  std::printf("| grid | solve | step s | vertices | lowest point m | centre of mass y m | max strain %%: all / axis links / p99 | mean speed at 3 s mm/s | inside sphere | steps (rolled back) | wall s | assembly / factorisation / solve / collision s |%s\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|%s\n",
+              reference_dt > 0 ? " from the reference: mean at 3 s / largest mean over the half seconds / max at 3 s, mm |" : "",
+              reference_dt > 0 ? "---|" : "");
+  struct Run {
+    RowMatrixX3d X;
+    double wall = 0, strain = 0, axis_strain = 0, p99_strain = 0, mean_speed = 0;
+    int steps = 0, rollbacks = 0;
+    SimTimers timers;
+  };
+  // One run of the scene on an n×n grid at steps of `step` s with solve `bending` (the Newton
+  // integrator) or the chosen integrator; `snaps` (optional) records the half seconds.
+  auto run = [&](int n, double step, const std::string& bending_solve, bool use_chosen_integrator, Snapshots* snaps) {
     const double L = 1.0 / (n - 1);
     RowMatrixX3d rest(n * n, 3);
     for (int i = 0; i < n; ++i)
@@ -81,22 +142,23 @@ int main(int argc, char** argv) {
     fab.stretch_limit = 0.05;
     fab.stiffening = 0;
     SimOptions o;
-    o.friction = 0.5;
+    o.friction = friction;
     o.damping = 0.5;
-    o.dt = dt;
-    o.bending_solve = bending_solve_from_string(bending);
-    o.solver = solver == "simplicial" ? SolverKind::CholmodSimplicial
-               : solver == "pcg"      ? SolverKind::Pcg
-               : solver == "lagged"   ? SolverKind::LaggedCholmod
-                                      : SolverKind::Cholmod;
+    o.dt = step;
+    o.bending_solve = bending_solve_from_string(bending_solve);
+    o.solver = !use_chosen_integrator   ? SolverKind::Cholmod
+               : solver == "simplicial" ? SolverKind::CholmodSimplicial
+               : solver == "pcg"        ? SolverKind::Pcg
+               : solver == "lagged"     ? SolverKind::LaggedCholmod
+                                        : SolverKind::Cholmod;
     RowMatrixX3d x0 = rest;
     x0.col(1).array() += 0.4;
     const SphereCollider sphere(Eigen::Vector3d::Zero(), 0.3);
     ClothModel model = make_cloth_model(rest, F, grain_field(rest, F, Eigen::Vector3d::UnitZ()), fab);
     std::unique_ptr<ClothStepper> stepper;
-    if (integrator == "projective") {
+    if (use_chosen_integrator && integrator == "projective") {
       ProjectiveOptions po;
-      po.dt = dt;
+      po.dt = step;
       po.iterations = iterations;
       po.damping = o.damping;
       po.friction = o.friction;
@@ -105,20 +167,61 @@ int main(int argc, char** argv) {
       stepper = std::make_unique<ClothSimulator>(std::move(model), x0, std::vector<const Collider*>{&sphere}, o);
     }
     ClothStepper& sim = *stepper;
+    if (snaps) snaps->start(sim);
     const auto t0 = std::chrono::steady_clock::now();
     RestRule rule;
     rule.max_time = duration - 1e-9;
     rule.rest_speed = -1;
-    const RunStats st = run_to_rest(sim, rule);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const RowMatrixX3d& X = sim.positions();
-    int inside = 0;
-    for (int i = 0; i < X.rows(); ++i) inside += X.row(i).norm() < 0.3;
-    const SimTimers& t = sim.timers();
-    std::printf("| %d² | %s | %d | %.4f | %.4f | %.2f | %d | %d (%d) | %.2f | %.2f / %.2f / %.2f / %.2f |\n", n, solve.c_str(), n * n,
-                X.col(1).minCoeff(), X.col(1).mean(), 100 * sim.strain().first, inside, st.steps, sim.rollbacks(), wall,
-                t.assembly, t.factorization, t.solve, t.collision);
-    std::fflush(stdout);
+    const RunStats st = run_to_rest(sim, rule, [&](const ClothStepper& s) {
+      if (snaps) snaps->after_step(s);
+      return true;
+    });
+    Run r;
+    r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.X = sim.positions();
+    r.strain = sim.strain().first;
+    // The axis links alone (rest length L; the diagonals are L·√2 and 600 N/m per link: they
+    // carry the sheet's shear as it wraps the sphere).
+    // The 99th percentile over every link: the largest strains sit at the roots of the few folds
+    // the sheet hangs in, and which folds form changes with the step size (README).
+    std::vector<double> strains;
+    for (const auto& sp : sim.model().springs) {
+      const double e = std::max(0.0, ((sim.positions().row(sp.i) - sim.positions().row(sp.j)).norm() - sp.rest) / sp.rest);
+      strains.push_back(e);
+      if (sp.rest < 1.2 * L) r.axis_strain = std::max(r.axis_strain, e);
+    }
+    std::nth_element(strains.begin(), strains.begin() + static_cast<long>(strains.size() * 99 / 100), strains.end());
+    r.p99_strain = strains[strains.size() * 99 / 100];
+    r.mean_speed = sim.velocities().rowwise().norm().mean();
+    r.steps = st.steps;
+    r.rollbacks = sim.rollbacks();
+    r.timers = sim.timers();
+    return r;
+  };
+  for (int n : sizes) {
+    Snapshots reference;
+    if (reference_dt > 0) run(n, reference_dt, "direct", false, &reference);
+    for (double dt : steps) {
+      Snapshots measured;
+      const Run r = run(n, dt, bending, true, reference_dt > 0 ? &measured : nullptr);
+      const RowMatrixX3d& X = r.X;
+      int inside = 0;
+      for (int i = 0; i < X.rows(); ++i) inside += X.row(i).norm() < 0.3;
+      const SimTimers& t = r.timers;
+      std::printf("| %d² | %s | %.4f | %d | %.4f | %.4f | %.2f / %.2f / %.2f | %.1f | %d | %d (%d) | %.2f | %.2f / %.2f / %.2f / %.2f |", n,
+                  solve.c_str(), dt, n * n, X.col(1).minCoeff(), X.col(1).mean(), 100 * r.strain, 100 * r.axis_strain,
+                  100 * r.p99_strain, 1000 * r.mean_speed, inside, r.steps, r.rollbacks, r.wall, t.assembly, t.factorization, t.solve,
+                  t.collision);
+      if (reference_dt > 0) {
+        double worst_mean = 0;
+        const size_t k = std::min(reference.at.size(), measured.at.size());
+        for (size_t i = 0; i < k; ++i) worst_mean = std::max(worst_mean, distance(reference.at[i], measured.at[i]).first);
+        const auto [mean, max] = distance(reference.at.empty() ? X : reference.at.back(), measured.at.empty() ? X : measured.at.back());
+        std::printf(" %.1f / %.1f / %.1f |", 1000 * mean, 1000 * worst_mean, 1000 * max);
+      }
+      std::printf("\n");
+      std::fflush(stdout);
+    }
   }
   return 0;
 }
