@@ -92,6 +92,8 @@ int main(int argc, char** argv) {
   app.add_option("--friction", friction, "Coulomb friction against the sphere (the scene's 0.5; 0 for comparisons)")
       ->check(CLI::Range(0.0, 2.0))
       ->capture_default_str();
+  bool coulomb = false;
+  app.add_flag("--coulomb-friction", coulomb, "Coulomb friction whatever the step (SimOptions::coulomb_friction; off: the drapes' damper)");
   double reference_dt = 0;
   app.add_option("--reference-dt", reference_dt,
                  "also run the scene with the direct solve at steps of this size (s; e.g. 1/480) and report the distance of "
@@ -143,6 +145,7 @@ int main(int argc, char** argv) {
     fab.stiffening = 0;
     SimOptions o;
     o.friction = friction;
+    o.coulomb_friction = coulomb;
     o.damping = 0.5;
     o.dt = step;
     o.bending_solve = bending_solve_from_string(bending_solve);

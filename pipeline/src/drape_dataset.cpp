@@ -114,7 +114,9 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
           {"accept_edges_through", g.value("accept_edges_through", -1)},
           {"rest", g.value("rest", nlohmann::json())}, {"mode", g.value("mode", std::string("from_scratch"))},
           {"continuation", g.value("continuation", nlohmann::json())}, {"welded", g.value("welded", false)},
-          {"self_contact", g.value("self_contact", false)}, {"crossing_filter", g.value("crossing_filter", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())},
+          {"self_contact", g.value("self_contact", false)}, {"crossing_filter", g.value("crossing_filter", false)},
+          // Absent in folders made before SimOptions::coulomb_friction: the damper friction.
+          {"coulomb_friction", g.value("coulomb_friction", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())},
           // Written only when the garment drapes coarse to fine; absent reads as direct (a folder
           // made before the fine relaxation could factorise the majorant, or one without it).
           {"fine_bending_solve", g.value("fine_bending_solve", std::string("direct"))}};
@@ -277,6 +279,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"mode", opt.from_scratch ? "from_scratch" : "continuation"},
                       {"self_contact", opt.drape.sim.self_contact},
                       {"crossing_filter", opt.drape.sim.crossing_filter},
+                      {"coulomb_friction", opt.drape.sim.coulomb_friction},
                       {"drape_options", sim::to_json(opt.drape)},  // every option, with units (not part of the identity)
                       {"seed", nullptr},
                       {"vfit_version", version_string()}};

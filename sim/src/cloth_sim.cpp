@@ -30,6 +30,8 @@ struct ClothSimulator::Assembly {
   std::vector<int> spring_blk, stitch_blk;            // off-diagonal block per spring / stitch
   std::vector<std::array<int, 10>> bend_blk;          // 4 diagonal + 6 off-diagonal blocks
   std::vector<int> diag_blk;
+  std::vector<double> friction_capacity;         // per vertex, μ·f_n, N (add_contact_forces)
+  std::vector<Eigen::Vector3d> friction_normal;  // per vertex, the capacity-weighted contact normal
   Eigen::SparseMatrix<double> A;
   // SimOptions::bending_solve other than Direct: the majorant P's pattern (the model's pairs without the
   // bending wings), where each of its nonzeros lies in A's values, the bends whose wing block P
@@ -318,17 +320,144 @@ bool ClothSimulator::try_step(double h) {
   add_internal_forces(h, values, f, Hv);
   add_contact_forces(h, values, f, Hv);
   add_self_contact_forces(h, values, f, Hv);
-  // Right-hand side.
-  Eigen::VectorXd b(3 * n);
-  for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
-  Eigen::VectorXd z;
-  const bool any_pinned = filter_pins(values, b, z);
-  std::copy(values.begin(), values.end(), A.A.valuePtr());
+  if (!m_opt.coulomb_friction) {
+    // Right-hand side.
+    Eigen::VectorXd b(3 * n);
+    for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
+    Eigen::VectorXd z;
+    const bool any_pinned = filter_pins(values, b, z);
+    std::copy(values.begin(), values.end(), A.A.valuePtr());
+    m_timers.assembly += seconds_since(t_asm);
+    Eigen::VectorXd dv;
+    if (!solve_velocity_change(b, dv)) return false;
+    if (any_pinned) dv += z;
+    return accept_or_roll_back(h, dv);
+  }
   m_timers.assembly += seconds_since(t_asm);
+  // Coulomb friction (add_friction): each vertex in contact sticks, slides, or is between the
+  // two (a blend, so that the step stays a continuous function of the state); the blend is
+  // guessed from the velocity at the step's start, then, where the solved velocity contradicts
+  // it, corrected and the step solved once more (SimOptions::max_friction_solves).
+  std::vector<FrictionRegime> regime(n);
+  for (int i = 0; i < n; ++i) regime[i] = friction_regime_from(i, m_v.row(i).transpose());
   Eigen::VectorXd dv;
-  if (!solve_velocity_change(b, dv)) return false;
-  if (any_pinned) dv += z;
+  for (int round = 0;; ++round) {
+    const auto t_round = Clock::now();
+    std::vector<double> vals = values;
+    RowMatrixX3d fr = f;
+    add_friction(h, regime, vals, fr);
+    Eigen::VectorXd b(3 * n);
+    for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (fr.row(i) - h * Hv.row(i)).transpose();
+    Eigen::VectorXd z;
+    const bool any_pinned = filter_pins(vals, b, z);
+    std::copy(vals.begin(), vals.end(), A.A.valuePtr());
+    m_timers.assembly += seconds_since(t_round);
+    if (!solve_velocity_change(b, dv)) return false;
+    if (any_pinned) dv += z;
+    if (round + 1 >= m_opt.max_friction_solves || !dv.allFinite()) break;
+    bool changed = false;
+    for (int i = 0; i < n; ++i) {
+      if (m_pinned[i]) continue;
+      const Eigen::Vector3d v = m_v.row(i).transpose() + dv.segment<3>(3 * i);
+      const FrictionRegime next = friction_regime_after(i, regime[i], v);
+      if (next.slide != regime[i].slide) {
+        regime[i] = next;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+    ++m_friction_resolves;
+  }
   return accept_or_roll_back(h, dv);
+}
+
+namespace {
+/// 0 below 1, 1 above 2, linear between: the share of sliding in a vertex's friction at a
+/// speed of `ratio` × ε_v (ClothSimulator::add_friction).
+double slide_share(double ratio) { return std::clamp(ratio - 1.0, 0.0, 1.0); }
+}  // namespace
+
+ClothSimulator::FrictionRegime ClothSimulator::friction_regime_from(int i, const Eigen::Vector3d& v) const {
+  const auto& A = *m_asm;
+  FrictionRegime r;
+  if (A.friction_capacity.size() != static_cast<size_t>(m_model.num_vertices) || !(A.friction_capacity[i] > 0)) return r;
+  const Eigen::Vector3d nrm = A.friction_normal[i].normalized();
+  const Eigen::Vector3d vt = v - v.dot(nrm) * nrm;
+  const double eps = m_opt.friction_slip_speed;
+  r.slide = slide_share(vt.norm() / eps);
+  if (r.slide > 0) {
+    r.direction = vt.normalized();
+    r.speed = vt.norm();
+  }
+  return r;
+}
+
+ClothSimulator::FrictionRegime ClothSimulator::friction_regime_after(int i, const FrictionRegime& was, const Eigen::Vector3d& v) const {
+  const auto& A = *m_asm;
+  if (A.friction_capacity.size() != static_cast<size_t>(m_model.num_vertices) || !(A.friction_capacity[i] > 0)) return was;
+  const Eigen::Vector3d nrm = A.friction_normal[i].normalized();
+  const Eigen::Vector3d vt = v - v.dot(nrm) * nrm;
+  const double eps = m_opt.friction_slip_speed;
+  FrictionRegime r = was;
+  if (was.slide > 0) {
+    // A slide the step slows below 2 ε_v along its direction, or stops or turns back: its
+    // sliding share falls with that speed (to sticking at ε_v).
+    r.slide = std::min(was.slide, slide_share(vt.dot(was.direction) / eps));
+  }
+  if (was.slide < 1) {
+    // The sticking part's damper C/ε_v lets the vertex leave at |v_t| ≈ ε_v × (its load / C):
+    // beyond ε_v the load exceeds C, and the vertex slides, along the way it left.
+    const double share = slide_share(vt.norm() / eps);
+    if (share > r.slide) {
+      if (was.slide == 0) {
+        r.direction = vt.normalized();
+        r.speed = vt.norm();
+      }
+      r.slide = share;
+    }
+  }
+  if (r.slide == 0) r = FrictionRegime{};
+  return r;
+}
+
+void ClothSimulator::add_friction(double h, const std::vector<FrictionRegime>& regime, std::vector<double>& values,
+                                  RowMatrixX3d& f) const {
+  // Coulomb friction per vertex in contact, lagged in its capacity C = μ·f_n of the step's start
+  // (Bridson, Fedkiw & Anderson 2002; Li et al. 2020, IPC), tangent plane T normal to the
+  // capacity-weighted contact normal, v_t its tangential velocity at the step's start:
+  //  - sticking: the damper C/ε_v (ε_v = friction_slip_speed): the force −(C/ε_v)·T·v, linear
+  //    in the step's velocity, holds the vertex to under ε_v while its load is under C;
+  //  - sliding along d: the force −C·d, Coulomb's whatever the speed, and a damper C/|v_t|
+  //    across d (the derivative of −C·v/|v| there), which turns the slide without braking it;
+  //  - between the two at a share β of sliding (β = 0 up to ε_v, 1 from 2 ε_v): the blend
+  //    (1 − β)·sticking + β·sliding, so that the step is a continuous function of the state.
+  // try_step guesses β from the velocity at the step's start and, where the solved velocity
+  // contradicts it (a stuck vertex leaving faster than ε_v: its load exceeds C; a slide slowing
+  // below 2 ε_v, stopping or turning back), corrects it and solves the step again. With the
+  // damper of SimOptions::coulomb_friction off, a square on a 45° slope (μ = 0.5) slides 10 mm in
+  // 1 s at the drapes' 0.1 s steps instead of Coulomb's 1734 mm; with this, 1561 mm (first order
+  // in the step: 1727 mm at 1/240 s; bench_friction, test ClothSim.FrictionOnAnInclineFollowsCoulomb).
+  const auto& A = *m_asm;
+  if (A.friction_capacity.size() != static_cast<size_t>(m_model.num_vertices)) return;
+  const double eps = m_opt.friction_slip_speed;
+  for (int i = 0; i < m_model.num_vertices; ++i) {
+    const double C = A.friction_capacity[i];
+    if (!(C > 0)) continue;
+    const Eigen::Vector3d nrm = A.friction_normal[i].normalized();
+    const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
+    const Eigen::Vector3d vt = T * m_v.row(i).transpose();
+    const double beta = regime[i].slide;
+    // The damper D (force −D·v, linear in the step's velocity) and the constant force −β·C·d.
+    Eigen::Matrix3d D = (1 - beta) * (C / eps) * T;
+    Eigen::Vector3d constant = Eigen::Vector3d::Zero();
+    if (beta > 0) {
+      const Eigen::Vector3d d = regime[i].direction;
+      D += beta * (C / std::max(regime[i].speed, eps)) * (T - d * d.transpose());
+      constant = beta * C * d;
+    }
+    f.row(i) -= (D * vt + constant).transpose();
+    A.sparsity->add(values, A.diag_blk[i], h * D);
+  }
 }
 
 void ClothSimulator::assemble_constant(double h) {
@@ -411,18 +540,22 @@ void ClothSimulator::add_contact_forces(double h, std::vector<double>& values, R
   // the stiffness and friction treated implicitly). A vertex closer than the thickness δ to an
   // obstacle feels E = ½·k·(δ − n·(x − p))² against the tangent plane at its closest point p
   // (normal n, frozen for the step), k = m·contact_rate; deeper vertices leave over several
-  // steps, at most max_push_speed. Coulomb friction, lagged in the normal force
-  // f_n of the step's start (Bridson, Fedkiw & Anderson 2002; Li et al. 2020, IPC), acts as a
-  // tangential damper c = μ·f_n / max(|v_t|, ε_v): sliding vertices feel μ·f_n, slower ones
-  // stick; being linear in v it enters the matrix (h·c·T) and keeps the step implicit. Smooth
-  // in x, so a resting garment has no active set to toggle and settles.
+  // steps, at most max_push_speed. Friction (SimOptions::coulomb_friction): each contact point's
+  // normal force, by its vertices' weights, is their friction capacity for the step
+  // (add_friction). Off: Coulomb friction, lagged in the normal force f_n of the step's start
+  // (Bridson, Fedkiw & Anderson 2002; Li et al. 2020, IPC), acts at each point as a tangential
+  // damper c = μ·f_n / max(|v_t|, ε_v) with v_t of the step's start: sliding points feel μ·f_n,
+  // slower ones stick; linear in v, it enters the matrix (h·c·T) and keeps the step implicit. But
+  // a point at rest breaks away only by a factor |f_t|/(μ·f_n) in speed per step, so at long
+  // steps it holds cloth far past the friction angle (bench_friction).
   // The penalty and the friction damper at one contact point x (velocity v, distance `dist` to
   // the contact's plane, stiffness k). A deep point (placement, a fast impact) is pushed out by at
   // most max_push_speed·h per step: the plane's offset d* = min(δ, d + max_push_speed·h).
   struct PointTerms {
     Eigen::Vector3d gradient, vt;  // ∇ of the penalty; tangential velocity
     Eigen::Matrix3d H, T;          // the penalty's Hessian; tangent projector
-    double cf = 0;                 // friction damping coefficient
+    double fn = 0;                 // its normal force, N
+    double cf = 0;                 // the friction damper of SimOptions::coulomb_friction off
   };
   auto point_terms = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Contact& ct, double dist, double k,
                          PointTerms& t) {
@@ -430,23 +563,38 @@ void ClothSimulator::add_contact_forces(double h, std::vector<double>& values, R
     const double depth = offset - dist;
     if (depth <= 0) return false;
     const Eigen::Vector3d& nrm = ct.normal;
-    const double fn = contact_force(depth, k, m_opt.contact_ramp);
+    t.fn = contact_force(depth, k, m_opt.contact_ramp);
     t.gradient = contact_gradient(x, nrm, ct.point, offset, k, m_opt.contact_ramp);
     t.H = contact_hessian(x, nrm, ct.point, offset, k, m_opt.contact_ramp);
     t.T = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
     t.vt = t.T * v;
-    t.cf = m_opt.friction * fn / std::max(t.vt.norm(), m_opt.friction_slip_speed);
+    t.cf = m_opt.friction * t.fn / std::max(t.vt.norm(), m_opt.friction_slip_speed);
     return true;
   };
   PointTerms t;
+  // Each vertex's friction capacity μ·f_n (its contact points' normal forces, each by the
+  // vertex's weight in the point) and the capacity-weighted normal it acts against (add_friction).
+  // (SimOptions::coulomb_friction; off: each contact point's own damper, below.)
+  const bool coulomb = m_opt.coulomb_friction;
+  A.friction_capacity.assign(coulomb ? m_model.num_vertices : 0, 0.0);
+  A.friction_normal.assign(coulomb ? m_model.num_vertices : 0, Eigen::Vector3d::Zero());
+  auto hold = [&](int vertex, double weight, double fn, const Eigen::Vector3d& normal) {
+    A.friction_capacity[vertex] += weight * m_opt.friction * fn;
+    A.friction_normal[vertex] += weight * m_opt.friction * fn * normal;
+  };
   for (size_t c = 0; c < A.contact_vertex.size(); ++c) {
     const int i = A.contact_vertex[c];
     const Contact& ct = A.contact[c];
     if (!point_terms(m_x.row(i).transpose(), m_v.row(i).transpose(), ct, ct.distance, m_model.mass(i) * m_opt.contact_rate, t)) continue;
     f.row(i) -= t.gradient.transpose();
     Hv.row(i) += (t.H * m_v.row(i).transpose()).transpose();
-    f.row(i) -= t.cf * t.vt.transpose();
-    A.sparsity->add(values, A.diag_blk[i], h * h * t.H + h * t.cf * t.T);
+    if (coulomb) {
+      A.sparsity->add(values, A.diag_blk[i], h * h * t.H);
+      hold(i, 1.0, t.fn, ct.normal);
+    } else {
+      f.row(i) -= t.cf * t.vt.transpose();
+      A.sparsity->add(values, A.diag_blk[i], h * h * t.H + h * t.cf * t.T);
+    }
   }
   // Edge points m = (1 − t)·x_a + t·x_b (the midpoints: t = ½): the same terms at m; ∂m/∂x_a =
   // (1 − t)·I, so vertex a takes (1 − t) of the force and the blocks (a,a), (b,b), (a,b) take
@@ -461,13 +609,17 @@ void ClothSimulator::add_contact_forces(double h, std::vector<double>& values, R
     const Eigen::Vector3d vm = (ta * m_v.row(a) + te * m_v.row(b)).transpose();
     const double k = (ta * ta * m_model.mass(a) + te * te * m_model.mass(b)) * m_opt.contact_rate;
     if (!point_terms(xm, vm, ct, (xm - ct.point).dot(ct.normal), k, t)) continue;
-    const Eigen::RowVector3d fm = (-t.gradient - t.cf * t.vt).transpose();
+    const Eigen::RowVector3d fm = (coulomb ? Eigen::Vector3d(-t.gradient) : Eigen::Vector3d(-t.gradient - t.cf * t.vt)).transpose();
     const Eigen::RowVector3d hv = (t.H * vm).transpose();
     f.row(a) += ta * fm;
     f.row(b) += te * fm;
     Hv.row(a) += ta * hv;
     Hv.row(b) += te * hv;
-    const Eigen::Matrix3d blk = h * h * t.H + h * t.cf * t.T;
+    if (coulomb) {
+      hold(a, ta, t.fn, ct.normal);
+      hold(b, te, t.fn, ct.normal);
+    }
+    const Eigen::Matrix3d blk = coulomb ? Eigen::Matrix3d(h * h * t.H) : Eigen::Matrix3d(h * h * t.H + h * t.cf * t.T);
     A.sparsity->add(values, A.edge_blk[e][0], ta * ta * blk);
     A.sparsity->add(values, A.edge_blk[e][1], te * te * blk);
     A.sparsity->add(values, A.edge_blk[e][2], ta * te * blk);
@@ -498,12 +650,13 @@ void ClothSimulator::add_contact_forces(double h, std::vector<double>& values, R
     const Eigen::Matrix3d H = contact_hessian(xh, nhat, bp.body, offset, k, m_opt.contact_ramp);
     const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() - bp.face_normal * bp.face_normal.transpose();
     const Eigen::Vector3d vt = T * vh;
-    const double cf = m_opt.friction * fn * nhat.norm() / std::max(vt.norm(), m_opt.friction_slip_speed);
+    const double cf = coulomb ? 0.0 : m_opt.friction * fn * nhat.norm() / std::max(vt.norm(), m_opt.friction_slip_speed);
     const Eigen::RowVector3d fm = (-grad - cf * vt).transpose();
     const Eigen::RowVector3d hv = (H * vh).transpose();
     for (int k2 = 0; k2 < 3; ++k2) {
       f.row(vtx[k2]) += w[k2] * fm;
       Hv.row(vtx[k2]) += w[k2] * hv;
+      if (coulomb) hold(vtx[k2], w[k2], fn * nhat.norm(), bp.face_normal.normalized());
     }
     const Eigen::Matrix3d M = h * h * H + h * cf * T;
     A.sparsity->add(values, bp.blk[0], w[0] * w[0] * M);

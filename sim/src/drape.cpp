@@ -235,6 +235,8 @@ nlohmann::json to_json(const SimOptions& o) {
           {"self_contact_rate_per_s2", o.self_contact_rate},
           {"self_push_speed_m_s", o.self_push_speed},
           {"crossing_filter", o.crossing_filter},
+          {"coulomb_friction", o.coulomb_friction},
+          {"max_friction_solves", o.max_friction_solves},
           {"max_strain", o.max_strain},
           {"grow_after_steps", o.grow_after_steps},
           {"pcg_above_vertices", o.pcg_above},

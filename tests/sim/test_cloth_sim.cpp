@@ -7,6 +7,7 @@
 #include "vfit/sim/sim_loop.hpp"
 #include "vfit/sim/static_equilibrium.hpp"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -672,4 +673,73 @@ TEST(ClothSim, MajorantStepsDissipateTheEnergyOfTheirAddedInertia) {
   }
   EXPECT_GT(checked, 50);
   EXPECT_LT(sim.kinetic_energy() + sim.potential_energy(), 0.2 * e0);
+}
+
+namespace {
+/// A 6 cm knit square released from rest on a plane of slope `slope` (rad) falling along the
+/// horizontal direction `downhill`, friction μ, no damping: how far (m) its centroid has slid down
+/// the slope after `duration` s. (The same scene as bench_friction.)
+double slide_on_incline(double slope, const Eigen::Vector3d& downhill, double mu, double dt, double duration, bool coulomb = true) {
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitY().cross(downhill).normalized();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(slope, axis).toRotationMatrix();  // tilts `downhill` down
+  TriMesh plane;
+  plane.V.resize(4, 3);
+  plane.V << -3, 0, -3, 3, 0, -3, 3, 0, 3, -3, 0, 3;
+  plane.F.resize(2, 3);
+  plane.F << 0, 2, 1, 0, 3, 2;
+  for (int i = 0; i < 4; ++i) plane.V.row(i) = (R * plane.V.row(i).transpose()).transpose();
+  const MeshCollider collider(plane);
+  const Sheet s = sheet(0.06, 0.01);
+  SimOptions o;
+  o.damping = 0;
+  o.dt = dt;
+  o.friction = mu;
+  o.coulomb_friction = coulomb;
+  RowMatrixX3d x0(s.V.rows(), 3);
+  for (int i = 0; i < s.V.rows(); ++i)
+    x0.row(i) = (R * (s.V.row(i).transpose() + Eigen::Vector3d(0, 0.999 * o.thickness, 0))).transpose();
+  ClothSimulator sim(make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey")), x0, {&collider}, o);
+  while (sim.time() < duration - 1e-9) sim.step();
+  return (sim.positions().colwise().mean() - x0.colwise().mean()).dot((R * downhill).transpose());
+}
+}  // namespace
+
+// Coulomb's law on an incline (SimOptions::coulomb_friction): below the friction angle
+// (tan θ ≤ μ) the square stays put (it may creep at the 0.1 mm/s regularisation), above it the
+// centroid slides ½·g·(sin θ − μ·cos θ)·t², whatever the step and whichever way the slope faces.
+// The default damper friction holds it far past the friction angle (35°: 22 mm instead of
+// 201 mm at 1/60 s steps), checked too, so that the default's limit stays known.
+TEST(ClothSim, FrictionOnAnInclineFollowsCoulomb) {
+  const double g = 9.81, mu = 0.5, T = 0.5;
+  const Eigen::Vector3d east = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d turned = Eigen::AngleAxisd(0.5236, Eigen::Vector3d::UnitY()) * east;
+  for (double deg : {20.0, 35.0, 45.0}) {
+    const double th = deg * M_PI / 180;
+    const double coulomb = 0.5 * std::max(0.0, g * (std::sin(th) - mu * std::cos(th))) * T * T;
+    std::vector<double> error;
+    for (double dt : {1.0 / 60, 1.0 / 240}) {
+      const double d = slide_on_incline(th, east, mu, dt, T);
+      if (coulomb == 0) {
+        EXPECT_LT(std::abs(d), 2e-4) << deg << "° at " << dt << " s steps";
+      } else {
+        // Backward Euler lags behind, by a share of the motion proportional to the step (6–10 %
+        // at 1/60 s in 0.5 s, a quarter of that at 1/240 s).
+        EXPECT_NEAR(d, coulomb, (dt < 0.01 ? 0.03 : 0.12) * coulomb) << deg << "° at " << dt << " s steps";
+        error.push_back(std::abs(d - coulomb));
+      }
+    }
+    if (error.size() == 2) {
+      EXPECT_LT(error[1], 0.4 * error[0]) << deg << "°: first order in the step";
+    }
+    // The same slope facing another way (30° about the vertical) gives the same slide.
+    EXPECT_NEAR(slide_on_incline(th, turned, mu, 1.0 / 60, T), slide_on_incline(th, east, mu, 1.0 / 60, T), 1e-3 * coulomb + 2e-5)
+        << deg << "°";
+    // The damper sticks as well, and slides less than half of Coulomb's distance at 1/60 s.
+    const double damper = slide_on_incline(th, east, mu, 1.0 / 60, T, false);
+    if (coulomb == 0) {
+      EXPECT_LT(std::abs(damper), 2e-4) << deg << "°, damper";
+    } else {
+      EXPECT_LT(damper, 0.5 * coulomb) << deg << "°, damper";
+    }
+  }
 }

@@ -12,7 +12,10 @@
 /// Contacts: a stiff penalty inside the implicit solve against the tangent plane at each
 /// vertex's closest obstacle point, with Coulomb friction lagged in the normal force and
 /// treated as an implicit tangential damper (details in cloth_sim.cpp). The energy is smooth,
-/// so a resting garment has no contact set to toggle. Pinned vertices by constraint filtering
+/// so a resting garment has no contact set to toggle. The damper breaks cloth at rest away far
+/// too slowly at long steps; SimOptions::coulomb_friction replaces it with Coulomb's law per
+/// vertex (sticking or sliding by the solved velocity, the step solved again where that changes),
+/// off by default (README: friction on an incline). Pinned vertices by constraint filtering
 /// (Baraff & Witkin 1998, section 5.3). A vertex that still ends inside half the thickness is
 /// projected out (a safety net for fast impacts, rarely active).
 ///
@@ -73,6 +76,17 @@ struct SimOptions {
   /// m/s: below this tangential speed friction is viscous (the vertex sticks), above it the
   /// full μ·f_n opposes sliding.
   double friction_slip_speed = 1e-4;
+  /// Coulomb friction whatever the step (ClothSimulator::add_friction): each vertex in contact
+  /// sticks (a damper that holds it under friction_slip_speed), slides (the constant force μ·f_n
+  /// against its slide) or is between the two, decided from the solved velocity and the step
+  /// solved again where that changes the guess from the step's start. Off (the default, and every
+  /// drape and Table 1 so far): each contact point's damper μ·f_n / max(|v_t|, ε_v) with v_t of
+  /// the step's start, which breaks a point at rest away only by |f_t|/(μ·f_n) in speed per step
+  /// and so holds cloth far past the friction angle at long steps (bench_friction: a square on a
+  /// 45° slope, μ = 0.5, slides 10 mm in 1 s at 0.1 s steps against Coulomb's 1734 mm).
+  bool coulomb_friction = false;
+  /// Most solves of one step with coulomb_friction (1: the guess from the step's start stands).
+  int max_friction_solves = 3;
   double max_push_speed = 0.3;     ///< m/s, fastest a penetrating vertex is pushed out (deep ones leave over several steps)
   /// Contact at the midpoint of every cloth edge as well as at the vertices (the same penalty
   /// and friction at the point ½(x_a + x_b), stiffness contact_rate·(m_a + m_b)/4, its force
@@ -220,6 +234,17 @@ private:
   std::vector<bool> m_pinned;
   SimTimers m_timers;
   struct Assembly;
+  /// A vertex's friction in a step (add_friction): its share of sliding (0: sticking), along
+  /// `direction` (unit, tangent), at the speed its damper across the slide is linearised at.
+  struct FrictionRegime {
+    double slide = 0;
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+    double speed = 0;
+  };
+  FrictionRegime friction_regime_from(int vertex, const Eigen::Vector3d& velocity) const;
+  FrictionRegime friction_regime_after(int vertex, const FrictionRegime& was, const Eigen::Vector3d& velocity) const;
+  void add_friction(double h, const std::vector<FrictionRegime>& regime, std::vector<double>& values, RowMatrixX3d& f) const;
+  long m_friction_resolves = 0;
   std::unique_ptr<Assembly> m_asm;
 };
 
