@@ -7,12 +7,9 @@
 //
 //   build/bench/bench_friction [--mu 0.5] [--slopes 20 35 45] [--dt 0.00416667 0.0166667 0.0333333 0.1] [--duration 1]
 #include "vfit/core/blas_threads.hpp"
-#include "vfit/sim/cloth_sim.hpp"
-#include "vfit/sim/fabric.hpp"
-#include "vfit/sim/scene.hpp"
+#include "vfit/sim/incline.hpp"
 
 #include <CLI/CLI.hpp>
-#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstdio>
@@ -20,36 +17,6 @@
 
 using namespace vfit;
 using namespace vfit::sim;
-
-namespace {
-/// The distance (m) the square's centroid slid down a plane of slope `slope` (rad) in `duration` s.
-double slide_on_incline(double slope, double mu, double dt, double duration, bool coulomb) {
-  const Eigen::Vector3d downhill = Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d axis = Eigen::Vector3d::UnitY().cross(downhill).normalized();
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(slope, axis).toRotationMatrix();  // tilts +x down
-  TriMesh plane;  // a 10 m square through the origin, rotated; the cloth stays on its upper side
-  plane.V.resize(4, 3);
-  plane.V << -5, 0, -5, 5, 0, -5, 5, 0, 5, -5, 0, 5;
-  plane.F.resize(2, 3);
-  plane.F << 0, 2, 1, 0, 3, 2;
-  for (int i = 0; i < 4; ++i) plane.V.row(i) = (R * plane.V.row(i).transpose()).transpose();
-  const MeshCollider collider(plane);
-  RowMatrixX3d V;
-  RowMatrixX3i F;
-  make_rectangle(0.06, 0.06, 0.01, V, F);
-  SimOptions o;
-  o.damping = 0;
-  o.dt = dt;
-  o.friction = mu;
-  o.coulomb_friction = coulomb;
-  RowMatrixX3d x0(V.rows(), 3);
-  for (int i = 0; i < V.rows(); ++i) x0.row(i) = (R * (V.row(i).transpose() + Eigen::Vector3d(0, 0.999 * o.thickness, 0))).transpose();
-  ClothSimulator sim(make_cloth_model(V, F, grain_field(V, F, Eigen::Vector3d(0, 0, -1)), load_fabric("cotton_jersey")), x0,
-                     {&collider}, o);
-  while (sim.time() < duration - 1e-9) sim.step();
-  return (sim.positions().colwise().mean() - x0.colwise().mean()).dot((R * downhill).transpose());
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app("Friction on an incline: the simulator's slide against Coulomb's law.");
@@ -67,12 +34,19 @@ int main(int argc, char** argv) {
   for (size_t k = 0; k < steps.size(); ++k) std::printf("---|");
   std::printf("\n");
   for (double deg : slopes) {
-    const double th = deg * M_PI / 180, g = 9.81;
-    const double a = std::max(0.0, g * (std::sin(th) - mu * std::cos(th)));
+    InclineScene scene;
+    scene.slope = deg * M_PI / 180;
+    scene.duration = duration;
+    scene.options.friction = mu;
+    const double coulomb_distance = coulomb_slide(scene);
     for (bool coulomb : {false, true}) {
-      std::printf("| %.0f° | %s | %s | %.1f |", deg, coulomb ? "Coulomb (--coulomb-friction)" : "damper (default)", a > 0 ? "yes" : "no",
-                  1000 * 0.5 * a * duration * duration);
-      for (double dt : steps) std::printf(" %.1f |", 1000 * slide_on_incline(th, mu, dt, duration, coulomb));
+      std::printf("| %.0f° | %s | %s | %.1f |", deg, coulomb ? "Coulomb (--coulomb-friction)" : "damper (default)",
+                  coulomb_distance > 0 ? "yes" : "no", 1000 * coulomb_distance);
+      scene.options.coulomb_friction = coulomb;
+      for (double dt : steps) {
+        scene.options.dt = dt;
+        std::printf(" %.1f |", 1000 * incline_slide(scene));
+      }
       std::printf("\n");
     }
     std::fflush(stdout);

@@ -15,6 +15,7 @@ add_library(vfit_sim
   src/fabric.cpp
   src/garment.cpp
   src/garment_upsampling.cpp
+  src/incline.cpp
   src/placement.cpp
   src/projective_sim.cpp
   src/scene.cpp

@@ -1,6 +1,7 @@
 #include "vfit/core/error.hpp"
 #include "vfit/sim/cloth_sim.hpp"
 #include "vfit/sim/drape.hpp"
+#include "vfit/sim/incline.hpp"
 #include "vfit/sim/projective_sim.hpp"
 #include "vfit/sim/scene.hpp"
 #include "vfit/sim/self_intersections.hpp"
@@ -676,31 +677,16 @@ TEST(ClothSim, MajorantStepsDissipateTheEnergyOfTheirAddedInertia) {
 }
 
 namespace {
-/// A 6 cm knit square released from rest on a plane of slope `slope` (rad) falling along the
-/// horizontal direction `downhill`, friction μ, no damping: how far (m) its centroid has slid down
-/// the slope after `duration` s. (The same scene as bench_friction.)
+/// The incline scene (incline.hpp) at slope `slope` (rad) falling along `downhill`, μ = `mu`.
 double slide_on_incline(double slope, const Eigen::Vector3d& downhill, double mu, double dt, double duration, bool coulomb = true) {
-  const Eigen::Vector3d axis = Eigen::Vector3d::UnitY().cross(downhill).normalized();
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(slope, axis).toRotationMatrix();  // tilts `downhill` down
-  TriMesh plane;
-  plane.V.resize(4, 3);
-  plane.V << -3, 0, -3, 3, 0, -3, 3, 0, 3, -3, 0, 3;
-  plane.F.resize(2, 3);
-  plane.F << 0, 2, 1, 0, 3, 2;
-  for (int i = 0; i < 4; ++i) plane.V.row(i) = (R * plane.V.row(i).transpose()).transpose();
-  const MeshCollider collider(plane);
-  const Sheet s = sheet(0.06, 0.01);
-  SimOptions o;
-  o.damping = 0;
-  o.dt = dt;
-  o.friction = mu;
-  o.coulomb_friction = coulomb;
-  RowMatrixX3d x0(s.V.rows(), 3);
-  for (int i = 0; i < s.V.rows(); ++i)
-    x0.row(i) = (R * (s.V.row(i).transpose() + Eigen::Vector3d(0, 0.999 * o.thickness, 0))).transpose();
-  ClothSimulator sim(make_cloth_model(s.V, s.F, grain_field(s.V, s.F, kWarp), load_fabric("cotton_jersey")), x0, {&collider}, o);
-  while (sim.time() < duration - 1e-9) sim.step();
-  return (sim.positions().colwise().mean() - x0.colwise().mean()).dot((R * downhill).transpose());
+  InclineScene s;
+  s.slope = slope;
+  s.downhill = downhill;
+  s.duration = duration;
+  s.options.friction = mu;
+  s.options.dt = dt;
+  s.options.coulomb_friction = coulomb;
+  return incline_slide(s);
 }
 }  // namespace
 
@@ -715,7 +701,7 @@ TEST(ClothSim, FrictionOnAnInclineFollowsCoulomb) {
   const Eigen::Vector3d turned = Eigen::AngleAxisd(0.5236, Eigen::Vector3d::UnitY()) * east;
   for (double deg : {20.0, 35.0, 45.0}) {
     const double th = deg * M_PI / 180;
-    const double coulomb = 0.5 * std::max(0.0, g * (std::sin(th) - mu * std::cos(th))) * T * T;
+    const double coulomb = 0.5 * std::max(0.0, g * (std::sin(th) - mu * std::cos(th))) * T * T;  // independent of coulomb_slide
     std::vector<double> error;
     for (double dt : {1.0 / 60, 1.0 / 240}) {
       const double d = slide_on_incline(th, east, mu, dt, T);
