@@ -86,6 +86,8 @@ void add_dataset_command(CLI::App& app) {
                 "experimental: after each step, hold back the vertices of triangle pairs that newly cross (SimOptions::crossing_filter; with --self-contact)");
   cmd->add_flag("--coulomb-friction", a->opt.drape.sim.coulomb_friction,
                 "Coulomb friction whatever the step (SimOptions::coulomb_friction: each vertex in contact sticks or slides by its solved velocity, the step solved again where that changes); the default's damper holds cloth far past the friction angle at the drapes' steps (bench_friction)");
+  cmd->add_flag("--fine-damper-friction", [a](std::int64_t) { a->opt.drape.fine_coulomb_friction = false; },
+                "the fine relaxation of a coarse-to-fine drape keeps the damper friction of the draping instead of Coulomb friction (DrapeOptions::fine_coulomb_friction); for comparisons with drapes made before stop 39");
   cmd->add_flag("--direct-solve", [a](std::int64_t) { a->opt.drape.fine_bending_solve = sim::BendingSolve::Direct; },
                 "the fine relaxation of a coarse-to-fine drape factorises its steps' own matrix instead of their sparser "
                 "majorant (DrapeOptions::fine_bending_solve: the same equilibria, a cheaper factorisation); for comparisons");

@@ -29,7 +29,7 @@ void add_drape_command(CLI::App& app) {
     double coarse_cm = 100 * sim::DrapeOptions{}.coarse_edge;
     bool quiet = false;
     std::string integrator = "newton";
-    bool self_contact = false, crossing_filter = false, direct_solve = false, coulomb_friction = false;
+    bool self_contact = false, crossing_filter = false, direct_solve = false, coulomb_friction = false, fine_damper = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("drape", "Sew and drape one garment size on one body (physically based simulation).");
@@ -66,6 +66,8 @@ void add_drape_command(CLI::App& app) {
                 "experimental: after each step, hold back the vertices of triangle pairs that newly cross (SimOptions::crossing_filter; with --self-contact)");
   cmd->add_flag("--coulomb-friction", a->coulomb_friction,
                 "Coulomb friction whatever the step (SimOptions::coulomb_friction: each vertex in contact sticks or slides by its solved velocity, the step solved again where that changes); the default's damper holds cloth far past the friction angle at the drapes' steps (bench_friction)");
+  cmd->add_flag("--fine-damper-friction", a->fine_damper,
+                "the fine relaxation of a coarse-to-fine drape keeps the damper friction of the draping instead of Coulomb friction (DrapeOptions::fine_coulomb_friction); for comparisons with drapes made before stop 39");
   cmd->add_flag("--direct-solve", a->direct_solve,
                 "the fine relaxation of a coarse-to-fine drape factorises its steps' own matrix instead of their sparser "
                 "majorant (DrapeOptions::fine_bending_solve: the same equilibria, a cheaper factorisation); for comparisons");
@@ -86,6 +88,7 @@ void add_drape_command(CLI::App& app) {
     opt.sim.self_contact = a->self_contact;
     opt.sim.crossing_filter = a->crossing_filter;
     opt.sim.coulomb_friction = a->coulomb_friction;
+    if (a->fine_damper) opt.fine_coulomb_friction = false;
     if (a->direct_solve) opt.fine_bending_solve = sim::BendingSolve::Direct;
     ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time + opt.fine_rest.max_time)), !a->quiet);
     long shown = 0;

@@ -119,7 +119,9 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
           {"coulomb_friction", g.value("coulomb_friction", false)}, {"fabric_parameters", g.value("fabric_parameters", nlohmann::json())},
           // Written only when the garment drapes coarse to fine; absent reads as direct (a folder
           // made before the fine relaxation could factorise the majorant, or one without it).
-          {"fine_bending_solve", g.value("fine_bending_solve", std::string("direct"))}};
+          {"fine_bending_solve", g.value("fine_bending_solve", std::string("direct"))},
+          // Written only when the garment drapes coarse to fine; absent: the damper friction.
+          {"fine_coulomb_friction", g.value("fine_coulomb_friction", false)}};
 }
 
 void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
@@ -285,6 +287,7 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"vfit_version", version_string()}};
   if (sim::coarse_garment(garment, opt.drape))
     g["fine_bending_solve"] = sim::to_string(opt.drape.fine_bending_solve);
+  if (sim::coarse_garment(garment, opt.drape)) g["fine_coulomb_friction"] = opt.drape.fine_coulomb_friction;
   if (!opt.from_scratch) {
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},

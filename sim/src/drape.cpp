@@ -122,6 +122,7 @@ DrapeOptions fine_relaxation_options(const DrapeOptions& opt) {
   f.sim.dt = opt.fine_dt;
   f.sim.contact_rate = opt.fine_contact_rate;
   f.sim.bending_solve = opt.fine_bending_solve;
+  f.sim.coulomb_friction = opt.sim.coulomb_friction || opt.fine_coulomb_friction;
   return f;
 }
 
@@ -285,6 +286,7 @@ nlohmann::json to_json(const DrapeOptions& o) {
           {"fine_dt_s", o.fine_dt},
           {"fine_contact_rate_per_s2", o.fine_contact_rate},
           {"fine_bending_solve", to_string(o.fine_bending_solve)},
+          {"fine_coulomb_friction", o.fine_coulomb_friction},
           {"continuation",
            {{"stages", c.stages},
             {"steps_per_stage", c.steps_per_stage},

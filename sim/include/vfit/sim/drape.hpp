@@ -120,6 +120,11 @@ struct DrapeOptions {
   /// fine_rest; the drape ends 0.79 mm from the direct one's on average (9.5 mm at most): the
   /// fine relaxation stops at 2 mm/s, short of the static equilibrium, either way.
   BendingSolve fine_bending_solve = BendingSolve::Majorant;
+  /// Coulomb friction in the fine relaxation (SimOptions::coulomb_friction there; the draping
+  /// before it keeps the stepper's friction): the damper's slow breakaway left cloth creeping at
+  /// 2.1–2.7 mm/s after 8 s, where Coulomb's law lets it slide and stop (the full reproduction's
+  /// five dress S drapes on class-S bodies not at rest: all five at rest with it, README).
+  bool fine_coulomb_friction = true;
   ContinuationOptions continuation;  ///< schedule of drape_from (continuation.hpp)
   /// The finish of a continued drape (drape_from): once the dynamics has settled, Newton with a
   /// line search to the static equilibrium (static_equilibrium.hpp), on the sewn model with the
