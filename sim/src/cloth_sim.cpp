@@ -320,17 +320,21 @@ bool ClothSimulator::try_step(double h) {
   add_internal_forces(h, values, f, Hv);
   add_contact_forces(h, values, f, Hv);
   add_self_contact_forces(h, values, f, Hv);
-  if (!m_opt.coulomb_friction) {
-    // Right-hand side.
+  // The step's right-hand side h·(f − h·H·v0), the pins filtered, solved for dv.
+  auto solve = [&](std::vector<double>& vals, const RowMatrixX3d& force, Clock::time_point t0, Eigen::VectorXd& dv) {
     Eigen::VectorXd b(3 * n);
-    for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (f.row(i) - h * Hv.row(i)).transpose();
+    for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (force.row(i) - h * Hv.row(i)).transpose();
     Eigen::VectorXd z;
-    const bool any_pinned = filter_pins(values, b, z);
-    std::copy(values.begin(), values.end(), A.A.valuePtr());
-    m_timers.assembly += seconds_since(t_asm);
-    Eigen::VectorXd dv;
+    const bool any_pinned = filter_pins(vals, b, z);
+    std::copy(vals.begin(), vals.end(), A.A.valuePtr());
+    m_timers.assembly += seconds_since(t0);
     if (!solve_velocity_change(b, dv)) return false;
     if (any_pinned) dv += z;
+    return true;
+  };
+  Eigen::VectorXd dv;
+  if (!m_opt.coulomb_friction) {
+    if (!solve(values, f, t_asm, dv)) return false;
     return accept_or_roll_back(h, dv);
   }
   m_timers.assembly += seconds_since(t_asm);
@@ -340,20 +344,12 @@ bool ClothSimulator::try_step(double h) {
   // it, corrected and the step solved once more (SimOptions::max_friction_solves).
   std::vector<FrictionRegime> regime(n);
   for (int i = 0; i < n; ++i) regime[i] = friction_regime_from(i, m_v.row(i).transpose());
-  Eigen::VectorXd dv;
   for (int round = 0;; ++round) {
     const auto t_round = Clock::now();
     std::vector<double> vals = values;
     RowMatrixX3d fr = f;
     add_friction(h, regime, vals, fr);
-    Eigen::VectorXd b(3 * n);
-    for (int i = 0; i < n; ++i) b.segment<3>(3 * i) = h * (fr.row(i) - h * Hv.row(i)).transpose();
-    Eigen::VectorXd z;
-    const bool any_pinned = filter_pins(vals, b, z);
-    std::copy(vals.begin(), vals.end(), A.A.valuePtr());
-    m_timers.assembly += seconds_since(t_round);
-    if (!solve_velocity_change(b, dv)) return false;
-    if (any_pinned) dv += z;
+    if (!solve(vals, fr, t_round, dv)) return false;
     if (round + 1 >= m_opt.max_friction_solves || !dv.allFinite()) break;
     bool changed = false;
     for (int i = 0; i < n; ++i) {
@@ -366,7 +362,6 @@ bool ClothSimulator::try_step(double h) {
       }
     }
     if (!changed) break;
-    ++m_friction_resolves;
   }
   return accept_or_roll_back(h, dv);
 }
@@ -377,12 +372,18 @@ namespace {
 double slide_share(double ratio) { return std::clamp(ratio - 1.0, 0.0, 1.0); }
 }  // namespace
 
-ClothSimulator::FrictionRegime ClothSimulator::friction_regime_from(int i, const Eigen::Vector3d& v) const {
+bool ClothSimulator::friction_tangential(int i, const Eigen::Vector3d& v, Eigen::Vector3d& vt) const {
   const auto& A = *m_asm;
-  FrictionRegime r;
-  if (A.friction_capacity.size() != static_cast<size_t>(m_model.num_vertices) || !(A.friction_capacity[i] > 0)) return r;
+  if (A.friction_capacity.size() != static_cast<size_t>(m_model.num_vertices) || !(A.friction_capacity[i] > 0)) return false;
   const Eigen::Vector3d nrm = A.friction_normal[i].normalized();
-  const Eigen::Vector3d vt = v - v.dot(nrm) * nrm;
+  vt = v - v.dot(nrm) * nrm;
+  return true;
+}
+
+ClothSimulator::FrictionRegime ClothSimulator::friction_regime_from(int i, const Eigen::Vector3d& v) const {
+  FrictionRegime r;
+  Eigen::Vector3d vt;
+  if (!friction_tangential(i, v, vt)) return r;
   const double eps = m_opt.friction_slip_speed;
   r.slide = slide_share(vt.norm() / eps);
   if (r.slide > 0) {
@@ -393,10 +394,8 @@ ClothSimulator::FrictionRegime ClothSimulator::friction_regime_from(int i, const
 }
 
 ClothSimulator::FrictionRegime ClothSimulator::friction_regime_after(int i, const FrictionRegime& was, const Eigen::Vector3d& v) const {
-  const auto& A = *m_asm;
-  if (A.friction_capacity.size() != static_cast<size_t>(m_model.num_vertices) || !(A.friction_capacity[i] > 0)) return was;
-  const Eigen::Vector3d nrm = A.friction_normal[i].normalized();
-  const Eigen::Vector3d vt = v - v.dot(nrm) * nrm;
+  Eigen::Vector3d vt;
+  if (!friction_tangential(i, v, vt)) return was;
   const double eps = m_opt.friction_slip_speed;
   FrictionRegime r = was;
   if (was.slide > 0) {

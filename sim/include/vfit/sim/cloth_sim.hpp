@@ -79,8 +79,9 @@ struct SimOptions {
   /// Coulomb friction whatever the step (ClothSimulator::add_friction): each vertex in contact
   /// sticks (a damper that holds it under friction_slip_speed), slides (the constant force μ·f_n
   /// against its slide) or is between the two, decided from the solved velocity and the step
-  /// solved again where that changes the guess from the step's start. Off (the default, and every
-  /// drape and Table 1 so far): each contact point's damper μ·f_n / max(|v_t|, ε_v) with v_t of
+  /// solved again where that changes the guess from the step's start. Off (the default: the 5 cm
+  /// drapes and every coarse stage; DrapeOptions::fine_coulomb_friction turns it on in the fine
+  /// relaxation of full-resolution drapes): each contact point's damper μ·f_n / max(|v_t|, ε_v) with v_t of
   /// the step's start, which breaks a point at rest away only by |f_t|/(μ·f_n) in speed per step
   /// and so holds cloth far past the friction angle at long steps (bench_friction: a square on a
   /// 45° slope, μ = 0.5, slides 10 mm in 1 s at 0.1 s steps against Coulomb's 1734 mm).
@@ -241,10 +242,11 @@ private:
     Eigen::Vector3d direction = Eigen::Vector3d::Zero();
     double speed = 0;
   };
+  /// A vertex's velocity in the tangent plane of its contacts (false: no friction on it this step).
+  bool friction_tangential(int vertex, const Eigen::Vector3d& velocity, Eigen::Vector3d& tangential) const;
   FrictionRegime friction_regime_from(int vertex, const Eigen::Vector3d& velocity) const;
   FrictionRegime friction_regime_after(int vertex, const FrictionRegime& was, const Eigen::Vector3d& velocity) const;
   void add_friction(double h, const std::vector<FrictionRegime>& regime, std::vector<double>& values, RowMatrixX3d& f) const;
-  long m_friction_resolves = 0;
   std::unique_ptr<Assembly> m_asm;
 };
 

@@ -122,8 +122,9 @@ struct DrapeOptions {
   BendingSolve fine_bending_solve = BendingSolve::Majorant;
   /// Coulomb friction in the fine relaxation (SimOptions::coulomb_friction there; the draping
   /// before it keeps the stepper's friction): the damper's slow breakaway left cloth creeping at
-  /// 2.1–2.7 mm/s after 8 s, where Coulomb's law lets it slide and stop (the full reproduction's
-  /// five dress S drapes on class-S bodies not at rest: all five at rest with it, README).
+  /// 2.1–2.7 mm/s after 8 s, where Coulomb's law lets it slide and stop (of stop 38's five dress
+  /// S drapes on class-S bodies not at rest, three rest with it in the full reproduction; a fourth
+  /// still creeps and the fifth's coarse stage is not at rest; README).
   bool fine_coulomb_friction = true;
   ContinuationOptions continuation;  ///< schedule of drape_from (continuation.hpp)
   /// The finish of a continued drape (drape_from): once the dynamics has settled, Newton with a
