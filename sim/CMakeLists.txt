@@ -24,6 +24,7 @@ add_library(vfit_sim
   src/sewn_model.cpp
   src/sim_loop.cpp
   src/static_equilibrium.cpp
+  src/untangle.cpp
   src/welding.cpp)
 add_library(vfit::sim ALIAS vfit_sim)
 target_include_directories(vfit_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

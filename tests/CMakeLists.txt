@@ -23,7 +23,7 @@ vfit_add_test(test_body SOURCES body/test_target.cpp body/test_body_model.cpp bo
               body/test_body_fit.cpp body/test_body_dataset.cpp LIBS vfit::body vfit::render
               SLOW BodyFit.RefusesRequestsOutsideTheModel BodyDataset.DeterministicFromTheSeed)
 vfit_add_test(test_patterns SOURCES patterns/test_pattern.cpp patterns/test_panel_mesh.cpp LIBS vfit::patterns)
-vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/test_drape.cpp sim/test_cusick.cpp sim/test_static_equilibrium.cpp sim/test_cantilever.cpp sim/test_welding.cpp sim/test_self_intersections.cpp
+vfit_add_test(test_sim SOURCES sim/test_energies.cpp sim/test_cloth_sim.cpp sim/test_drape.cpp sim/test_cusick.cpp sim/test_static_equilibrium.cpp sim/test_cantilever.cpp sim/test_welding.cpp sim/test_self_intersections.cpp sim/test_untangle.cpp
               LIBS vfit::sim vfit::body SLOW Cusick.* CoarseToFineDrape.* SmallAndLarge/CoarseDrape.* Continuation.* SkirtDrape.* SelfContact.* ClothSim.BendingSolvesTakeTheExactStepsOrComeToTheSameRest Cantilever.BendingLengthRuleRecoversTheFabricsBendingLength)
 target_compile_definitions(test_sim PRIVATE VFIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 vfit_add_test(test_linalg SOURCES linalg/test_linalg.cpp LIBS vfit::linalg)
