@@ -88,6 +88,12 @@ void add_dataset_command(CLI::App& app) {
                 "Coulomb friction whatever the step (SimOptions::coulomb_friction: each vertex in contact sticks or slides by its solved velocity, the step solved again where that changes); the default's damper holds cloth far past the friction angle at the drapes' steps (bench_friction)");
   cmd->add_flag("--fine-damper-friction", [a](std::int64_t) { a->opt.drape.fine_coulomb_friction = false; },
                 "the fine relaxation of a coarse-to-fine drape keeps the damper friction of the draping instead of Coulomb friction (DrapeOptions::fine_coulomb_friction); for comparisons with drapes made before stop 39");
+  cmd->add_flag("--no-untangle", [a](std::int64_t) { a->opt.drape.fine_untangle = false; },
+                "leave a coarse-to-fine drape as the dynamics left it: no untangling of its self-intersections on the garment's own mesh "
+                "(DrapeOptions::fine_untangle; sim/untangle.hpp); for comparisons with drapes made before stop 40");
+  cmd->add_option("--untangle-relax-s", a->opt.drape.untangle_relax_time,
+                  "simulated s of relaxation with the crossing filter after the untangler moved a coarse-to-fine drape (DrapeOptions::untangle_relax_time; 0: none)")
+      ->capture_default_str()->check(in_range(0.0, 10.0));
   cmd->add_flag("--direct-solve", [a](std::int64_t) { a->opt.drape.fine_bending_solve = sim::BendingSolve::Direct; },
                 "the fine relaxation of a coarse-to-fine drape factorises its steps' own matrix instead of their sparser "
                 "majorant (DrapeOptions::fine_bending_solve: the same equilibria, a cheaper factorisation); for comparisons");

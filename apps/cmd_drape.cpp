@@ -29,7 +29,8 @@ void add_drape_command(CLI::App& app) {
     double coarse_cm = 100 * sim::DrapeOptions{}.coarse_edge;
     bool quiet = false;
     std::string integrator = "newton";
-    bool self_contact = false, crossing_filter = false, direct_solve = false, coulomb_friction = false, fine_damper = false;
+    bool self_contact = false, crossing_filter = false, direct_solve = false, coulomb_friction = false, fine_damper = false, no_untangle = false;
+    double untangle_relax = sim::DrapeOptions{}.untangle_relax_time;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("drape", "Sew and drape one garment size on one body (physically based simulation).");
@@ -68,6 +69,12 @@ void add_drape_command(CLI::App& app) {
                 "Coulomb friction whatever the step (SimOptions::coulomb_friction: each vertex in contact sticks or slides by its solved velocity, the step solved again where that changes); the default's damper holds cloth far past the friction angle at the drapes' steps (bench_friction)");
   cmd->add_flag("--fine-damper-friction", a->fine_damper,
                 "the fine relaxation of a coarse-to-fine drape keeps the damper friction of the draping instead of Coulomb friction (DrapeOptions::fine_coulomb_friction); for comparisons with drapes made before stop 39");
+  cmd->add_flag("--no-untangle", a->no_untangle,
+                "leave a coarse-to-fine drape as the dynamics left it: no untangling of its self-intersections on the garment's own mesh "
+                "(DrapeOptions::fine_untangle; sim/untangle.hpp); for comparisons with drapes made before stop 40");
+  cmd->add_option("--untangle-relax-s", a->untangle_relax,
+                  "simulated s of relaxation with the crossing filter after the untangler moved a coarse-to-fine drape (DrapeOptions::untangle_relax_time; 0: none)")
+      ->capture_default_str()->check(in_range(0.0, 10.0));
   cmd->add_flag("--direct-solve", a->direct_solve,
                 "the fine relaxation of a coarse-to-fine drape factorises its steps' own matrix instead of their sparser "
                 "majorant (DrapeOptions::fine_bending_solve: the same equilibria, a cheaper factorisation); for comparisons");
@@ -90,6 +97,8 @@ void add_drape_command(CLI::App& app) {
     opt.sim.coulomb_friction = a->coulomb_friction;
     if (a->fine_damper) opt.fine_coulomb_friction = false;
     if (a->direct_solve) opt.fine_bending_solve = sim::BendingSolve::Direct;
+    if (a->no_untangle) opt.fine_untangle = false;
+    opt.untangle_relax_time = a->untangle_relax;
     ProgressBar bar("draping", static_cast<long>(1000 * (opt.sew_time + opt.rest.max_time + opt.fine_rest.max_time)), !a->quiet);
     long shown = 0;
     FrameWriter frames(a->frames);

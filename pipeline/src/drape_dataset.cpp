@@ -121,7 +121,9 @@ nlohmann::json garment_identity(const nlohmann::json& g) {
           // made before the fine relaxation could factorise the majorant, or one without it).
           {"fine_bending_solve", g.value("fine_bending_solve", std::string("direct"))},
           // Written only when the garment drapes coarse to fine; absent: the damper friction.
-          {"fine_coulomb_friction", g.value("fine_coulomb_friction", false)}};
+          {"fine_coulomb_friction", g.value("fine_coulomb_friction", false)},
+          // Written only when the garment drapes coarse to fine; absent: neither (before stop 40).
+          {"fine_untangle", g.value("fine_untangle", false)}, {"untangle_relax_time_s", g.value("untangle_relax_time_s", 0.0)}};
 }
 
 void check_or_write_garment(const fs::path& dir, const nlohmann::json& g, const sim::Garment& garment) {
@@ -287,7 +289,11 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                       {"vfit_version", version_string()}};
   if (sim::coarse_garment(garment, opt.drape))
     g["fine_bending_solve"] = sim::to_string(opt.drape.fine_bending_solve);
-  if (sim::coarse_garment(garment, opt.drape)) g["fine_coulomb_friction"] = opt.drape.fine_coulomb_friction;
+  if (sim::coarse_garment(garment, opt.drape)) {
+    g["fine_coulomb_friction"] = opt.drape.fine_coulomb_friction;
+    g["fine_untangle"] = opt.drape.fine_untangle;
+    g["untangle_relax_time_s"] = opt.drape.fine_untangle ? opt.drape.untangle_relax_time : 0.0;
+  }
   if (!opt.from_scratch) {
     const auto& c = opt.drape.continuation;
     g["continuation"] = {{"stages", c.stages}, {"steps_per_stage", c.steps_per_stage}, {"dt_s", opt.drape.sim.dt},

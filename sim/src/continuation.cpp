@@ -174,13 +174,18 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   const SewnModel fsewn = sew_model(fmodel, g.rest, g.fabric);
   const DrapeOptions fopt = fine_relaxation_options(opt);
   ClothSimulator fine(fsewn.model, fsewn.gather(Xf), {collider.get()}, stepper_options(fopt, g.fabric));
+  r.untangle_carried = untangle_state(fine, opt, *collider);
   r.fine = settle(fine, opt.continuation.fine_settle_time, opt.fine_rest, [&](const ClothStepper& s) {
     if (frame) frame("fine", s);
     return true;
   });
   r.converged = r.converged && r.fine.converged;
-  finish_at_rest(r, fine, stepper_options(fopt, g.fabric), g.fabric.friction, opt, *collider);
-  finish(fsewn.scatter(fine.positions()), fine);
+  // The final untangle (and its relaxation) before the residual, which is then of the final state.
+  r.untangle_final = untangle_state(fine, opt, *collider);
+  const auto relaxed = relax_untangled(r, fine, stepper_options(fopt, g.fabric), *collider, opt, frame);
+  ClothStepper& last = relaxed ? static_cast<ClothStepper&>(*relaxed) : fine;
+  finish_at_rest(r, last, stepper_options(fopt, g.fabric), g.fabric.friction, opt, *collider);
+  finish(fsewn.scatter(last.positions()), last);
   r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

@@ -30,18 +30,22 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// A stepper for one phase; `self_contact`: SimOptions::self_contact as the options have it
-/// (off while sewing: stitched panel edges must be free to meet).
+/// The Newton stepper's options for one phase; `self_contact`: SimOptions::self_contact as the
+/// options have it (off while sewing: stitched panel edges must be free to meet).
+SimOptions newton_options(const DrapeOptions& opt, double friction, bool self_contact) {
+  SimOptions so = opt.sim;
+  so.damping = opt.damping;
+  so.friction = friction;
+  so.self_contact = self_contact && opt.sim.self_contact;
+  so.crossing_filter = self_contact && opt.sim.crossing_filter;  // off while sewing too
+  return so;
+}
+
+/// A stepper for one phase (newton_options, or the projective integrator's).
 std::unique_ptr<ClothStepper> make_stepper(const DrapeOptions& opt, ClothModel m, const RowMatrixX3d& x,
                                            const Collider& body, double friction, bool self_contact) {
-  if (opt.newton) {
-    SimOptions so = opt.sim;
-    so.damping = opt.damping;
-    so.friction = friction;
-    so.self_contact = self_contact && opt.sim.self_contact;
-    so.crossing_filter = self_contact && opt.sim.crossing_filter;  // off while sewing too
-    return std::make_unique<ClothSimulator>(std::move(m), x, std::vector<const Collider*>{&body}, so);
-  }
+  if (opt.newton)
+    return std::make_unique<ClothSimulator>(std::move(m), x, std::vector<const Collider*>{&body}, newton_options(opt, friction, self_contact));
   ProjectiveOptions po = opt.projective;
   po.damping = opt.damping;
   po.friction = friction;
@@ -117,6 +121,32 @@ void finish_drape(DrapeResult& r, const Garment& g, const RowMatrixX3d& X, const
   std::tie(r.max_compression, r.mean_compression) = sim.compression();
 }
 
+std::optional<UntangleResult> untangle_state(ClothStepper& sim, const DrapeOptions& opt, const MeshCollider& body) {
+  if (!opt.fine_untangle) return std::nullopt;
+  RowMatrixX3d x = sim.positions();
+  const UntangleResult u = untangle(x, sim.model().faces, opt.untangle, &body);
+  if (u.moved_vertices > 0) sim.set_state(x, RowMatrixX3d::Zero(x.rows(), 3), sim.time());
+  return u;
+}
+
+std::unique_ptr<ClothSimulator> relax_untangled(DrapeResult& r, const ClothStepper& sim, const SimOptions& stepper,
+                                                const Collider& body, const DrapeOptions& opt,
+                                                const std::function<void(const char*, const ClothStepper&)>& frame) {
+  if (!r.untangle_final || r.untangle_final->moved_vertices == 0 || !(opt.untangle_relax_time > 0)) return nullptr;
+  SimOptions so = stepper;
+  so.crossing_filter = true;
+  auto relaxed = std::make_unique<ClothSimulator>(sim.model(), sim.positions(), std::vector<const Collider*>{&body}, so);
+  relaxed->set_state(sim.positions(), RowMatrixX3d::Zero(sim.positions().rows(), 3), sim.time());
+  RestRule rule;
+  rule.rest_speed = -1;  // a fixed span
+  rule.max_time = opt.untangle_relax_time - 1e-9;
+  r.untangle_relax = run_to_rest(*relaxed, rule, [&](const ClothStepper& s) {
+    if (frame) frame("untangled", s);
+    return true;
+  });
+  return relaxed;
+}
+
 DrapeOptions fine_relaxation_options(const DrapeOptions& opt) {
   DrapeOptions f = opt;
   f.sim.dt = opt.fine_dt;
@@ -176,12 +206,18 @@ DrapeResult drape(const Garment& g, const BodyShape& b, const DrapeOptions& opt,
       const RowMatrixX3d X = upsample(upsampling_matrix(coarse, g), coarse.welding.unweld(rc.garment.V));
       const double t = rc.sewing.simulated_time + rc.draping.simulated_time;
       const auto sim = continue_from(fine_relaxation_options(opt), X, RowMatrixX3d::Zero(X.rows(), 3), t);
+      r.untangle_carried = untangle_state(*sim, opt, collider);
       r.fine = run_to_rest(*sim, opt.fine_rest, [&](const ClothStepper& s) {
         if (frame) frame("fine", s);
         return true;
       });
       r.converged = r.fine.converged;  // the coarse drape only has to come close
-      finish_drape(r, g, garment_positions(*sim), *sim, collider);
+      r.untangle_final = untangle_state(*sim, opt, collider);
+      const DrapeOptions fopt = fine_relaxation_options(opt);
+      const auto relaxed = opt.newton ? relax_untangled(r, *sim, newton_options(fopt, g.fabric.friction, r.seams_closed), collider, opt, frame)
+                                      : nullptr;
+      const ClothStepper& last = relaxed ? *relaxed : *sim;
+      finish_drape(r, g, garment_positions(last), last, collider);
       r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
       return r;
     }
@@ -287,6 +323,14 @@ nlohmann::json to_json(const DrapeOptions& o) {
           {"fine_contact_rate_per_s2", o.fine_contact_rate},
           {"fine_bending_solve", to_string(o.fine_bending_solve)},
           {"fine_coulomb_friction", o.fine_coulomb_friction},
+          {"fine_untangle", o.fine_untangle},
+          {"untangle",
+           {{"thickness_m", o.untangle.thickness},
+            {"max_rounds", o.untangle.max_rounds},
+            {"max_region_share", o.untangle.max_region_share},
+            {"max_move_m", o.untangle.max_move},
+            {"contour_step_m", o.untangle.contour_step}}},
+          {"untangle_relax_time_s", o.untangle_relax_time},
           {"continuation",
            {{"stages", c.stages},
             {"steps_per_stage", c.steps_per_stage},
@@ -323,6 +367,13 @@ nlohmann::json to_json(const DrapeResult& r) {
                             {"mean_residual_per_weight", r.final_residual->mean},
                             {"wall_time_s", r.final_residual->wall_time},
                             {"finish", "skipped: more vertices than equilibrium_max_vertices"}};
+  auto untangled = [](const UntangleResult& u) {
+    return nlohmann::json{{"pairs_before", u.pairs_before}, {"pairs_after", u.pairs_after}, {"rounds", u.rounds},
+                          {"moved_vertices", u.moved_vertices}, {"mean_move_mm", 1000 * u.mean_move}, {"max_move_mm", 1000 * u.max_move}};
+  };
+  if (r.untangle_carried) j["untangle_carried"] = untangled(*r.untangle_carried);
+  if (r.untangle_final) j["untangle_final"] = untangled(*r.untangle_final);
+  if (r.untangle_relax) j["untangle_relax"] = to_json(*r.untangle_relax);
   if (r.coarse_vertices > 0) {
     j["coarse_vertices"] = r.coarse_vertices;
     j["fine"] = to_json(r.fine);

@@ -11,6 +11,7 @@
 #include "vfit/sim/projective_sim.hpp"
 #include "vfit/sim/sim_loop.hpp"
 #include "vfit/sim/static_equilibrium.hpp"
+#include "vfit/sim/untangle.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -126,6 +127,18 @@ struct DrapeOptions {
   /// S drapes on class-S bodies not at rest, three rest with it in the full reproduction; a fourth
   /// still creeps and the fifth's coarse stage is not at rest; README).
   bool fine_coulomb_friction = true;
+  /// The untangler (untangle.hpp) on the garment's own mesh of a coarse-to-fine drape: on the
+  /// carried drape before the fine relaxation and on the relaxed drape after it, so that a drape
+  /// the coarse stage or the fine steps left crossing itself ends with its layers apart where the
+  /// contours can be resolved (DrapeResult::untangle_carried, untangle_final; README "Where the
+  /// full-resolution dresses cross themselves"). Off: the drape as the dynamics left it.
+  bool fine_untangle = true;
+  UntangleOptions untangle;
+  /// s simulated: when the untangler moved the relaxed drape, the drape relaxes this much longer
+  /// at fine_dt steps with the crossing filter (SimOptions::crossing_filter: a step's vertices that
+  /// would cross the cloth again are held), so that its moves are smoothed out without new
+  /// crossings; 0: the untangled state is the drape.
+  double untangle_relax_time = 1.0;
   ContinuationOptions continuation;  ///< schedule of drape_from (continuation.hpp)
   /// The finish of a continued drape (drape_from): once the dynamics has settled, Newton with a
   /// line search to the static equilibrium (static_equilibrium.hpp), on the sewn model with the
@@ -176,6 +189,10 @@ struct DrapeResult {
   /// how far from a static equilibrium it ended. (The sidecar's "static_residual".)
   std::optional<StaticResidual> final_residual;
   int coarse_vertices = 0;   ///< vertices of the coarse meshing (0: draped at its own mesh)
+  /// DrapeOptions::fine_untangle on the carried drape and on the relaxed one (coarse to fine only).
+  std::optional<UntangleResult> untangle_carried, untangle_final;
+  /// The relaxation with the crossing filter after the final untangle (DrapeOptions::untangle_relax_time).
+  std::optional<RunStats> untangle_relax;
   bool seams_closed = false, converged = false;
   double max_seam_gap = 0;  ///< m
   int penetrations = 0;     ///< garment vertices inside the body (winding number test)
@@ -212,6 +229,17 @@ StaticResidual final_static_residual(const ClothStepper& sim, const SimOptions& 
 /// (final_static_residual, into r.final_residual). Nothing with the finish off.
 void finish_at_rest(DrapeResult& r, ClothStepper& sim, const SimOptions& stepper, double friction,
                     const DrapeOptions& options, const MeshCollider& body);
+
+/// DrapeOptions::fine_untangle on `sim`'s state: its vertices untangled (untangle.hpp, with
+/// options.untangle, kept out of `body`) and, when any moved, its velocities zeroed; nothing with the option off.
+std::optional<UntangleResult> untangle_state(ClothStepper& sim, const DrapeOptions& options, const MeshCollider& body);
+
+/// After untangle_state moved a relaxed drape: options.untangle_relax_time more seconds from
+/// `sim`'s state at its steps, in a new stepper with options `stepper` and the crossing filter on;
+/// the stepper (null when there is nothing to relax), its run in r.untangle_relax.
+std::unique_ptr<ClothSimulator> relax_untangled(DrapeResult& r, const ClothStepper& sim, const SimOptions& stepper,
+                                                const Collider& body, const DrapeOptions& options,
+                                                const std::function<void(const char*, const ClothStepper&)>& frame);
 
 /// Fills the final-state statistics of `r` (garment mesh, seam gap, penetrations, strain) from
 /// garment positions X of `sim`'s last state.
