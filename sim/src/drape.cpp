@@ -1,5 +1,6 @@
 #include "vfit/sim/drape.hpp"
 
+#include "vfit/core/error.hpp"
 #include "vfit/sim/garment_upsampling.hpp"
 #include "vfit/sim/self_intersections.hpp"
 #include "vfit/sim/sewn_model.hpp"
@@ -130,7 +131,7 @@ std::optional<UntangleResult> untangle_state(ClothStepper& sim, const DrapeOptio
 }
 
 std::unique_ptr<ClothSimulator> relax_untangled(DrapeResult& r, const ClothStepper& sim, const SimOptions& stepper,
-                                                const Collider& body, const DrapeOptions& opt,
+                                                const MeshCollider& body, const DrapeOptions& opt,
                                                 const std::function<void(const char*, const ClothStepper&)>& frame) {
   if (!r.untangle_final || r.untangle_final->moved_vertices == 0 || !(opt.untangle_relax_time > 0)) return nullptr;
   SimOptions so = stepper;
@@ -140,10 +141,24 @@ std::unique_ptr<ClothSimulator> relax_untangled(DrapeResult& r, const ClothStepp
   RestRule rule;
   rule.rest_speed = -1;  // a fixed span
   rule.max_time = opt.untangle_relax_time - 1e-9;
-  r.untangle_relax = run_to_rest(*relaxed, rule, [&](const ClothStepper& s) {
-    if (frame) frame("untangled", s);
-    return true;
-  });
+  try {
+    r.untangle_relax = run_to_rest(*relaxed, rule, [&](const ClothStepper& s) {
+      if (frame) frame("untangled", s);
+      return true;
+    });
+  } catch (const Error& e) {
+    r.untangle_relax_error = e.what();
+    return nullptr;
+  }
+  // The crossing filter holds vertices where the cloth would cross itself, not where it would
+  // meet the body: a relaxation that leaves the garment deeper in the body is not kept.
+  const auto against_body = [&](const RowMatrixX3d& X) {
+    return std::pair{count_penetrations(X, body), count_edges_through(TriMesh{X, sim.model().faces}, body)};
+  };
+  const auto [inside, through] = against_body(relaxed->positions());
+  const auto [inside0, through0] = against_body(sim.positions());
+  r.untangle_relax_kept = inside <= inside0 && through <= through0;
+  if (!r.untangle_relax_kept) return nullptr;
   return relaxed;
 }
 
@@ -373,7 +388,11 @@ nlohmann::json to_json(const DrapeResult& r) {
   };
   if (r.untangle_carried) j["untangle_carried"] = untangled(*r.untangle_carried);
   if (r.untangle_final) j["untangle_final"] = untangled(*r.untangle_final);
-  if (r.untangle_relax) j["untangle_relax"] = to_json(*r.untangle_relax);
+  if (r.untangle_relax) {
+    j["untangle_relax"] = to_json(*r.untangle_relax);
+    j["untangle_relax"]["kept"] = r.untangle_relax_kept;
+  }
+  if (!r.untangle_relax_error.empty()) j["untangle_relax"] = {{"failed", r.untangle_relax_error}};
   if (r.coarse_vertices > 0) {
     j["coarse_vertices"] = r.coarse_vertices;
     j["fine"] = to_json(r.fine);

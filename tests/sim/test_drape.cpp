@@ -7,6 +7,8 @@
 #include "vfit/sim/garment_upsampling.hpp"
 #include "vfit/sim/scene.hpp"
 
+#include "vfit/sim/self_intersections.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -69,6 +71,13 @@ TEST(CoarseToFineDrape, RelaxesTheCarriedCoarseDrapeAtRest) {
   EXPECT_EQ(r.max_seam_gap, 0.0);
   EXPECT_TRUE(r.converged) << "net motion " << 1000 * r.fine.window_speed << " mm/s";
   EXPECT_EQ(r.penetrations, 0);
+  // The fine stage untangled the carried and the relaxed drape (DrapeOptions::fine_untangle), and
+  // the result's count is the independent CGAL one of the welded garment.
+  ASSERT_TRUE(r.untangle_carried.has_value());
+  ASSERT_TRUE(r.untangle_final.has_value());
+  EXPECT_EQ(r.untangle_final->pairs_after, 0);
+  EXPECT_EQ(r.self_intersections, sim::count_self_intersections(r.garment));
+  EXPECT_EQ(r.self_intersections, 0);
   // The same garment draped at 4 cm, carried to 2 cm without relaxing: within a few cm everywhere.
   sim::DrapeOptions copt;
   copt.coarse_edge = 0;

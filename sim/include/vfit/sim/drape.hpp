@@ -193,6 +193,10 @@ struct DrapeResult {
   std::optional<UntangleResult> untangle_carried, untangle_final;
   /// The relaxation with the crossing filter after the final untangle (DrapeOptions::untangle_relax_time).
   std::optional<RunStats> untangle_relax;
+  /// Why that relaxation failed (a step that failed even at the shortest step), when it did: the
+  /// drape is then the untangled state before it (the full reproduction's dress S on body_058).
+  std::string untangle_relax_error;
+  bool untangle_relax_kept = false;  ///< the relaxed state was kept (not worse against the body than the untangled one)
   bool seams_closed = false, converged = false;
   double max_seam_gap = 0;  ///< m
   int penetrations = 0;     ///< garment vertices inside the body (winding number test)
@@ -236,9 +240,11 @@ std::optional<UntangleResult> untangle_state(ClothStepper& sim, const DrapeOptio
 
 /// After untangle_state moved a relaxed drape: options.untangle_relax_time more seconds from
 /// `sim`'s state at its steps, in a new stepper with options `stepper` and the crossing filter on;
-/// the stepper (null when there is nothing to relax), its run in r.untangle_relax.
+/// the stepper (null when there is nothing to relax, when the relaxation failed — its message in
+/// r.untangle_relax_error — or when it left more vertices inside the body or more garment edges
+/// through it than the untangled state: r.untangle_relax_kept false), its run in r.untangle_relax.
 std::unique_ptr<ClothSimulator> relax_untangled(DrapeResult& r, const ClothStepper& sim, const SimOptions& stepper,
-                                                const Collider& body, const DrapeOptions& options,
+                                                const MeshCollider& body, const DrapeOptions& options,
                                                 const std::function<void(const char*, const ClothStepper&)>& frame);
 
 /// Fills the final-state statistics of `r` (garment mesh, seam gap, penetrations, strain) from
