@@ -12,6 +12,8 @@
 #include "vfit/learn/rule.hpp"
 #include "vfit/refine/refiner.hpp"
 #include "vfit/render/renderer.hpp"
+#include "vfit/sim/collider.hpp"
+#include "vfit/sim/untangle.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -24,7 +26,7 @@ void add_predict_command(CLI::App& app) {
   struct Args {
     std::string rule, body, output, png;
     MeasurementOptions m;
-    bool no_refine = false;
+    bool no_refine = false, untangle = false;
     refine::RefineOptions refine;
   };
   auto a = std::make_shared<Args>();
@@ -41,6 +43,10 @@ void add_predict_command(CLI::App& app) {
   cmd->add_option("--png", a->png, "also render garment on body, front and side");
   cmd->add_flag("--no-refine", a->no_refine, "skip the interpenetration removal");
   add_refine_options(*cmd, a->refine);
+  cmd->add_flag("--untangle", a->untangle,
+                "then move the garment's layers apart where it passes through itself (sim/untangle.hpp: a few vertices by a few "
+                "millimetres, kept out of the body; one self-intersection search, about 5 ms at 5 cm and 0.1 s at full resolution, "
+                "more where it crosses)");
   cmd->callback([a] {
     const bool by_measure = a->m.given();
     if (by_measure == !a->body.empty()) throw CLI::ValidationError("body", "give either --body or measurements (--height --bust …)");
@@ -74,6 +80,16 @@ void add_predict_command(CLI::App& app) {
                         {"solves", r.solves}, {"time_s", r.time}, {"clearance_m", a->refine.clearance}};
       std::printf("refined: %d vertices inside the body before, %d after; %d pushed out in %.2f ms\n", r.inside_before,
                   r.inside_after, r.active, 1000 * r.time);
+    }
+    if (a->untangle) {
+      const sim::MeshCollider collider(body);
+      const auto t_u = std::chrono::steady_clock::now();
+      const sim::UntangleResult u = sim::untangle(garment.V, garment.F, {}, &collider);
+      const double du = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_u).count();
+      side["untangle"] = {{"pairs_before", u.pairs_before}, {"pairs_after", u.pairs_after}, {"rounds", u.rounds},
+                          {"moved_vertices", u.moved_vertices}, {"max_move_mm", 1000 * u.max_move}, {"time_s", du}};
+      std::printf("untangled: %d self-intersecting triangle pairs before, %d after; %d vertices moved (at most %.1f mm) in %.1f ms\n",
+                  u.pairs_before, u.pairs_after, u.moved_vertices, 1000 * u.max_move, 1000 * du);
     }
     write_mesh(a->output, garment);
     side["prediction_time_s"] = dt;

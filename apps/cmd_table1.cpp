@@ -222,6 +222,15 @@ void add_table1_command(CLI::App& app) {
         [sums](const Entry& e) { return sums(e, &BE::edges_pbs, &BE::edges_before, &BE::edges_after); }, -1);
     row("self-intersecting garment triangle pairs: PBS / learned / refined (sum)",
         [sums](const Entry& e) { return sums(e, &BE::self_pbs, &BE::self_before, &BE::self_after); }, -1);
+    row("after the untangler (sim/untangle.hpp) on the refined garment: self-intersecting pairs / edges through the body (sum), shape error mm, its time s", [](const Entry& e) {
+      int self = 0, edges = 0;
+      for (const auto& x : e.eval.bodies) {
+        self += x.self_untangled;
+        edges += x.edges_untangled;
+      }
+      return std::to_string(self) + " / " + std::to_string(edges) + ", " + fmt("%.2f", 1000 * e.eval.mean(&BE::shape_error_untangled)) + ", " +
+             fmt("%.4f", e.eval.mean(&BE::untangle_time));
+    }, -1);
     row("warm (the same body repeated): prediction / penetration removal, s", [](const Entry& e) {
       return fmt("%.5f", e.eval.mean(&BE::predict_time)) + " / " + fmt("%.5f", e.eval.mean(&BE::refine_time));
     }, -1);
@@ -238,6 +247,9 @@ void add_table1_command(CLI::App& app) {
     }, -1);
     row("  self-intersecting garment triangle pairs: learned / refined (sum)", [](const Entry& e) {
       return e.full ? std::to_string(e.full->self_before) + " / " + std::to_string(e.full->self_after) : std::string("-");
+    }, -1);
+    row("  after the untangler: self-intersecting pairs (sum) / its time, s", [](const Entry& e) {
+      return e.full ? std::to_string(e.full->self_untangled) + " / " + fmt("%.4f", e.full->untangle_time) : std::string("-");
     }, -1);
     row("PBS drape (vfit sim), s per body", [](const Entry& e) { return fmt("%.1f", e.eval.mean(&BE::pbs_time)); }, -1);
     // The noise floor: how much the PBS drape itself moves under tiny body changes.
@@ -300,7 +312,7 @@ void add_table1_command(CLI::App& app) {
         ej["full_resolution"] = {{"vertices", e.full->vertices}, {"predict_time_s", e.full->predict_time},
                                  {"refine_time_s", e.full->refine_time}, {"inside_before", e.full->inside_before},
                                  {"inside_after", e.full->inside_after}, {"edges_through_before", e.full->edges_before},
-                                 {"edges_through_after", e.full->edges_after}, {"self_intersections_before", e.full->self_before},
+                                 {"edges_through_after", e.full->edges_after}, {"self_intersections_before", e.full->self_before}, {"self_intersections_untangled", e.full->self_untangled}, {"untangle_time_s", e.full->untangle_time},
                                  {"self_intersections_after", e.full->self_after}};
       ej["drape_dataset"] = e.data.garment;
       js["rules"].push_back(ej);

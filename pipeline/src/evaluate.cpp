@@ -8,6 +8,7 @@
 #include "vfit/sim/collider.hpp"
 #include "vfit/sim/drape.hpp"
 #include "vfit/sim/self_intersections.hpp"
+#include "vfit/sim/untangle.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -133,6 +134,12 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
     b.self_pbs = sim::count_self_intersections(TriMesh{T, rule.garment_faces});
     b.self_before = sim::count_self_intersections(TriMesh{pred, rule.garment_faces});
     b.self_after = sim::count_self_intersections(TriMesh{rr.garment, rule.garment_faces});
+    RowMatrixX3d U = rr.garment;
+    const auto t_u = std::chrono::steady_clock::now();
+    b.self_untangled = sim::untangle(U, rule.garment_faces, {}, &collider).pairs_after;
+    b.untangle_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_u).count();
+    b.edges_untangled = sim::count_edges_through(TriMesh{U, rule.garment_faces}, collider);
+    b.shape_error_untangled = shape_error(flat(U), truth);
     ev.bodies.push_back(b);
   }
   std::vector<RowMatrixX3d> bodies;
@@ -164,6 +171,10 @@ TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX
     t.edges_after += sim::count_edges_through(TriMesh{cold.refined[k], rule.garment_faces}, collider);
     t.self_before += sim::count_self_intersections(TriMesh{cold.prediction[k], rule.garment_faces});
     t.self_after += sim::count_self_intersections(TriMesh{cold.refined[k], rule.garment_faces});
+    RowMatrixX3d U = cold.refined[k];
+    const auto t_u = std::chrono::steady_clock::now();
+    t.self_untangled += sim::untangle(U, rule.garment_faces, {}, &collider).pairs_after;
+    t.untangle_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_u).count() / bodies.size();
   }
   return t;
 }
@@ -191,6 +202,10 @@ nlohmann::json to_json(const Evaluation& e) {
                            {"self_intersections_pbs", b.self_pbs},
                            {"self_intersections_before", b.self_before},
                            {"self_intersections_after", b.self_after},
+                           {"self_intersections_untangled", b.self_untangled},
+                           {"edges_through_untangled", b.edges_untangled},
+                           {"shape_error_untangled_m", b.shape_error_untangled},
+                           {"untangle_time_s", b.untangle_time},
                            {"pbs_time_s", b.pbs_time}});
   return j;
 }
@@ -222,6 +237,10 @@ Evaluation evaluation_from_json(const nlohmann::json& j) {
     x.self_pbs = b.value("self_intersections_pbs", -1);
     x.self_before = b.value("self_intersections_before", -1);
     x.self_after = b.value("self_intersections_after", -1);
+    x.self_untangled = b.value("self_intersections_untangled", -1);
+    x.edges_untangled = b.value("edges_through_untangled", -1);
+    x.shape_error_untangled = b.value("shape_error_untangled_m", -1.0);
+    x.untangle_time = b.value("untangle_time_s", -1.0);
     x.pbs_time = b.at("pbs_time_s").get<double>();
     e.bodies.push_back(x);
   }

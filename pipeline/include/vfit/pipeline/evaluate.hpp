@@ -35,6 +35,11 @@ struct BodyEvaluation {
   int edges_pbs = 0, edges_before = 0, edges_after = 0;
   /// intersecting triangle pairs of the garment (sim::count_self_intersections): PBS, learned, refined
   int self_pbs = 0, self_before = 0, self_after = 0;
+  /// The refined garment untangled (sim/untangle.hpp, kept out of the body): its self-intersecting
+  /// pairs and edges through the body, its shape error (m) and the untangler's time (s, one call,
+  /// its first intersection search included)
+  int self_untangled = 0, edges_untangled = 0;
+  double shape_error_untangled = 0, untangle_time = 0;
   double pbs_time = 0;                       ///< s, wall time of the PBS drape of this body
 };
 
@@ -61,6 +66,8 @@ struct TimingEvaluation {
   int inside_before = 0, inside_after = 0;
   int edges_before = 0, edges_after = 0;  ///< garment edges through the body, summed
   int self_before = 0, self_after = 0;    ///< self-intersecting triangle pairs, summed
+  int self_untangled = 0;                 ///< the same after the untangler (sim/untangle.hpp), summed
+  double untangle_time = 0;               ///< s, the untangler on a refined garment, mean
 };
 /// With `coarse_space`, the two-level refinement (refiner.hpp) is timed.
 TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX3d>& bodies, const EvaluateOptions& options = {},
