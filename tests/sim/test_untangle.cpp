@@ -52,7 +52,9 @@ TEST(Untangle, PutsAVertexPushedThroughTheOtherLayerBackOnItsSide) {
   EXPECT_NEAR(m.V(v, 1), 0.002, 1e-9);  // 2 mm above the lower layer (y = 0)
   EXPECT_NEAR(r.max_move, 0.007, 1e-9);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i)
-    if (i != v) EXPECT_EQ(m.V.row(i), before.V.row(i)) << i;
+    if (i != v) {
+      EXPECT_EQ(m.V.row(i), before.V.row(i)) << i;
+    }
 
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   const Eigen::RowVector3d t(0.3, 1.1, -0.4);
