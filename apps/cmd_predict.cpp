@@ -45,7 +45,7 @@ void add_predict_command(CLI::App& app) {
   add_refine_options(*cmd, a->refine);
   cmd->add_flag("--untangle", a->untangle,
                 "then move the garment's layers apart where it passes through itself (sim/untangle.hpp: a few vertices by a few "
-                "millimetres, kept out of the body; one self-intersection search and more where it crosses: 8-10 ms at 5 cm, 0.2-0.4 s at full resolution)");
+                "millimetres, kept out of the body; one self-intersection search where it does not cross, about 5 ms at 5 cm and 0.1-0.25 s at full resolution, more where it does)");
   cmd->callback([a] {
     const bool by_measure = a->m.given();
     if (by_measure == !a->body.empty()) throw CLI::ValidationError("body", "give either --body or measurements (--height --bust …)");

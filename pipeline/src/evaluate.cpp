@@ -133,10 +133,12 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
     b.edges_after = sim::count_edges_through(TriMesh{rr.garment, rule.garment_faces}, collider);
     b.self_pbs = sim::count_self_intersections(TriMesh{T, rule.garment_faces});
     b.self_before = sim::count_self_intersections(TriMesh{pred, rule.garment_faces});
-    b.self_after = sim::count_self_intersections(TriMesh{rr.garment, rule.garment_faces});
+    // The untangler's first search is the refined garment's count.
     RowMatrixX3d U = rr.garment;
     const auto t_u = std::chrono::steady_clock::now();
-    b.self_untangled = sim::untangle(U, rule.garment_faces, {}, &collider).pairs_after;
+    const sim::UntangleResult u = sim::untangle(U, rule.garment_faces, {}, &collider);
+    b.self_after = u.pairs_before;
+    b.self_untangled = u.pairs_after;
     b.untangle_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_u).count();
     b.edges_untangled = sim::count_edges_through(TriMesh{U, rule.garment_faces}, collider);
     b.shape_error_untangled = shape_error(flat(U), truth);
@@ -170,10 +172,11 @@ TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX
     t.edges_before += sim::count_edges_through(TriMesh{cold.prediction[k], rule.garment_faces}, collider);
     t.edges_after += sim::count_edges_through(TriMesh{cold.refined[k], rule.garment_faces}, collider);
     t.self_before += sim::count_self_intersections(TriMesh{cold.prediction[k], rule.garment_faces});
-    t.self_after += sim::count_self_intersections(TriMesh{cold.refined[k], rule.garment_faces});
-    RowMatrixX3d U = cold.refined[k];
+    RowMatrixX3d U = cold.refined[k];  // the untangler's first search is the refined garment's count
     const auto t_u = std::chrono::steady_clock::now();
-    t.self_untangled += sim::untangle(U, rule.garment_faces, {}, &collider).pairs_after;
+    const sim::UntangleResult u = sim::untangle(U, rule.garment_faces, {}, &collider);
+    t.self_after += u.pairs_before;
+    t.self_untangled += u.pairs_after;
     t.untangle_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_u).count() / bodies.size();
   }
   return t;

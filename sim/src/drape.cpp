@@ -220,7 +220,8 @@ DrapeResult drape(const Garment& g, const BodyShape& b, const DrapeOptions& opt,
       r.coarse_vertices = static_cast<int>(coarse.rest.rows());
       const RowMatrixX3d X = upsample(upsampling_matrix(coarse, g), coarse.welding.unweld(rc.garment.V));
       const double t = rc.sewing.simulated_time + rc.draping.simulated_time;
-      const auto sim = continue_from(fine_relaxation_options(opt), X, RowMatrixX3d::Zero(X.rows(), 3), t);
+      const DrapeOptions fopt = fine_relaxation_options(opt);
+      const auto sim = continue_from(fopt, X, RowMatrixX3d::Zero(X.rows(), 3), t);
       r.untangle_carried = untangle_state(*sim, opt, collider);
       r.fine = run_to_rest(*sim, opt.fine_rest, [&](const ClothStepper& s) {
         if (frame) frame("fine", s);
@@ -228,7 +229,6 @@ DrapeResult drape(const Garment& g, const BodyShape& b, const DrapeOptions& opt,
       });
       r.converged = r.fine.converged;  // the coarse drape only has to come close
       r.untangle_final = untangle_state(*sim, opt, collider);
-      const DrapeOptions fopt = fine_relaxation_options(opt);
       const auto relaxed = opt.newton ? relax_untangled(r, *sim, newton_options(fopt, g.fabric.friction, r.seams_closed), collider, opt, frame)
                                       : nullptr;
       const ClothStepper& last = relaxed ? *relaxed : *sim;
@@ -344,7 +344,9 @@ nlohmann::json to_json(const DrapeOptions& o) {
             {"max_rounds", o.untangle.max_rounds},
             {"max_region_share", o.untangle.max_region_share},
             {"max_move_m", o.untangle.max_move},
-            {"contour_step_m", o.untangle.contour_step}}},
+            {"contour_step_m", o.untangle.contour_step},
+            {"contour_step_growth", o.untangle.contour_step_growth},
+            {"body_clearance_m", o.untangle.body_clearance}}},
           {"untangle_relax_time_s", o.untangle_relax_time},
           {"continuation",
            {{"stages", c.stages},

@@ -318,7 +318,9 @@ UntangleResult untangle(RowMatrixX3d& X, const RowMatrixX3i& F, const UntangleOp
     // contour_step_growth × contour_step; one that did goes back to contour_step.
     if (contour_round) step = pairs.size() < had ? o.contour_step : std::min(2 * step, o.contour_step_growth * o.contour_step);
   }
-  r.pairs_after = count_self_intersections(TriMesh{X, F});
+  // The rounds searched near the last pairs only: the count after is a search of the whole cloth
+  // (unless nothing moved, when it is the first search's).
+  r.pairs_after = X == X0 ? r.pairs_before : count_self_intersections(TriMesh{X, F});
   double sum = 0;
   for (int v = 0; v < n; ++v) {
     const double d = (X.row(v) - X0.row(v)).norm();
