@@ -33,7 +33,7 @@ namespace vfit::sim {
 
 struct UntangleOptions {
   double thickness = 0.002;      ///< m, how far past the pierced layer a moved vertex is put
-  int max_rounds = 60;           ///< searches for intersections (each one CGAL self-intersection pass)
+  int max_rounds = 300;          ///< searches for intersections (each one CGAL self-intersection pass)
   double max_region_share = 0.05;  ///< regions with more of the cloth's vertices than this are left alone
   double max_move = 0.03;        ///< m, the largest move of one vertex in one round
   double contour_step = 0.001;   ///< m, the largest move of a contour-shrinking round
