@@ -1,6 +1,7 @@
 // The cloth-on-sphere validation scene (the common cloth benchmark, e.g. Bridson et al. 2002;
 // Li et al. 2020): a 1 m × 1 m sheet of N × N vertices on a regular grid, flat at y = 0.4 m
-// over a sphere of radius 0.3 m at the origin, 0.2 kg/m², springs of 1000 N/m per axis link,
+// over a sphere of radius 0.3 m at the origin, 0.2 kg/m², springs of 1000 N/m per link (axis and
+// diagonal; `--shear`),
 // friction 0.5, 3 s simulated with the Newton integrator (one thread). Prints the lowest point,
 // the centre-of-mass height, the largest edge strain, the vertices inside the sphere (exact
 // distance to the analytic sphere), the wall time and its split (assembly, factorisation,
@@ -25,6 +26,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -94,6 +96,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool coulomb = false;
   app.add_flag("--coulomb-friction", coulomb, "Coulomb friction whatever the step (SimOptions::coulomb_friction; off: the drapes' damper)");
+  // k_e = Y(θ)·A_e/L_e² (cloth_model.cpp), Y(45°) = (warp + weft)/4 + shear; a diagonal link has
+  // A_e = L² and L_e² = 2L², so k_diag = (500 N/m + shear)/2: 1500 N/m makes it 1000 N/m like the
+  // axis links (issue 13: "springs equivalent to 1000 N/m per link"); 100 gives 300 N/m.
+  double shear = 1500;
+  app.add_option("--shear", shear,
+                 "the sheet's shear stiffness, N/m: 1500 gives every link, axis and diagonal, 1000 N/m; 100 (stops 36-40) "
+                 "gives the diagonals 300 N/m")
+      ->check(CLI::Range(0.0, 1e5))
+      ->capture_default_str();
+  int worst = 0;
+  app.add_option("--worst", worst, "print where the N most strained links of each run sit (stderr)")->check(CLI::NonNegativeNumber);
   double reference_dt = 0;
   app.add_option("--reference-dt", reference_dt,
                  "also run the scene with the direct solve at steps of this size (s; e.g. 1/480) and report the distance of "
@@ -139,7 +152,7 @@ int main(int argc, char** argv) {
     Fabric fab;
     fab.density = 0.2;
     fab.stretch_warp = fab.stretch_weft = 1000;
-    fab.shear = 100;
+    fab.shear = shear;
     fab.bending = 1e-6;
     fab.stretch_limit = 0.05;
     fab.stiffening = 0;
@@ -183,8 +196,8 @@ int main(int argc, char** argv) {
     r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.X = sim.positions();
     r.strain = sim.strain().first;
-    // The axis links alone (rest length L; the diagonals are L·√2 and 600 N/m per link: they
-    // carry the sheet's shear as it wraps the sphere).
+    // The axis links alone (rest length L; the diagonals are L·√2 and (500 N/m + shear)/2 per
+    // link: they carry the sheet's shear as it wraps the sphere).
     // The 99th percentile over every link: the largest strains sit at the roots of the few folds
     // the sheet hangs in, and which folds form changes with the step size (README).
     std::vector<double> strains;
@@ -192,6 +205,21 @@ int main(int argc, char** argv) {
       const double e = std::max(0.0, ((sim.positions().row(sp.i) - sim.positions().row(sp.j)).norm() - sp.rest) / sp.rest);
       strains.push_back(e);
       if (sp.rest < 1.2 * L) r.axis_strain = std::max(r.axis_strain, e);
+    }
+    // --worst N: where the largest strains sit (grid row and column of both ends, position, height
+    // above the sphere's surface, speed).
+    if (worst > 0) {
+      std::vector<std::pair<double, int>> order;
+      for (size_t k = 0; k < strains.size(); ++k) order.push_back({strains[k], static_cast<int>(k)});
+      const int shown = std::min<int>(worst, static_cast<int>(order.size()));
+      std::partial_sort(order.begin(), order.begin() + shown, order.end(), std::greater<>());
+      for (int q = 0; q < shown; ++q) {
+        const auto& sp = sim.model().springs[order[q].second];
+        const Eigen::RowVector3d a = sim.positions().row(sp.i), b = sim.positions().row(sp.j);
+        std::fprintf(stderr, "  strain %.2f %% on link (%d,%d)-(%d,%d), rest %.1f mm, at (%.3f, %.3f, %.3f) m, %.1f / %.1f mm above the sphere, %.1f mm/s\n",
+                     100 * order[q].first, sp.i / n, sp.i % n, sp.j / n, sp.j % n, 1000 * sp.rest, a.x(), a.y(), a.z(),
+                     1000 * (a.norm() - 0.3), 1000 * (b.norm() - 0.3), 1000 * sim.velocities().row(sp.i).norm());
+      }
     }
     std::nth_element(strains.begin(), strains.begin() + static_cast<long>(strains.size() * 99 / 100), strains.end());
     r.p99_strain = strains[strains.size() * 99 / 100];

@@ -52,9 +52,11 @@ echo "== cloth on a sphere (bench_sphere --n ${SIZES[*]}, direct and preconditio
 # The same exact steps solved by CG with the factor of the matrix's sparser majorant
 # (SimOptions::bending_solve): the same figures to the digits shown, another wall time.
 "$SPHERE" --n "${SIZES[@]}" --bending-solve preconditioned | tail -n +3 | tee -a "$tmp/sphere.md"
-echo "== cloth on a sphere, step sizes (64², direct 1/240-1/30 s; the majorant at 1/20 s) =="
+echo "== cloth on a sphere, step sizes (64², direct 1/240-1/30 s; the majorant at 1/20 and 1/15 s) =="
 "$SPHERE" --n 64 --dt 0.00416667 0.00833333 0.0333333 | tee "$tmp/sphere_steps.md"
-"$SPHERE" --n 64 --dt 0.05 --bending-solve majorant | tail -n +3 | tee -a "$tmp/sphere_steps.md"
+"$SPHERE" --n "${SIZES[@]}" --dt 0.05 0.0666667 --bending-solve majorant | tail -n +3 | tee -a "$tmp/sphere_steps.md"
+echo "== cloth on a sphere, diagonal links at 300 N/m (--shear 100, the scene before stop 41; 64², 1/60 s) =="
+"$SPHERE" --n 64 --shear 100 | tee "$tmp/sphere_shear100.md"
 revision=$("$VFIT" --version | head -1)
 machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
 {
@@ -91,7 +93,7 @@ machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | s
   echo
   grep '^|' "$tmp/friction.md"
   echo
-  echo "## Cloth on a sphere (1 m sheet 0.4 m above a 0.3 m sphere, 0.2 kg/m², 1000 N/m per link, friction 0.5, 3 s)"
+  echo "## Cloth on a sphere (1 m sheet 0.4 m above a 0.3 m sphere, 0.2 kg/m², 1000 N/m per link (axis and diagonal), friction 0.5, 3 s)"
   echo
   echo "Target (issue 13): strain ≤ 2 %, 0 vertices inside, wall ≤ 1 s (64²) and ≤ 4 s (128²) on one core."
   echo
@@ -100,10 +102,15 @@ machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | s
   echo "The same scene at other step sizes (the 1/60 s row above for comparison). Shorter steps are the"
   echo "converged dynamics; backward Euler's numerical damping grows with the step. The sheet ends in"
   echo "another set of folds at each step size (the lowest point is a fold's or a corner's), and the"
-  echo "largest strains sit at the roots of those folds: the strain target is met at 1/60 s and longer"
-  echo "steps only (README, cloth on a sphere)."
+  echo "largest strains sit on the ridges that hold the folds off the sphere (bench_sphere --worst N):"
+  echo "the strain target is met at 1/120 s and longer steps only; the time targets by the majorant at"
+  echo "1/20 and 1/15 s (README, cloth on a sphere)."
   echo
   grep '^|' "$tmp/sphere_steps.md"
+  echo
+  echo "With the diagonal links at 300 N/m (--shear 100), the scene as run before stop 41:"
+  echo
+  grep '^|' "$tmp/sphere_shear100.md"
 } > "$tmp/validation.md"
 "${PY:-/usr/bin/python3}" - "$tmp/validation.md.json" "$revision" "$FULL" <<'PY'
 import json, sys, datetime
@@ -112,7 +119,9 @@ json.dump({"files": ["validation.md", "cusick.json", "cantilever.json"], "vfit":
            "cusick": {"scenes": ["sim/scenes/cusick_knit.json", "sim/scenes/cusick_knit_jamming.json", "sim/scenes/cusick_woven.json"], "edges_mm": [12, 6, 5, 4]},
            "cantilever": {"fabrics": ["cotton_jersey", "woven_cotton_poly"], "edges_mm": [4, 2], "width_mm": 25, "clamp_mm": 20},
            "sphere": {"grids": [64, 128] if full else [64], "dt_s": 1 / 60, "duration_s": 3.0, "bending_solves": ["direct", "preconditioned"],
-                      "step_study": {"grid": 64, "direct_dt_s": [1 / 240, 1 / 120, 1 / 30], "majorant_dt_s": [1 / 20]}},
+                      "shear_N_per_m": 1500, "link_stiffness_N_per_m": 1000,
+                      "step_study": {"grid": 64, "direct_dt_s": [1 / 240, 1 / 120, 1 / 30], "majorant_dt_s": [1 / 20, 1 / 15], "majorant_grids": [64, 128] if full else [64]},
+                      "comparison": {"shear_N_per_m": 100, "diagonal_link_N_per_m": 300, "grid": 64, "dt_s": 1 / 60}},
            "friction": {"mu": 0.5, "slopes_deg": [20, 35, 45], "dt_s": [1 / 240, 1 / 60, 1 / 30, 0.1], "duration_s": 1.0}}, open(out, "w"), indent=1)
 PY
 mv "$tmp/cusick.json" "$OUT/cusick.json"
