@@ -116,6 +116,12 @@ int main(int argc, char** argv) {
   app.add_option("--png", png,
                  "with --second-reference: a picture of the body whose own difference is largest: its drape from each reference "
                  "and their difference as a colour map (0–20 mm), front and side");
+  std::string fine_solve = "majorant";
+  app.add_option("--fine-solve", fine_solve,
+                 "the solve of a coarse-to-fine drape's fine relaxation (DrapeOptions::fine_bending_solve; full resolution): "
+                 "majorant (shipped), direct or preconditioned")
+      ->check(CLI::IsMember({"direct", "preconditioned", "majorant"}))
+      ->capture_default_str();
   app.add_option("--eq-tol", eq_tol, "static finish tolerance, share of a vertex's weight")->capture_default_str();
   app.add_option("--eq-iters", eq_iters, "static finish: most Newton iterations")->capture_default_str();
   app.add_option("--dump", dump,
@@ -140,12 +146,13 @@ int main(int argc, char** argv) {
   opt.equilibrium_tolerance = eq_tol;
   opt.equilibrium_iterations = eq_iters;
   opt.continuation.settle_time = settle_s;
+  opt.fine_bending_solve = sim::bending_solve_from_string(fine_solve);
   opt.continuation.stages = stages;
   opt.continuation.steps_per_stage = steps;
   std::optional<sim::DrapeReference> ref;
   const bool knobs = compression >= 0 || jamming > 0 || friction >= 0 || dt != shipped.sim.dt || slip_speed != shipped.sim.friction_slip_speed ||
                      rest_speed != shipped.rest.rest_speed || no_equilibrium || eq_tol != shipped.equilibrium_tolerance ||
-                     eq_iters != shipped.equilibrium_iterations;
+                     eq_iters != shipped.equilibrium_iterations || opt.fine_bending_solve != shipped.fine_bending_solve;
   if (!drapes.empty() && knobs) {
     std::fprintf(stderr, "bench_sensitivity: --drapes holds drapes made with the shipped settings; drop it to change the model\n");
     return 2;
