@@ -83,9 +83,7 @@ TEST(Untangle, PartsTwoSheetsSlottedIntoEachOther) {
   two.F.topRows(a.F.rows()) = a.F;
   two.F.bottomRows(a.F.rows()) = a.F.array() + static_cast<int>(a.V.rows());
   ASSERT_GT(sim::count_self_intersections(two), 0);
-  sim::UntangleOptions o;
-  o.max_rounds = 200;
-  const sim::UntangleResult r = sim::untangle(two.V, two.F, o);
+  const sim::UntangleResult r = sim::untangle(two.V, two.F);  // the shipped options
   EXPECT_GT(r.pairs_before, 0);
   EXPECT_EQ(r.pairs_after, 0);
   EXPECT_EQ(sim::count_self_intersections(two), 0);

@@ -33,7 +33,10 @@ namespace vfit::sim {
 
 struct UntangleOptions {
   double thickness = 0.002;      ///< m, how far past the pierced layer a moved vertex is put
-  int max_rounds = 300;          ///< searches for intersections (each one CGAL self-intersection pass)
+  /// Searches for intersections (after the first, local ones near the last round's pairs). At 60
+  /// (until stop 41) three full-resolution dress S drapes of the full reproduction stopped with
+  /// 5–9 pairs left; 300 parts them (out/table1-full-s41: 0 pairs in every accepted drape).
+  int max_rounds = 300;
   double max_region_share = 0.05;  ///< regions with more of the cloth's vertices than this are left alone
   double max_move = 0.03;        ///< m, the largest move of one vertex in one round
   double contour_step = 0.001;   ///< m, the largest move of a contour-shrinking round
