@@ -94,6 +94,12 @@ void add_dataset_command(CLI::App& app) {
   cmd->add_option("--untangle-relax-s", a->opt.drape.untangle_relax_time,
                   "simulated s of relaxation with the crossing filter after the untangler moved a coarse-to-fine drape (DrapeOptions::untangle_relax_time; 0: none)")
       ->capture_default_str()->check(in_range(0.0, 10.0));
+  cmd->add_option("--equilibrium-max-vertices", a->opt.drape.equilibrium_max_vertices,
+                  "the static-equilibrium (Newton) finish runs on garments of at most this many vertices; above it a drape "
+                  "reports its static residual only (DrapeOptions::equilibrium_max_vertices). A larger value finishes the "
+                  "full-resolution drapes too: measured on body_041, the T-shirt XL converges in 15 iterations (+11 s), the "
+                  "dress M in none of 81 bodies within 150 iterations (+34 s each; README)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_flag("--direct-solve", [a](std::int64_t) { a->opt.drape.fine_bending_solve = sim::BendingSolve::Direct; },
                 "the fine relaxation of a coarse-to-fine drape factorises its steps' own matrix instead of their sparser "
                 "majorant (DrapeOptions::fine_bending_solve: the same equilibria, a cheaper factorisation); for comparisons");
