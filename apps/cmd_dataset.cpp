@@ -97,8 +97,8 @@ void add_dataset_command(CLI::App& app) {
   cmd->add_option("--equilibrium-max-vertices", a->opt.drape.equilibrium_max_vertices,
                   "the static-equilibrium (Newton) finish runs on garments of at most this many vertices; above it a drape "
                   "reports its static residual only (DrapeOptions::equilibrium_max_vertices). A larger value finishes the "
-                  "full-resolution drapes too: measured on body_041, the T-shirt XL converges in 15 iterations (+11 s), the "
-                  "dress M in none of 81 bodies within 150 iterations (+34 s each; README)")
+                  "full-resolution drapes too: measured on the 81 bodies of the full reproduction, the T-shirt XL converges on 71 "
+                  "(median 30 iterations, about twice the drape time), the dress M on none within 150 iterations (+34 s each; README)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_flag("--direct-solve", [a](std::int64_t) { a->opt.drape.fine_bending_solve = sim::BendingSolve::Direct; },
                 "the fine relaxation of a coarse-to-fine drape factorises its steps' own matrix instead of their sparser "

@@ -16,6 +16,7 @@
 //
 //   build/bench/bench_sphere [--n 64 128] [--dt S] [--solver cholmod|simplicial|pcg|lagged]
 //                            [--integrator newton|projective] [--iterations N] [--reference-dt S]
+//                            [--bending-solve direct|preconditioned|majorant] [--shear N/m] [--worst N]
 #include "vfit/core/blas_threads.hpp"
 #include "vfit/sim/cloth_sim.hpp"
 #include "vfit/sim/projective_sim.hpp"
