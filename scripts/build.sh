@@ -5,7 +5,9 @@ cd "$(dirname "$0")/.."
 JOBS=${VFIT_JOBS:-2}
 GEN=()
 command -v ninja >/dev/null && GEN=(-G Ninja)
-if [ ! -f build/CMakeCache.txt ]; then
+# Configure when there is no build system yet (also after a configure that failed, e.g. run
+# before scripts/deps.sh installed the packages: it leaves a CMakeCache.txt but no build files).
+if [ ! -f build/build.ninja ] && [ ! -f build/Makefile ]; then
   cmake -S . -B build "${GEN[@]}" -DCMAKE_BUILD_TYPE=Release
 fi
 cmake --build build -j "$JOBS"
