@@ -77,6 +77,9 @@ void add_dataset_command(CLI::App& app) {
   cmd->add_flag("--retry-failed", a->opt.retry_failed, "rerun bodies whose earlier drape failed");
   cmd->add_flag("--from-scratch", a->opt.from_scratch,
                 "sew and drape every body from scratch (default: continue from the reference drape)");
+  cmd->add_flag("--transfer", a->opt.drape.continuation.transfer,
+                "start each drape from the reference drape carried with the body (each vertex attached to the reference skin, "
+                "moved with it) instead of morphing the body under the reference drape (ContinuationOptions::transfer)");
   cmd->add_option("--reference-body", a->opt.reference_body,
                   "make the reference drape on this body of the dataset (an id, e.g. body_013) instead of the model's default "
                   "body: another valid ground truth, to measure how much the drapes depend on that choice (README)");

@@ -29,7 +29,7 @@ void add_drape_command(CLI::App& app) {
     double coarse_cm = 100 * sim::DrapeOptions{}.coarse_edge;
     bool quiet = false;
     std::string integrator = "newton";
-    bool self_contact = false, crossing_filter = false, direct_solve = false, coulomb_friction = false, fine_damper = false, no_untangle = false;
+    bool transfer = false, self_contact = false, crossing_filter = false, direct_solve = false, coulomb_friction = false, fine_damper = false, no_untangle = false;
     double untangle_relax = sim::DrapeOptions{}.untangle_relax_time;
   };
   auto a = std::make_shared<Args>();
@@ -61,6 +61,9 @@ void add_drape_command(CLI::App& app) {
                   "continue from this reference drape (a vfit drape output of the same pattern and size; its sidecar names "
                   "its body): the body morphs from the reference's to --body with the cloth in contact, then settles")
       ->check(CLI::ExistingFile);
+  cmd->add_flag("--transfer", a->transfer,
+                "with --from: start from the reference drape carried with the body (each vertex attached to the reference's skin "
+                "and moved with it) instead of morphing the body under it, then settle (ContinuationOptions::transfer)");
   cmd->add_flag("--self-contact", a->self_contact,
                 "cloth self-contact after the sewing (vertex-triangle repulsion, 2 mm thickness; sim/self_contact.hpp)");
   cmd->add_flag("--crossing-filter", a->crossing_filter,
@@ -80,6 +83,7 @@ void add_drape_command(CLI::App& app) {
                 "majorant (DrapeOptions::fine_bending_solve: the same equilibria, a cheaper factorisation); for comparisons");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
   cmd->callback([a] {
+    if (a->transfer && a->from.empty()) throw InputError("--transfer", "needs --from (a reference drape to carry)");
     refuse_overwrite("-o", a->output, {a->pattern, a->body, a->from});
     ensure_parent_dir(a->output);
     if (!a->png.empty()) ensure_parent_dir(a->png);
@@ -93,6 +97,7 @@ void add_drape_command(CLI::App& app) {
     opt.rest.max_time = a->max_drape;
     opt.coarse_edge = a->coarse_cm / 100.0;
     opt.sim.self_contact = a->self_contact;
+    opt.continuation.transfer = a->transfer;
     opt.sim.crossing_filter = a->crossing_filter;
     opt.sim.coulomb_friction = a->coulomb_friction;
     if (a->fine_damper) opt.fine_coulomb_friction = false;

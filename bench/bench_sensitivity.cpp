@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
   app.add_option("--settle-s", settle_s, "fixed settling time of a continued drape, s")->capture_default_str();
   app.add_option("--nudge", nudge, "weight slider change of the third variant")->capture_default_str();
   app.add_option("--stages", stages, "morph stages of a continued drape")->capture_default_str();
+  bool transfer = false;
+  app.add_flag("--transfer", transfer, "start each continued drape from the reference drape carried with the body (ContinuationOptions::transfer) instead of morphing the body under it");
   app.add_option("--steps-per-stage", steps, "implicit steps per morph stage")->capture_default_str();
   app.add_option("-j,--threads", threads, "drapes at a time")->capture_default_str();
   app.add_option("--json", json_out, "write the figures here");
@@ -148,6 +150,7 @@ int main(int argc, char** argv) {
   opt.continuation.settle_time = settle_s;
   opt.fine_bending_solve = sim::bending_solve_from_string(fine_solve);
   opt.continuation.stages = stages;
+  opt.continuation.transfer = transfer;
   opt.continuation.steps_per_stage = steps;
   std::optional<sim::DrapeReference> ref;
   const bool knobs = compression >= 0 || jamming > 0 || friction >= 0 || dt != shipped.sim.dt || slip_speed != shipped.sim.friction_slip_speed ||

@@ -305,6 +305,8 @@ DatasetRun run_drape_dataset(const DatasetOptions& opt, const std::function<void
                                                               {"contact_scale", opt.drape.equilibrium_contact_scale},
                                                               {"max_vertices", opt.drape.equilibrium_max_vertices}}
                                              : nlohmann::json(false)}};
+    // Written only for the transfer start (absent: the morph, as every folder made before it).
+    if (c.transfer) g["continuation"]["start"] = "transfer";
   }
   // Bad --only and --reference-body ids are refused before anything is written.
   if (!opt.reference_body.empty()) {

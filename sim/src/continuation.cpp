@@ -1,6 +1,7 @@
 #include "vfit/sim/continuation.hpp"
 
 #include "vfit/core/error.hpp"
+#include "vfit/core/triangle_closest_point.hpp"
 #include "vfit/sim/garment_upsampling.hpp"
 #include "vfit/sim/sewn_model.hpp"
 
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <memory>
 
 namespace vfit::sim {
@@ -55,6 +57,49 @@ SimOptions stepper_options(const DrapeOptions& opt, const Fabric& fabric) {
   return so;
 }
 }  // namespace
+
+RowMatrixX3d transfer_drape(const RowMatrixX3d& garment, const TriMesh& from, const RowMatrixX3d& to) {
+  if (to.rows() != from.V.rows()) throw Error("transfer_drape: the target skin has another vertex count than the reference skin");
+  const MeshCollider reference(from);
+  std::vector<std::vector<int>> ring(static_cast<std::size_t>(from.V.rows()));
+  for (int f = 0; f < from.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ring[static_cast<std::size_t>(from.F(f, k))].push_back(f);
+  auto frame = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    Eigen::Matrix3d m;
+    const Eigen::Vector3d e1 = (b - a).normalized(), n = (b - a).cross(c - a).normalized();
+    m.col(0) = e1;
+    m.col(1) = n.cross(e1);
+    m.col(2) = n;
+    return m;
+  };
+  RowMatrixX3d out(garment.rows(), 3);
+  for (Eigen::Index i = 0; i < garment.rows(); ++i) {
+    const Eigen::Vector3d p = garment.row(i).transpose();
+    const int v = reference.nearest_vertex(p);
+    int best = -1;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d q_best = p;
+    for (int f : ring[static_cast<std::size_t>(v)]) {
+      const Eigen::Vector3d q = closest_point_on_triangle(p, from.V.row(from.F(f, 0)).transpose(), from.V.row(from.F(f, 1)).transpose(),
+                                                          from.V.row(from.F(f, 2)).transpose());
+      const double d2 = (q - p).squaredNorm();
+      if (d2 < best_d2) best_d2 = d2, best = f, q_best = q;
+    }
+    const Eigen::Vector3d a = from.V.row(from.F(best, 0)).transpose(), b = from.V.row(from.F(best, 1)).transpose(),
+                          c = from.V.row(from.F(best, 2)).transpose();
+    // Barycentric weights of q on (a, b, c).
+    const Eigen::Vector3d v0 = b - a, v1 = c - a, v2 = q_best - a;
+    const double d00 = v0.dot(v0), d01 = v0.dot(v1), d11 = v1.dot(v1), d20 = v2.dot(v0), d21 = v2.dot(v1);
+    const double den = d00 * d11 - d01 * d01;
+    const double wb = (d11 * d20 - d01 * d21) / den, wc = (d00 * d21 - d01 * d20) / den, wa = 1 - wb - wc;
+    const Eigen::Vector3d local = frame(a, b, c).transpose() * (p - q_best);
+    const Eigen::Vector3d A = to.row(from.F(best, 0)).transpose(), B = to.row(from.F(best, 1)).transpose(),
+                          C = to.row(from.F(best, 2)).transpose();
+    out.row(i) = (wa * A + wb * B + wc * C + frame(A, B, C) * local).transpose();
+  }
+  return out;
+}
+
 
 Garment continued_garment(const Garment& g, const DrapeOptions& opt) {
   auto coarse = coarse_garment(g, opt);
@@ -131,9 +176,12 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   auto collider = std::make_unique<MeshCollider>(TriMesh{ref_body, target.F});
   if (sewn.welding.count != c.welded_vertices() || sewn.welding.of != c.welding.of)
     throw Error("internal: the sewn model's welding differs from the garment's");
-  ClothSimulator sim(sewn.model, ref_garment, {collider.get()}, stepper_options(opt, c.fabric));
+  const bool transfer = opt.continuation.transfer;
+  if (transfer) collider = std::make_unique<MeshCollider>(target_skin, *collider);
+  ClothSimulator sim(sewn.model, transfer ? transfer_drape(ref_garment, TriMesh{ref_body, target.F}, target_skin.V) : ref_garment,
+                     {collider.get()}, stepper_options(opt, c.fabric));
   const auto t_morph = Clock::now();
-  const int stages = std::max(1, opt.continuation.stages);
+  const int stages = transfer ? 0 : std::max(1, opt.continuation.stages);
   for (int k = 1; k <= stages; ++k) {
     const double t = static_cast<double>(k) / stages;
     // Each stage's body has the same topology: its collider shares the last one's adjacency.

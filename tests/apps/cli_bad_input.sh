@@ -101,6 +101,7 @@ expect clobber-refine-garment "would overwrite the input" "" -- "$VFIT" refine -
 # --- partial output on failure ---
 mkdir -p "$T/bodies_empty"
 touch "$T/afile"
+expect transfer-without-reference "--transfer: needs --from" "$T/o_tr.ply" -- "$VFIT" drape --pattern "$T/dress.json" --body "$T/body.obj" -o "$T/o_tr.ply" --transfer
 expect partial-png-under-a-file "cannot create folder" "$T/o13.ply" -- "$VFIT" drape --pattern "$T/dress.json" --body "$T/body.obj" -o "$T/o13.ply" --png "$T/afile/x.png"
 
 # --- a second run on a folder in use ---

@@ -9,6 +9,7 @@
 
 #include "vfit/sim/self_intersections.hpp"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -217,6 +218,60 @@ TEST(Continuation, ContinuesTheReferenceDrapeOntoOtherBodies) {
   sim::DrapeReference bad = ref;
   bad.garment = ref.garment.topRows(10);  // from ref: assigning a block of itself would read freed memory (ASan)
   EXPECT_THROW(sim::drape_from(g, bad, body::BodyModel::shipped().build({}).skin, opt), Error);
+}
+
+// The transfer start (ContinuationOptions::transfer): a drape carried to the same skin is itself; to
+// the skin moved rigidly (turned 20° about y and shifted), it moves rigidly with it (the attachments
+// are barycentric and the offsets in each face's frame, which turns with the face); and it is a fixed
+// linear blend of the target skin plus rotated offsets, so a body that changes by t·Δ moves each
+// point by close to t times the change for Δ (a smooth function of the body). Checked on the
+// reference drape of the 5 cm T-shirt L and the model's two bodies of this file.
+TEST(Continuation, TheTransferStartCarriesTheDrapeWithTheBody) {
+  const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "L", 0.05);
+  const TriMesh ref_skin = body::BodyModel::shipped().build({}).skin;
+  const sim::DrapeReference ref = sim::make_drape_reference(g, body::body_shape(body::BodyModel::shipped().build({})), {});
+  const RowMatrixX3d same = sim::transfer_drape(ref.garment, ref_skin, ref_skin.V);
+  EXPECT_LT((same - ref.garment).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(20 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::RowVector3d t(0.1, -0.05, 0.2);
+  const RowMatrixX3d moved_skin = (ref_skin.V * R.transpose()).rowwise() + t;
+  const RowMatrixX3d moved = sim::transfer_drape(ref.garment, ref_skin, moved_skin);
+  EXPECT_LT((moved - ((ref.garment * R.transpose()).rowwise() + t)).cwiseAbs().maxCoeff(), 1e-9);
+  // Along a path of bodies: half the change of the skin, about half the change of the start.
+  const TriMesh large = body::BodyModel::shipped().build(bodies().bodies[2].params).skin;
+  const RowMatrixX3d full = sim::transfer_drape(ref.garment, ref_skin, large.V);
+  const RowMatrixX3d half = sim::transfer_drape(ref.garment, ref_skin, 0.5 * (ref_skin.V + large.V));
+  const double full_change = (full - ref.garment).rowwise().norm().mean();
+  const double bent = (half - 0.5 * (ref.garment + full)).rowwise().norm().mean();
+  std::printf("transfer onto %s: start moved %.2f mm on average, %.3f mm off the midpoint at half the body change\n",
+              bodies().bodies[2].id.c_str(), 1e3 * full_change, 1e3 * bent);
+  EXPECT_GT(full_change, 0.005);
+  EXPECT_LT(bent, 0.002 * full_change);  // the frames' turning only (measured 0.0004)
+  EXPECT_THROW(sim::transfer_drape(ref.garment, ref_skin, large.V.topRows(10)), Error);
+}
+
+// A continued drape that starts from the transferred reference instead of morphing the body under
+// it: sewn, at rest, nothing inside and no edge through the body, the finish converged, and a
+// shifted target body gets the same drape, shifted (the transfer is translation-equivariant).
+TEST(Continuation, ADrapeStartedFromTheTransferredReferenceRests) {
+  const sim::Garment g = sim::make_garment(pattern_dir() / "tshirt.json", "L", 0.05);
+  sim::DrapeOptions opt;
+  opt.continuation.transfer = true;
+  const sim::DrapeReference ref = sim::make_drape_reference(g, body::body_shape(body::BodyModel::shipped().build({})), opt);
+  const auto& rec = bodies().bodies[2];
+  const BodyShape b = body::body_shape(body::BodyModel::shipped().build(rec.params));
+  const sim::DrapeResult r = sim::drape_from(g, ref, b.skin, opt);
+  EXPECT_TRUE(r.converged) << rec.id << ": net motion " << 1000 * r.draping.window_speed << " mm/s";
+  EXPECT_EQ(r.sewing.steps, 0) << "no morph steps";
+  EXPECT_EQ(r.penetrations, 0);
+  EXPECT_EQ(r.edges_through, 0);
+  ASSERT_TRUE(r.equilibrium.has_value());
+  EXPECT_LT(r.equilibrium->residual, 1.0);
+  const auto [lo, hi] = bounding_box(r.garment.V);
+  EXPECT_GT(hi.y(), b.landmark("shoulder_l").y());
+  const Eigen::Vector3d d(0.02, 0.01, -0.03);
+  const sim::DrapeResult rs = sim::drape_from(g, ref, translated(b, d).skin, opt);
+  EXPECT_LT(((rs.garment.V.rowwise() - d.transpose()) - r.garment.V).cwiseAbs().maxCoeff(), 1e-5);
 }
 
 // A mesh too large for the Newton finish (DrapeOptions::equilibrium_max_vertices) still reports

@@ -49,6 +49,15 @@ DrapeReference make_drape_reference(const Garment& g, const BodyShape& reference
 DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& positions, const TriMesh& body,
                                         const DrapeOptions& options = {});
 
+/// ContinuationOptions::transfer's start: a drape `garment` (#V×3, m) on the skin `from` carried
+/// to the skin of the same topology whose vertices are `to`. Each garment vertex is attached to
+/// the closest point of the faces around `from`'s nearest skin vertex (the face, its barycentric
+/// weights) with its offset in that face's frame (the first edge's direction, the normal, their
+/// cross product), and put at the same attachment on `to`: a fixed linear blend of `to`'s vertices
+/// plus a rotated offset, so the start is a smooth function of the target body, the drape itself
+/// when `to` is `from`, and moved rigidly with a rigidly moved skin.
+RowMatrixX3d transfer_drape(const RowMatrixX3d& garment, const TriMesh& from, const RowMatrixX3d& to);
+
 /// Drapes `g` on the body whose skin is `target` by continuation from `reference` (made for `g`
 /// with the same options). The continuation needs the skin only (no landmarks: nothing is placed).
 /// Throws Error when the reference does not fit the garment (vertex count) or the body (topology).

@@ -45,6 +45,18 @@ struct ContinuationOptions {
   /// Contact seen from the body too (SimOptions::body_point_contact), in the morph, the settle
   /// and the static finish.
   bool body_point_contact = true;
+  /// Start from the reference drape carried with the body instead of morphing the body under it:
+  /// each welded vertex is attached to its closest point on the reference skin (a face, its
+  /// barycentric weights and the offset in that face's frame: two edges' directions and its
+  /// normal), and starts at the same attachment on the target skin, so the start is a smooth
+  /// function of the target body (the same faces and weights for every body); then the settle and
+  /// the finish as usual, with no morph stages (transfer_drape, continuation.hpp). Measured on the
+  /// main job's 5 cm drapes (README "noise floor"): the noise floor's mean falls by a third
+  /// (weight ± 0.005 on the 9 test bodies: T-shirt XL 0.80 / 0.81 → 0.55 / 0.53 mm, dress M 1.29 /
+  /// 1.03 → 0.89 / 0.70 mm; the dress's largest change rises, 21 → 25 / 32 mm) and a drape takes a
+  /// third less time, but the rules learn no better (T-shirt XL shape / position 3.15 / 0.82 →
+  /// 2.94 / 1.04 mm, dress M 7.31 / 1.48 → 8.37 / 0.99 mm), so the morph stays the default.
+  bool transfer = false;
 };
 
 /// How the stitches' stiffness grows while sewing: ×gap_scale / largest gap (up to
