@@ -350,7 +350,7 @@ int main(int argc, char** argv) {
   std::printf("\n| body | %s mean / max mm | %s mean / max mm | %s mean / max mm |\n|---|---|---|---|\n", names[0], names[1], names[2]);
   double mean[3] = {0, 0, 0}, max[3] = {0, 0, 0};
   nlohmann::json j = {{"garment", g.pattern.garment}, {"size", size}, {"edge_cm", edge_cm}, {"vertices", g.welded_vertices()},
-                      {"mode", from_scratch ? "from_scratch" : "continuation"}, {"bodies", nlohmann::json::array()},
+                      {"mode", from_scratch ? "from_scratch" : "continuation"}, {"start", transfer ? "transfer" : "morph"}, {"bodies", nlohmann::json::array()},
                       {"fabric", {{"compression", g.fabric.compression}, {"jamming_strain", g.fabric.jamming}, {"friction", g.fabric.friction}}},
                       {"dt_s", dt}, {"friction_slip_speed_m_s", slip_speed}, {"rest_speed_m_s", rest_speed},
                       {"equilibrium", !no_equilibrium}, {"equilibrium_tolerance", eq_tol}, {"nudge", nudge},

@@ -18,6 +18,10 @@
 #                              coarse to fine), into out/table1-full.
 #   bench/table1.sh --full --main-sizes   the same for the XL T-shirt and the M dress only.
 # Options: --edge-cm E  --per-class N  --all-sizes  --main-sizes  -j N (parallel drapes)  -o DIR
+#          --transfer / --morph: every garment's drapes (and noise floor) start from the reference
+#          drape carried with the body (vfit dataset --transfer) / by the morph. Default: the morph,
+#          but with --full the T-shirts start carried (at the patterns' own resolution their drapes
+#          are then more repeatable and learned better on every size, the dress's are not: README).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VFIT=${VFIT:-build/apps/vfit}
@@ -30,6 +34,7 @@ FIT_SIZES=
 JOBS=()
 MAIN_ONLY=
 FULL=
+START=
 EDGE_GIVEN=
 OUT_GIVEN=
 PER_CLASS_GIVEN=
@@ -41,9 +46,11 @@ while [ $# -gt 0 ]; do
     --per-class) value "$@"; PER_CLASS_GIVEN=$2; shift ;;
     --all-sizes) SIZES=all ;;
     --main-sizes) MAIN_ONLY=1 ;;
+    --transfer) START=transfer ;;
+    --morph) START=morph ;;
     -j) value "$@"; JOBS=(-j "$2"); shift ;;
     -o) value "$@"; OUT_GIVEN=$2; shift ;;
-    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,24p "$0"; exit 0 ;;
     *) echo "table1.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -75,9 +82,13 @@ RULE_ARGS=()
 for gs in "${GARMENTS[@]}"; do
   set -- $gs
   g=$1; s=$2
-  echo "== drapes: $g $s =="
+  # Where a garment's drapes start (vfit dataset --transfer or the morph); the noise floor below
+  # drapes its variants the same way.
+  TRANSFER=()
+  if [ "$START" = transfer ] || { [ -z "$START" ] && [ -n "$FULL" ] && [ "$g" = tshirt ]; }; then TRANSFER=(--transfer); fi
+  echo "== drapes: $g $s${TRANSFER[0]:+ (start: the reference carried with the body)} =="
   "$VFIT" dataset --pattern "patterns/$g.json" --size "$s" --bodies "$OUT/bodies" "${EDGE_OPT[@]}" \
-    "${JOBS[@]}" -o "$OUT/drapes/$g-$s"
+    "${JOBS[@]}" ${TRANSFER[@]+"${TRANSFER[@]}"} -o "$OUT/drapes/$g-$s"
   echo "== rule: $g $s =="
   # Trained again when the drapes or the vfit binary are newer than the rule.
   if [ ! -f "$OUT/rules/$g-$s.rule" ] || [ "$OUT/drapes/$g-$s/positions.npy" -nt "$OUT/rules/$g-$s.rule" ] ||
@@ -94,13 +105,15 @@ SENS=${SENS:-build/bench/bench_sensitivity}
 if [ -x "$SENS" ]; then
   for gs in "tshirt XL" "dress M"; do
     set -- $gs
+    TRANSFER=()
+    if [ "$START" = transfer ] || { [ -z "$START" ] && [ -n "$FULL" ] && [ "$1" = tshirt ]; }; then TRANSFER=(--transfer); fi
     f="$OUT/noise_floor_$1-$2.json"
     if [ ! -f "$f" ] || [ "$OUT/drapes/$1-$2/positions.npy" -nt "$f" ] || [ "$SENS" -nt "$f" ]; then
       echo "== noise floor: $1 $2 =="
       # The dataset's reference and drapes are the unperturbed drapes: only the variants are draped
       # (the two rows of Table 1: x + 0.5 mm and weight + 0.005; bench_sensitivity alone adds x + 0.01 mm).
       "$SENS" --bodies "$OUT/bodies" --pattern "patterns/$1.json" --size "$2" --edge-cm "${EDGE:-0}" \
-        --drapes "$OUT/drapes/$1-$2" --no-tiny-shift ${JOBS[1]:+-j "${JOBS[1]}"} --json "$f" | tail -1
+        --drapes "$OUT/drapes/$1-$2" --no-tiny-shift ${JOBS[1]:+-j "${JOBS[1]}"} ${TRANSFER[@]+"${TRANSFER[@]}"} --json "$f" | tail -1
     fi
     NOISE_ARGS+=(--noise-floor "$f")
   done
