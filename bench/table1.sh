@@ -78,14 +78,17 @@ if [ "$SIZES" = main ] && [ -z "$FIT_SIZES" ]; then
 else
   GARMENTS=("tshirt XL" "dress M" "tshirt S" "tshirt M" "tshirt L" "dress S" "dress L" "dress XL")
 fi
+# Where garment $1's drapes start: TRANSFER=(--transfer) for vfit dataset --transfer, empty for the
+# morph; the noise floor drapes its variants the same way.
+start_of() {
+  TRANSFER=()
+  if [ "$START" = transfer ] || { [ -z "$START" ] && [ -n "$FULL" ] && [ "$1" = tshirt ]; }; then TRANSFER=(--transfer); fi
+}
 RULE_ARGS=()
 for gs in "${GARMENTS[@]}"; do
   set -- $gs
   g=$1; s=$2
-  # Where a garment's drapes start (vfit dataset --transfer or the morph); the noise floor below
-  # drapes its variants the same way.
-  TRANSFER=()
-  if [ "$START" = transfer ] || { [ -z "$START" ] && [ -n "$FULL" ] && [ "$g" = tshirt ]; }; then TRANSFER=(--transfer); fi
+  start_of "$g"
   echo "== drapes: $g $s${TRANSFER[0]:+ (start: the reference carried with the body)} =="
   "$VFIT" dataset --pattern "patterns/$g.json" --size "$s" --bodies "$OUT/bodies" "${EDGE_OPT[@]}" \
     "${JOBS[@]}" ${TRANSFER[@]+"${TRANSFER[@]}"} -o "$OUT/drapes/$g-$s"
@@ -105,8 +108,7 @@ SENS=${SENS:-build/bench/bench_sensitivity}
 if [ -x "$SENS" ]; then
   for gs in "tshirt XL" "dress M"; do
     set -- $gs
-    TRANSFER=()
-    if [ "$START" = transfer ] || { [ -z "$START" ] && [ -n "$FULL" ] && [ "$1" = tshirt ]; }; then TRANSFER=(--transfer); fi
+    start_of "$1"
     f="$OUT/noise_floor_$1-$2.json"
     if [ ! -f "$f" ] || [ "$OUT/drapes/$1-$2/positions.npy" -nt "$f" ] || [ "$SENS" -nt "$f" ]; then
       echo "== noise floor: $1 $2 =="
