@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <mutex>
 
 namespace vfit::sim {
 
@@ -63,19 +64,45 @@ bool BoxCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& 
   return true;
 }
 
+namespace {
+using Kernel = CGAL::Simple_cartesian<double>;
+using TriangleIterator = std::vector<Kernel::Triangle_3>::const_iterator;
+
+/// Each triangle's bounding box, computed once: the AABB tree's build asks for the box of every
+/// primitive at every level of its recursion (CGAL::AABB_traits' BboxMap). The boxes are the
+/// triangles' own (Triangle_3::bbox), so the tree, and every answer, is the same as without it.
+struct TriangleBoxes {
+  using key_type = TriangleIterator;
+  using value_type = CGAL::Bbox_3;
+  using reference = const CGAL::Bbox_3&;
+  using category = boost::readable_property_map_tag;
+  TriangleIterator first{};
+  const std::vector<CGAL::Bbox_3>* boxes = nullptr;
+  friend reference get(const TriangleBoxes& m, key_type t) { return (*m.boxes)[static_cast<std::size_t>(t - m.first)]; }
+};
+}  // namespace
+
 struct MeshCollider::Impl {
-  using K = CGAL::Simple_cartesian<double>;
+  using K = Kernel;
   using Triangle = K::Triangle_3;
-  using Iterator = std::vector<Triangle>::const_iterator;
+  using Iterator = TriangleIterator;
   using Primitive = CGAL::AABB_triangle_primitive<K, Iterator>;
-  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  using Traits = CGAL::AABB_traits<K, Primitive, TriangleBoxes>;
+  using Tree = CGAL::AABB_tree<Traits>;
   TriMesh mesh;
   RowMatrixX3d vertex_normals;
   std::shared_ptr<const std::vector<std::vector<int>>> neighbours;  ///< shared by colliders of one topology
   std::vector<Triangle> triangles;
-  Tree tree;
+  std::vector<CGAL::Bbox_3> boxes;
+  std::unique_ptr<Tree> tree;
+  /// The hint tree for queries without a hint of their own, built at the first such query
+  /// (hinted queries never need it: the morph's colliders of the intermediate stages answer only
+  /// hinted ones).
+  mutable std::once_flag hints_built;
   /// Everything but the adjacency (the constructors set that first).
   void build();
+  /// The tree, with its hint tree built, for a query that starts from no hint.
+  const Tree& unhinted() const;
 };
 
 namespace {
@@ -100,24 +127,36 @@ MeshCollider::MeshCollider(const TriMesh& mesh, const MeshCollider& other) : m_i
 
 void MeshCollider::Impl::build() {
   vertex_normals = vfit::vertex_normals(mesh.V, mesh.F);
+  triangles.reserve(static_cast<std::size_t>(mesh.num_faces()));
+  boxes.reserve(static_cast<std::size_t>(mesh.num_faces()));
   for (int f = 0; f < mesh.num_faces(); ++f) {
     auto P = [&](int k) { return Impl::K::Point_3(mesh.V(mesh.F(f, k), 0), mesh.V(mesh.F(f, k), 1), mesh.V(mesh.F(f, k), 2)); };
     triangles.emplace_back(P(0), P(1), P(2));
+    boxes.push_back(triangles.back().bbox());
   }
-  tree.insert(triangles.begin(), triangles.end());
-  tree.build();
-  // Hints for the closest-point queries: a KD-tree over every 4th triangle's centroid (the
-  // traversal starts near the answer; the answer is exact whatever the hint). Measured on the
-  // body (26,756 triangles): over every triangle, CGAL's default, a collider took 12.1 ms to
-  // build and 4.5 µs per query near the skin; over every 4th, 7.8 ms and 4.1 µs (every 32nd:
-  // 7.1 ms, 5.0 µs). The continuation builds one per morph stage.
-  constexpr std::size_t kHintStride = 4;
-  std::vector<Tree::Point_and_primitive_id> hints;
-  for (std::size_t f = 0; f < triangles.size(); f += kHintStride) {
-    const auto& t = triangles[f];
-    hints.emplace_back(CGAL::centroid(t), triangles.cbegin() + static_cast<long>(f));
-  }
-  tree.accelerate_distance_queries(hints.begin(), hints.end());
+  tree = std::make_unique<Tree>(Traits(TriangleBoxes{triangles.cbegin(), &boxes}));
+  tree->insert(triangles.cbegin(), triangles.cend());
+  tree->build();
+  // No default hint tree (over every triangle): ours is built at the first unhinted query.
+  tree->do_not_accelerate_distance_queries();
+}
+
+const MeshCollider::Impl::Tree& MeshCollider::Impl::unhinted() const {
+  std::call_once(hints_built, [this] {
+    // Hints for the closest-point queries: a KD-tree over every 4th triangle's centroid (the
+    // traversal starts near the answer; the answer is exact whatever the hint). Measured on the
+    // body (26,756 triangles): over every triangle, CGAL's default, a collider took 12.1 ms to
+    // build and 4.5 µs per query near the skin; over every 4th, 7.8 ms and 4.1 µs (every 32nd:
+    // 7.1 ms, 5.0 µs).
+    constexpr std::size_t kHintStride = 4;
+    std::vector<Tree::Point_and_primitive_id> hints;
+    for (std::size_t f = 0; f < triangles.size(); f += kHintStride) {
+      const auto& t = triangles[f];
+      hints.emplace_back(CGAL::centroid(t), triangles.cbegin() + static_cast<long>(f));
+    }
+    tree->accelerate_distance_queries(hints.begin(), hints.end());
+  });
+  return *tree;
 }
 
 MeshCollider::~MeshCollider() = default;
@@ -128,7 +167,7 @@ const std::vector<std::vector<int>>& MeshCollider::vertex_neighbours() const { r
 
 int MeshCollider::nearest_vertex(const Eigen::Vector3d& p) const {
   const Impl::K::Point_3 q(p.x(), p.y(), p.z());
-  const auto prim = m_impl->tree.closest_point_and_primitive(q).second;
+  const auto prim = m_impl->unhinted().closest_point_and_primitive(q).second;
   const int f = static_cast<int>(prim - m_impl->triangles.begin());
   int best = m_impl->mesh.F(f, 0);
   for (int k = 1; k < 3; ++k) {
@@ -163,14 +202,14 @@ bool MeshCollider::inside_by_parity(const Eigen::Vector3d& p) const {
   int odd = 0;
   for (const auto& d : dirs) {
     const Impl::K::Ray_3 ray(q, Impl::K::Vector_3(d[0], d[1], d[2]));
-    odd += m_impl->tree.number_of_intersected_primitives(ray) % 2;
+    odd += m_impl->tree->number_of_intersected_primitives(ray) % 2;
   }
   return odd >= 2;
 }
 
 bool MeshCollider::crossed_by(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   const Impl::K::Segment_3 seg(Impl::K::Point_3(a.x(), a.y(), a.z()), Impl::K::Point_3(b.x(), b.y(), b.z()));
-  return m_impl->tree.do_intersect(seg);
+  return m_impl->tree->do_intersect(seg);
 }
 
 bool MeshCollider::query(const Eigen::Vector3d& p, double max_distance, Contact& out) const {
@@ -182,10 +221,10 @@ bool MeshCollider::query_from(const Eigen::Vector3d& p, double max_distance, Con
   Impl::Tree::Point_and_primitive_id found;
   if (hint >= 0 && hint < static_cast<int>(m_impl->triangles.size())) {
     const auto t = m_impl->triangles.cbegin() + hint;
-    found = m_impl->tree.closest_point_and_primitive(q, Impl::Tree::Point_and_primitive_id(
+    found = m_impl->tree->closest_point_and_primitive(q, Impl::Tree::Point_and_primitive_id(
                                                             Impl::K::Construct_projected_point_3()(*t, q), t));
   } else {
-    found = m_impl->tree.closest_point_and_primitive(q);
+    found = m_impl->unhinted().closest_point_and_primitive(q);
   }
   const auto& [cp, prim] = found;
   const Eigen::Vector3d c(cp.x(), cp.y(), cp.z());
@@ -230,7 +269,7 @@ void MeshCollider::query_all(const Eigen::Vector3d& p, double max_distance, cons
   const CGAL::Bbox_3 box(p.x() - max_distance, p.y() - max_distance, p.z() - max_distance, p.x() + max_distance,
                          p.y() + max_distance, p.z() + max_distance);
   std::vector<Impl::Tree::Primitive_id> hits;
-  m_impl->tree.all_intersected_primitives(box, std::back_inserter(hits));
+  m_impl->tree->all_intersected_primitives(box, std::back_inserter(hits));
   const auto project = Impl::K().construct_projected_point_3_object();
   for (const auto& prim : hits) {
     const auto cp = project(*prim, q);
