@@ -10,8 +10,12 @@
 #include "vfit/sim/self_intersections.hpp"
 #include "vfit/sim/untangle.hpp"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 namespace vfit::pipeline {
 
@@ -92,6 +96,36 @@ double Evaluation::median(double BodyEvaluation::*field) const {
   return median_of(v);
 }
 
+namespace {
+/// Runs f(0 … n−1) on `threads` threads (0: every core). For the untimed measurements only: every
+/// timed call of the evaluation runs before, alone on one thread.
+template <class F>
+void for_each_body(size_t n, int threads, F&& f) {
+  tbb::task_arena arena(threads > 0 ? threads : tbb::this_task_arena::max_concurrency());
+  arena.execute([&] { tbb::parallel_for(size_t{0}, n, size_t{1}, [&](size_t k) { f(k); }); });
+}
+
+/// The untangler on each refined garment, one body after another on this thread (it is timed):
+/// the untangled garments, each call's time (its first intersection search included) and result.
+struct Untangled {
+  std::vector<RowMatrixX3d> garment;
+  std::vector<sim::UntangleResult> result;
+  std::vector<double> time;  // s
+};
+Untangled untangle_each(const std::vector<RowMatrixX3d>& refined, const RowMatrixX3i& faces,
+                        const std::vector<std::unique_ptr<sim::MeshCollider>>& colliders) {
+  Untangled u;
+  for (size_t k = 0; k < refined.size(); ++k) {
+    RowMatrixX3d U = refined[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    u.result.push_back(sim::untangle(U, faces, {}, colliders[k].get()));
+    u.time.push_back(seconds_since(t0));
+    u.garment.push_back(std::move(U));
+  }
+  return u;
+}
+}  // namespace
+
 Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, const EvaluateOptions& opt,
                          const Eigen::SparseMatrix<double>* coarse_space) {
   if (data.garments.cols() != 3 * rule.garment_vertices() || data.faces != rule.garment_faces)
@@ -106,51 +140,58 @@ Evaluation evaluate_rule(const learn::Rule& rule, const DrapeDataset& data, cons
   const RowMatrixX3i& body_faces = body::BodyModel::shipped().faces();
   refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine, coarse_space);
   const int reps = std::max(1, opt.repeats);
-  for (int i : test) {
-    BodyEvaluation b;
+  const size_t n = test.size();
+  // Timed, on this thread alone: each body's repeated (warm) calls, then the untangler, then the
+  // cold rounds through the bodies.
+  std::vector<RowMatrixX3d> bodies, predicted, refined;
+  std::vector<std::unique_ptr<sim::MeshCollider>> colliders;
+  ev.bodies.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const int i = test[k];
+    BodyEvaluation& b = ev.bodies[k];
     b.id = data.rows[i].id;
     b.size_class = data.rows[i].size_class;
     b.pbs_time = data.rows[i].wall_time;
-    const RowMatrixX3d body = data.body(i);
-    const Eigen::VectorXd truth = data.garments.row(i).transpose();
-    const TimedRun run = time_one(rule, refiner, body, reps);
-    const RowMatrixX3d& pred = run.prediction;
-    const refine::RefineResult& rr = run.refined;
+    bodies.push_back(data.body(i));
+    TimedRun run = time_one(rule, refiner, bodies.back(), reps);
     b.predict_time = run.predict_time;
     b.refine_first_time = run.refine_first_time;
     b.refine_time = run.refine_time;
+    predicted.push_back(std::move(run.prediction));
+    refined.push_back(std::move(run.refined.garment));
+    colliders.push_back(std::make_unique<sim::MeshCollider>(TriMesh{bodies.back(), body_faces}));
+  }
+  const Untangled u = untangle_each(refined, rule.garment_faces, colliders);
+  const ColdRuns cold = time_cold(rule, refiner, bodies, reps);
+  // Measured, untimed, on every thread: errors and counts of each body's garments.
+  for_each_body(n, opt.threads, [&](size_t k) {
+    BodyEvaluation& b = ev.bodies[k];
+    const int i = test[k];
+    const Eigen::VectorXd truth = data.garments.row(i).transpose();
+    const RowMatrixX3d &pred = predicted[k], &ref = refined[k];
+    const sim::MeshCollider& collider = *colliders[k];
+    b.predict_cold_time = cold.predict_time[k];
+    b.refine_cold_time = cold.refine_time[k];
     b.shape_error_raw = shape_error(flat(pred), truth);
     b.position_error_raw = position_error(flat(pred), truth);
-    b.shape_error = shape_error(flat(rr.garment), truth);
-    b.position_error = position_error(flat(rr.garment), truth);
-    const sim::MeshCollider collider(TriMesh{body, body_faces});
+    b.shape_error = shape_error(flat(ref), truth);
+    b.position_error = position_error(flat(ref), truth);
     const RowMatrixX3d T = data.drape(i);
     b.inside_pbs = sim::count_penetrations(T, collider);
     b.inside_before = sim::count_penetrations(pred, collider);
-    b.inside_after = sim::count_penetrations(rr.garment, collider);
+    b.inside_after = sim::count_penetrations(ref, collider);
     b.edges_pbs = sim::count_edges_through(TriMesh{T, rule.garment_faces}, collider);
     b.edges_before = sim::count_edges_through(TriMesh{pred, rule.garment_faces}, collider);
-    b.edges_after = sim::count_edges_through(TriMesh{rr.garment, rule.garment_faces}, collider);
+    b.edges_after = sim::count_edges_through(TriMesh{ref, rule.garment_faces}, collider);
     b.self_pbs = sim::count_self_intersections(TriMesh{T, rule.garment_faces});
     b.self_before = sim::count_self_intersections(TriMesh{pred, rule.garment_faces});
     // The untangler's first search is the refined garment's count.
-    RowMatrixX3d U = rr.garment;
-    const auto t_u = std::chrono::steady_clock::now();
-    const sim::UntangleResult u = sim::untangle(U, rule.garment_faces, {}, &collider);
-    b.self_after = u.pairs_before;
-    b.self_untangled = u.pairs_after;
-    b.untangle_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_u).count();
-    b.edges_untangled = sim::count_edges_through(TriMesh{U, rule.garment_faces}, collider);
-    b.shape_error_untangled = shape_error(flat(U), truth);
-    ev.bodies.push_back(b);
-  }
-  std::vector<RowMatrixX3d> bodies;
-  for (int i : test) bodies.push_back(data.body(i));
-  const ColdRuns cold = time_cold(rule, refiner, bodies, reps);
-  for (size_t k = 0; k < test.size(); ++k) {
-    ev.bodies[k].predict_cold_time = cold.predict_time[k];
-    ev.bodies[k].refine_cold_time = cold.refine_time[k];
-  }
+    b.self_after = u.result[k].pairs_before;
+    b.self_untangled = u.result[k].pairs_after;
+    b.untangle_time = u.time[k];
+    b.edges_untangled = sim::count_edges_through(TriMesh{u.garment[k], rule.garment_faces}, collider);
+    b.shape_error_untangled = shape_error(flat(u.garment[k]), truth);
+  });
   return ev;
 }
 
@@ -162,22 +203,36 @@ TimingEvaluation time_rule(const learn::Rule& rule, const std::vector<RowMatrixX
   const RowMatrixX3i& body_faces = body::BodyModel::shipped().faces();
   refine::Refiner refiner(rule.garment_faces, body_faces, opt.refine, coarse_space);
   const int reps = std::max(1, opt.repeats);
+  const size_t n = bodies.size();
+  // Timed, on this thread alone: the cold rounds, then the untangler on each refined garment.
   const ColdRuns cold = time_cold(rule, refiner, bodies, reps);
-  for (size_t k = 0; k < bodies.size(); ++k) {
-    t.predict_time += cold.predict_time[k] / bodies.size();
-    t.refine_time += cold.refine_time[k] / bodies.size();
-    const sim::MeshCollider collider(TriMesh{bodies[k], body_faces});
-    t.inside_before += sim::count_penetrations(cold.prediction[k], collider);
-    t.inside_after += sim::count_penetrations(cold.refined[k], collider);
-    t.edges_before += sim::count_edges_through(TriMesh{cold.prediction[k], rule.garment_faces}, collider);
-    t.edges_after += sim::count_edges_through(TriMesh{cold.refined[k], rule.garment_faces}, collider);
-    t.self_before += sim::count_self_intersections(TriMesh{cold.prediction[k], rule.garment_faces});
-    RowMatrixX3d U = cold.refined[k];  // the untangler's first search is the refined garment's count
-    const auto t_u = std::chrono::steady_clock::now();
-    const sim::UntangleResult u = sim::untangle(U, rule.garment_faces, {}, &collider);
-    t.self_after += u.pairs_before;
-    t.self_untangled += u.pairs_after;
-    t.untangle_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_u).count() / bodies.size();
+  std::vector<std::unique_ptr<sim::MeshCollider>> colliders;
+  for (const auto& b : bodies) colliders.push_back(std::make_unique<sim::MeshCollider>(TriMesh{b, body_faces}));
+  const Untangled u = untangle_each(cold.refined, rule.garment_faces, colliders);
+  // Counted, untimed, on every thread.
+  struct Counts {
+    int inside_before = 0, inside_after = 0, edges_before = 0, edges_after = 0, self_before = 0;
+  };
+  std::vector<Counts> c(n);
+  for_each_body(n, opt.threads, [&](size_t k) {
+    const sim::MeshCollider& collider = *colliders[k];
+    c[k].inside_before = sim::count_penetrations(cold.prediction[k], collider);
+    c[k].inside_after = sim::count_penetrations(cold.refined[k], collider);
+    c[k].edges_before = sim::count_edges_through(TriMesh{cold.prediction[k], rule.garment_faces}, collider);
+    c[k].edges_after = sim::count_edges_through(TriMesh{cold.refined[k], rule.garment_faces}, collider);
+    c[k].self_before = sim::count_self_intersections(TriMesh{cold.prediction[k], rule.garment_faces});
+  });
+  for (size_t k = 0; k < n; ++k) {
+    t.predict_time += cold.predict_time[k] / n;
+    t.refine_time += cold.refine_time[k] / n;
+    t.inside_before += c[k].inside_before;
+    t.inside_after += c[k].inside_after;
+    t.edges_before += c[k].edges_before;
+    t.edges_after += c[k].edges_after;
+    t.self_before += c[k].self_before;
+    t.self_after += u.result[k].pairs_before;  // the untangler's first search is the refined garment's count
+    t.self_untangled += u.result[k].pairs_after;
+    t.untangle_time += u.time[k] / n;
   }
   return t;
 }

@@ -4,7 +4,8 @@
 /// time of the garment prediction (body mesh in memory → garment vertices), the time of the
 /// penetration removal, and the position and shape errors against the PBS drape (metrics.hpp),
 /// before and after refinement, with penetrations counted by the independent winding-number
-/// test. Times are medians over `repeats` runs on one thread.
+/// test. Times are medians over `repeats` runs on one thread, with nothing else of the evaluation
+/// running beside them (its untimed counts come after, on EvaluateOptions::threads).
 #include "vfit/learn/rule.hpp"
 #include "vfit/pipeline/drape_dataset.hpp"
 #include "vfit/refine/refiner.hpp"
@@ -19,6 +20,10 @@ namespace vfit::pipeline {
 struct EvaluateOptions {
   int repeats = 21;
   refine::RefineOptions refine;
+  /// Threads for the untimed measurements (errors, counts of penetrations, edges through the body
+  /// and self-intersections), 0: every core. Every timed call (prediction, refinement, the
+  /// untangler) runs before them, one at a time on the calling thread.
+  int threads = 0;
 };
 
 struct BodyEvaluation {
