@@ -87,21 +87,70 @@ start_of() {
 RULE_ARGS=()
 for gs in "${GARMENTS[@]}"; do
   set -- $gs
-  g=$1; s=$2
+  if [ "$SIZES" = all ] || [ "$gs" = "tshirt XL" ] || [ "$gs" = "dress M" ]; then
+    RULE_ARGS+=(--rule "$OUT/rules/$1-$2.rule" --drapes "$OUT/drapes/$1-$2")
+  fi
+done
+# One garment size: its drapes (vfit dataset with the options after the first two), then its rule.
+drape_and_train() {
+  local g=$1 s=$2
+  shift 2
   start_of "$g"
-  echo "== drapes: $g $s${TRANSFER[0]:+ (start: the reference carried with the body)} =="
   "$VFIT" dataset --pattern "patterns/$g.json" --size "$s" --bodies "$OUT/bodies" "${EDGE_OPT[@]}" \
-    "${JOBS[@]}" ${TRANSFER[@]+"${TRANSFER[@]}"} -o "$OUT/drapes/$g-$s"
-  echo "== rule: $g $s =="
+    "$@" ${TRANSFER[@]+"${TRANSFER[@]}"} -o "$OUT/drapes/$g-$s"
   # Trained again when the drapes or the vfit binary are newer than the rule.
   if [ ! -f "$OUT/rules/$g-$s.rule" ] || [ "$OUT/drapes/$g-$s/positions.npy" -nt "$OUT/rules/$g-$s.rule" ] ||
      [ "$(command -v "$VFIT" || echo "$VFIT")" -nt "$OUT/rules/$g-$s.rule" ]; then
+    echo "== rule: $g $s =="
     "$VFIT" train --drapes "$OUT/drapes/$g-$s" -o "$OUT/rules/$g-$s.rule"
   fi
-  if [ "$SIZES" = all ] || [ "$gs" = "tshirt XL" ] || [ "$gs" = "dress M" ]; then
-    RULE_ARGS+=(--rule "$OUT/rules/$g-$s.rule" --drapes "$OUT/drapes/$g-$s")
-  fi
-done
+}
+# Sizes in streams: the reduced run's sizes are short (20-40 s of drapes each), so a size's
+# reference drape, its last drape and its training would leave a core idle; it runs STREAMS sizes
+# at a time instead, one drape each (logs in $OUT/logs/), the longest first. The full run's sizes
+# take minutes each and run one after the other, their drapes -j N at a time.
+SLOTS=${JOBS[1]:-$(nproc)}
+STREAMS=${STREAMS:-$([ -z "$FULL" ] && echo "$SLOTS" || echo 1)}
+if [ "$STREAMS" -gt 1 ]; then
+  mkdir -p "$OUT/logs"
+  ORDER=()
+  for gs in "dress XL" "tshirt XL" "dress L" "tshirt L" "dress M" "dress S" "tshirt M" "tshirt S"; do
+    for h in "${GARMENTS[@]}"; do [ "$h" = "$gs" ] && ORDER+=("$gs"); done
+  done
+  echo "== drapes and rules: ${#ORDER[@]} sizes, $STREAMS at a time (logs in $OUT/logs/) =="
+  declare -A PID_OF=()
+  finish_one() {  # waits for any stream, reports it, and stops everything if it failed
+    local pid rc=0
+    wait -n -p pid || rc=$?
+    local gs=${PID_OF[$pid]}
+    unset "PID_OF[$pid]"
+    set -- $gs
+    if [ "$rc" -ne 0 ]; then
+      echo "table1.sh: $gs failed (exit $rc); its log: $OUT/logs/$1-$2.log" >&2
+      tail -5 "$OUT/logs/$1-$2.log" >&2
+      for p in "${!PID_OF[@]}"; do pkill -P "$p" 2>/dev/null || true; kill "$p" 2>/dev/null || true; done
+      exit "$rc"
+    fi
+    echo "   $gs: $(grep -E 'drapes usable' "$OUT/logs/$1-$2.log" | tail -1), in $(($(date +%s) - ${START_OF[$gs]})) s"
+  }
+  declare -A START_OF=()
+  for gs in "${ORDER[@]}"; do
+    [ "${#PID_OF[@]}" -ge "$STREAMS" ] && finish_one
+    set -- $gs
+    START_OF[$gs]=$(date +%s)
+    drape_and_train "$1" "$2" -j 1 -q > "$OUT/logs/$1-$2.log" 2>&1 &
+    PID_OF[$!]=$gs
+  done
+  while [ "${#PID_OF[@]}" -gt 0 ]; do finish_one; done
+else
+  for gs in "${GARMENTS[@]}"; do
+    set -- $gs
+    start_of "$1"
+    echo "== drapes: $1 $2${TRANSFER[0]:+ (start: the reference carried with the body)} =="
+    drape_and_train "$1" "$2" "${JOBS[@]}"
+  done
+fi
+echo "   (drapes and rules: $(($(date +%s) - start)) s since the start)"
 # The PBS noise floor of the two main rules (their drapes again on the test bodies nudged).
 NOISE_ARGS=()
 SENS=${SENS:-build/bench/bench_sensitivity}
