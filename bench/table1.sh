@@ -17,6 +17,9 @@
 #                              resolution (~35k-vertex XL T-shirt, ~19k-vertex M dress; drapes
 #                              coarse to fine), into out/table1-full.
 #   bench/table1.sh --full --main-sizes   the same for the XL T-shirt and the M dress only.
+# The reduced run drapes and trains its sizes two at a time (STREAMS=N to change; one drape each,
+# the longest first, a line per finished size, the vfit logs in OUT/logs/); the full run one size
+# at a time, -j N drapes at a time (default: one per core).
 # Options: --edge-cm E  --per-class N  --all-sizes  --main-sizes  -j N (parallel drapes)  -o DIR
 #          --transfer / --morph: every garment's drapes (and noise floor) start from the reference
 #          drape carried with the body (vfit dataset --transfer) / by the morph. Default: the morph,
@@ -50,7 +53,7 @@ while [ $# -gt 0 ]; do
     --morph) START=morph ;;
     -j) value "$@"; JOBS=(-j "$2"); shift ;;
     -o) value "$@"; OUT_GIVEN=$2; shift ;;
-    -h|--help) sed -n 2,24p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,27p "$0"; exit 0 ;;
     *) echo "table1.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
