@@ -47,7 +47,9 @@ RunStats settle(ClothStepper& sim, double time, const RestRule& rule,
   return s;
 }
 
-SimOptions stepper_options(const DrapeOptions& opt, const Fabric& fabric) {
+}  // namespace
+
+SimOptions continued_stepper_options(const DrapeOptions& opt, const Fabric& fabric) {
   SimOptions so = opt.sim;
   so.damping = opt.damping;
   so.friction = fabric.friction;
@@ -57,7 +59,6 @@ SimOptions stepper_options(const DrapeOptions& opt, const Fabric& fabric) {
   so.contact_rate = std::max(opt.sim.contact_rate, opt.continuation.contact_rate);  // the fine relaxation has its own, stiffer
   return so;
 }
-}  // namespace
 
 RowMatrixX3d transfer_drape(const RowMatrixX3d& garment, const TriMesh& from, const RowMatrixX3d& to) {
   if (to.rows() != from.V.rows()) throw Error("transfer_drape: the target skin has another vertex count than the reference skin");
@@ -195,7 +196,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   const bool transfer = opt.continuation.transfer;
   if (transfer) collider = std::make_unique<MeshCollider>(target_skin, *collider);
   ClothSimulator sim(sewn.model, transfer ? transfer_drape(ref_garment, TriMesh{ref_body, target.F}, target_skin.V) : ref_garment,
-                     {collider.get()}, stepper_options(opt, c.fabric));
+                     {collider.get()}, continued_stepper_options(opt, c.fabric));
   const auto t_morph = Clock::now();
   const int stages = transfer ? 0 : std::max(1, opt.continuation.stages);
   for (int k = 1; k <= stages; ++k) {
@@ -225,7 +226,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
     finish_drape(r, g, X, s, *collider);
     r.garment.V.rowwise() += centre;
   };
-  if (!coarse_to_fine) finish_at_rest(r, sim, stepper_options(opt, c.fabric), c.fabric.friction, opt, *collider);
+  if (!coarse_to_fine) finish_at_rest(r, sim, continued_stepper_options(opt, c.fabric), c.fabric.friction, opt, *collider);
   const RowMatrixX3d X = sewn.scatter(sim.positions());
   if (!coarse_to_fine) {
     finish(X, sim);
@@ -237,7 +238,7 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   const ClothModel fmodel = make_cloth_model(g.rest, g.faces, g.grain, g.fabric, g.stitches, opt.stitch_stiffness);
   const SewnModel fsewn = sew_model(fmodel, g.rest, g.fabric);
   const DrapeOptions fopt = fine_relaxation_options(opt);
-  ClothSimulator fine(fsewn.model, fsewn.gather(Xf), {collider.get()}, stepper_options(fopt, g.fabric));
+  ClothSimulator fine(fsewn.model, fsewn.gather(Xf), {collider.get()}, continued_stepper_options(fopt, g.fabric));
   r.untangle_carried = untangle_state(fine, opt, *collider);
   r.fine = settle(fine, opt.continuation.fine_settle_time, opt.fine_rest, [&](const ClothStepper& s) {
     if (frame) frame("fine", s);
@@ -246,9 +247,9 @@ DrapeResult drape_from(const Garment& g, const DrapeReference& ref, const TriMes
   r.converged = r.converged && r.fine.converged;
   // The final untangle (and its relaxation) before the residual, which is then of the final state.
   r.untangle_final = untangle_state(fine, opt, *collider);
-  const auto relaxed = relax_untangled(r, fine, stepper_options(fopt, g.fabric), *collider, opt, frame);
+  const auto relaxed = relax_untangled(r, fine, continued_stepper_options(fopt, g.fabric), *collider, opt, frame);
   ClothStepper& last = relaxed ? static_cast<ClothStepper&>(*relaxed) : fine;
-  finish_at_rest(r, last, stepper_options(fopt, g.fabric), g.fabric.friction, opt, *collider);
+  finish_at_rest(r, last, continued_stepper_options(fopt, g.fabric), g.fabric.friction, opt, *collider);
   finish(fsewn.scatter(last.positions()), last);
   r.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;

@@ -59,10 +59,7 @@ double StitchSchedule::scale(double gap, double t) const {
   return std::clamp(gap_scale / std::max(gap, 1e-6), 1.0, max_gap_factor) * std::min(max_doubling, std::exp2(t / doubling_time));
 }
 
-namespace {
-/// The static-equilibrium settings that match a stepper's (its contact, friction, gravity) and
-/// `opt`'s tolerance.
-StaticOptions static_options(const SimOptions& so, double friction, const DrapeOptions& opt) {
+StaticOptions finish_static_options(const SimOptions& so, double friction, const DrapeOptions& opt) {
   StaticOptions o;
   o.gravity = so.gravity;
   o.thickness = so.thickness;
@@ -76,12 +73,11 @@ StaticOptions static_options(const SimOptions& so, double friction, const DrapeO
   o.ordering = so.ordering;
   return o;
 }
-}  // namespace
 
 StaticResult settle_to_equilibrium(ClothStepper& sim, const SimOptions& so, double friction, const DrapeOptions& opt,
                                    const MeshCollider& body) {
   RowMatrixX3d x = sim.positions();
-  StaticResult r = static_equilibrium(sim.model(), x, {&body}, static_options(so, friction, opt));
+  StaticResult r = static_equilibrium(sim.model(), x, {&body}, finish_static_options(so, friction, opt));
   const int inside = count_penetrations(x, body);
   r.kept = inside == 0 || inside <= count_penetrations(sim.positions(), body);
   // The static solve has no self-contact term: with self-contact on, a solve that makes the
@@ -98,7 +94,7 @@ StaticResidual final_static_residual(const ClothStepper& sim, const SimOptions& 
   DrapeOptions own = opt;
   own.equilibrium_contact_scale = 1;  // the contact the state was relaxed with, not the finish's stiffer one
   StaticResidual r;
-  std::tie(r.max, r.mean) = static_residual(sim.model(), sim.positions(), {&body}, static_options(so, friction, own));
+  std::tie(r.max, r.mean) = static_residual(sim.model(), sim.positions(), {&body}, finish_static_options(so, friction, own));
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

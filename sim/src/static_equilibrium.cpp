@@ -428,10 +428,13 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
   const double E0 = P.energy(x, contacts);
   double mu = o.regularization;
   double E = E0;
+  double last_step = 0, last_moved = 0;
   for (res.iterations = 0; res.iterations < o.max_iterations; ++res.iterations) {
-    const auto [rmax, rmean] = max_mean(P.residual(x, contacts));
+    const std::vector<double> residual = P.residual(x, contacts);
+    const auto [rmax, rmean] = max_mean(residual);
     res.residual = rmax;
     res.mean_residual = rmean;
+    if (o.on_iteration) o.on_iteration({res.iterations, &x, &residual, res.iterations ? E : 0.0, last_step, last_moved, mu});
     if (rmax < o.tolerance) {
       res.converged = true;
       break;
@@ -442,7 +445,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
     const RowMatrixX3d f = P.force(x, contacts) + P.friction_force(x);
     std::vector<double> values = bending;
     auto spring = [&](const Spring& s, double rest, int blk) {
-      const Eigen::Matrix3d H = spring_hessian_block(x.row(s.i), x.row(s.j), rest, s.k, true, s.k2, s.limit, s.compression, false, s.jamming);
+      const Eigen::Matrix3d H = spring_hessian_block(x.row(s.i), x.row(s.j), rest, s.k, o.project_springs, s.k2, s.limit, s.compression, false, s.jamming);
       sparsity.add(values, diag_blk[s.i], H);
       sparsity.add(values, diag_blk[s.j], H);
       if (blk >= 0) sparsity.add(values, blk, -H);
@@ -483,6 +486,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
     std::copy(values.begin(), values.end(), A.valuePtr());
     if (!solver.factorize(A)) {
       mu *= 10;
+      last_step = last_moved = 0;
       continue;
     }
     Eigen::VectorXd rhs(3 * n);
@@ -491,6 +495,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
     const double slope = -rhs.dot(dx);  // ∇Π·Δx < 0
     if (!dx.allFinite() || !(slope < 0)) {
       mu *= 10;
+      last_step = last_moved = 0;
       continue;
     }
     const Eigen::Map<const RowMatrixX3d> D(dx.data(), n, 3);
@@ -501,6 +506,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
       auto ct = P.contacts(xt, &contacts, &x);
       const double Et = P.energy(xt, ct);
       if (Et <= E + 1e-4 * alpha * slope) {
+        if (o.on_iteration) last_moved = alpha * D.rowwise().norm().maxCoeff();
         x = xt;
         contacts = std::move(ct);
         E = Et;
@@ -508,6 +514,8 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
         break;
       }
     }
+    last_step = accepted ? alpha : 0.0;
+    if (!accepted) last_moved = 0;
     if (!accepted) {
       mu *= 10;
     } else if (alpha == 1) {

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace vfit;
 using namespace vfit::sim;
@@ -129,4 +131,38 @@ TEST(StaticEquilibrium, TheDrapeFinishUsesItsOwnStifferContact) {
     EXPECT_NEAR(sim.positions()(0, 1), so.thickness - p, 1e-3 * p) << "scale " << scale;
     EXPECT_NEAR(sim.positions()(0, 0), 0.1, 1e-9);
   }
+}
+
+TEST(StaticEquilibrium, ReportsEveryIterateAndSolvesTheSameWithTheCallback) {
+  // The hanging chain of the closed-form test, started straight: the callback sees iterates 0, 1,
+  // … in order, energies that never rise once lagged, the last iterate's residual is the result's,
+  // and the solve is the same without it.
+  const int n = 10;
+  const ClothModel c = chain(n, 0.01, 50, 0.1);
+  RowMatrixX3d x0(n, 3);
+  for (int i = 0; i < n; ++i) x0.row(i) = Eigen::RowVector3d(0, -0.1 * i, 0);
+  StaticOptions o;
+  o.pinned = {0};
+  o.tolerance = 1e-9;
+  RowMatrixX3d plain = x0;
+  const StaticResult r0 = static_equilibrium(c, plain, {}, o);
+  std::vector<int> seen;
+  std::vector<double> energies, largest;
+  o.on_iteration = [&](const StaticIterate& it) {
+    seen.push_back(it.iteration);
+    if (it.iteration > 0) energies.push_back(it.energy);
+    ASSERT_EQ(it.residual->size(), static_cast<size_t>(n));
+    ASSERT_EQ(it.x->rows(), n);
+    largest.push_back(*std::max_element(it.residual->begin(), it.residual->end()));
+  };
+  RowMatrixX3d x = x0;
+  const StaticResult r = static_equilibrium(c, x, {}, o);
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(seen.size(), static_cast<size_t>(r.iterations + 1));  // the converged iterate is reported too
+  for (size_t k = 0; k < seen.size(); ++k) EXPECT_EQ(seen[k], static_cast<int>(k));
+  for (size_t k = 1; k < energies.size(); ++k) EXPECT_LE(energies[k], energies[k - 1] + 1e-12);
+  EXPECT_NEAR(largest.front(), 1.0, 1e-12);  // straight and unstretched, each free vertex's own weight is unbalanced
+  EXPECT_DOUBLE_EQ(largest.back(), r.residual);
+  EXPECT_EQ(r.iterations, r0.iterations);
+  EXPECT_EQ((x - plain).cwiseAbs().maxCoeff(), 0.0);
 }

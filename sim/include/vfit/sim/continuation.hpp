@@ -62,6 +62,11 @@ DrapeReference reference_from_positions(const Garment& g, const RowMatrixX3d& po
 /// drape by 0.3 mm on average, 1.5 mm at most, where the morph start moves it by 10⁻⁸ m).
 RowMatrixX3d transfer_drape(const RowMatrixX3d& garment, const TriMesh& from, const RowMatrixX3d& to);
 
+/// The stepper options of a continued drape's phase run with `options` (the fine relaxation's:
+/// fine_relaxation_options(options)): options.sim with the drape's damping, the fabric's friction
+/// and the continuation's contact (ramp, edge points, body points, the stiffer of the two rates).
+SimOptions continued_stepper_options(const DrapeOptions& options, const Fabric& fabric);
+
 /// Drapes `g` on the body whose skin is `target` by continuation from `reference` (made for `g`
 /// with the same options). The continuation needs the skin only (no landmarks: nothing is placed).
 /// Throws Error when the reference does not fit the garment (vertex count) or the body (topology).

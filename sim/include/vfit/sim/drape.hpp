@@ -226,6 +226,11 @@ std::optional<Garment> coarse_garment(const Garment& garment, const DrapeOptions
 /// contact stiffness and solve replaced by fine_dt, fine_contact_rate and fine_bending_solve.
 DrapeOptions fine_relaxation_options(const DrapeOptions& options);
 
+/// The static solve's options that match a stepper's (its contact, friction, gravity, ordering)
+/// and `options`' finish (contact stiffer by equilibrium_contact_scale, tolerance, iterations): what
+/// settle_to_equilibrium solves with.
+StaticOptions finish_static_options(const SimOptions& stepper, double friction, const DrapeOptions& options);
+
 /// Moves `sim`'s state to the static equilibrium of its model on `body` (velocities zeroed), with
 /// the stepper's contact, friction and gravity and `options`' tolerance; returns the solve's
 /// statistics. The solve has no

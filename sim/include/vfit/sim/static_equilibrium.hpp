@@ -30,9 +30,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <vector>
 
 namespace vfit::sim {
+
+/// One iterate of the solve, as StaticOptions::on_iteration sees it (before its convergence test).
+struct StaticIterate {
+  int iteration = 0;
+  const RowMatrixX3d* x = nullptr;               ///< m, the iterate
+  const std::vector<double>* residual = nullptr;  ///< per vertex: its static residual, share of its weight
+  double energy = 0;                             ///< J, Π at the iterate (0 at iteration 0, before the friction is lagged)
+  double step = 0;                               ///< the line search's accepted share of the last Newton step (0: none accepted)
+  double moved = 0;                              ///< m, the largest vertex move of that accepted step
+  double regularization = 0;                     ///< 1/s², the Levenberg–Marquardt mass term the next step starts from
+};
 
 struct StaticOptions {
   Eigen::Vector3d gravity{0, -9.81, 0};  ///< m/s²
@@ -58,6 +70,12 @@ struct StaticOptions {
   /// the face's vertices (and in their friction capacity and residual); found afresh at every
   /// state the line search tries, so Π remains a function of x.
   bool body_point_contact = false;
+  /// The springs' Hessian blocks projected to positive semi-definite (Choi & Ko 2002: a compressed
+  /// spring's negative transverse stiffness dropped), as the dynamics' steps have them; false: the
+  /// exact blocks, the Levenberg–Marquardt term keeping the system definite where they are not.
+  bool project_springs = true;
+  /// Called at every iterate (diagnostics: bench_equilibrium); the solve is the same without it.
+  std::function<void(const StaticIterate&)> on_iteration;
 };
 
 struct StaticResult {
