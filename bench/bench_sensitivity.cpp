@@ -23,7 +23,7 @@
 // same for every body, learnable), what is left each body's own (which folds its path chose);
 // --png F draws the body whose own difference is largest (both drapes, the difference map).
 // The model knobs (--compression, --jamming, --friction, --dt, --slip-speed, --rest-speed,
-// --no-equilibrium, --eq-tol, --eq-iters) change the drape of every variant and of the
+// --no-equilibrium, --eq-tol, --eq-iters, --eq-max-vertices) change the drape of every variant and of the
 // reference, to study where the noise comes from; --dump DIR keeps every drape (.npy) to look at.
 #include "vfit/body/body_shape.hpp"
 #include "vfit/body/body_dataset.hpp"
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   const sim::DrapeOptions shipped;
   double dt = shipped.sim.dt, slip_speed = shipped.sim.friction_slip_speed;
   double rest_speed = shipped.rest.rest_speed, eq_tol = shipped.equilibrium_tolerance;
-  int eq_iters = shipped.equilibrium_iterations;
+  int eq_iters = shipped.equilibrium_iterations, eq_max_vertices = shipped.equilibrium_max_vertices;
   bool no_equilibrium = false;
   std::string dump;
   app.add_option("--compression", compression,
@@ -126,6 +126,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--eq-tol", eq_tol, "static finish tolerance, share of a vertex's weight")->capture_default_str();
   app.add_option("--eq-iters", eq_iters, "static finish: most Newton iterations")->capture_default_str();
+  app.add_option("--eq-max-vertices", eq_max_vertices,
+                 "static finish on garments of at most this many vertices (DrapeOptions::equilibrium_max_vertices; a larger value "
+                 "finishes the full-resolution drapes too)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--dump", dump,
                  "write every drape's positions (m) to DIR/ID_K.npy, K = 0 unperturbed, 1 x + 0.01 mm, 2 x + 0.5 mm, 3 nudged");
   CLI11_PARSE(app, argc, argv);
@@ -147,6 +152,7 @@ int main(int argc, char** argv) {
   if (no_equilibrium) opt.equilibrium = false;
   opt.equilibrium_tolerance = eq_tol;
   opt.equilibrium_iterations = eq_iters;
+  opt.equilibrium_max_vertices = eq_max_vertices;
   opt.continuation.settle_time = settle_s;
   opt.fine_bending_solve = sim::bending_solve_from_string(fine_solve);
   opt.continuation.stages = stages;
@@ -155,7 +161,8 @@ int main(int argc, char** argv) {
   std::optional<sim::DrapeReference> ref;
   const bool knobs = compression >= 0 || jamming > 0 || friction >= 0 || dt != shipped.sim.dt || slip_speed != shipped.sim.friction_slip_speed ||
                      rest_speed != shipped.rest.rest_speed || no_equilibrium || eq_tol != shipped.equilibrium_tolerance ||
-                     eq_iters != shipped.equilibrium_iterations || opt.fine_bending_solve != shipped.fine_bending_solve;
+                     eq_iters != shipped.equilibrium_iterations || eq_max_vertices != shipped.equilibrium_max_vertices ||
+                     opt.fine_bending_solve != shipped.fine_bending_solve;
   if (!drapes.empty() && knobs) {
     std::fprintf(stderr, "bench_sensitivity: --drapes holds drapes made with the shipped settings; drop it to change the model\n");
     return 2;
@@ -353,7 +360,7 @@ int main(int argc, char** argv) {
                       {"mode", from_scratch ? "from_scratch" : "continuation"}, {"start", transfer ? "transfer" : "morph"}, {"bodies", nlohmann::json::array()},
                       {"fabric", {{"compression", g.fabric.compression}, {"jamming_strain", g.fabric.jamming}, {"friction", g.fabric.friction}}},
                       {"dt_s", dt}, {"friction_slip_speed_m_s", slip_speed}, {"rest_speed_m_s", rest_speed},
-                      {"equilibrium", !no_equilibrium}, {"equilibrium_tolerance", eq_tol}, {"nudge", nudge},
+                      {"equilibrium", !no_equilibrium}, {"equilibrium_tolerance", eq_tol}, {"equilibrium_max_vertices", eq_max_vertices}, {"nudge", nudge},
                       {"local", local}, {"local_settle_s", local ? local_settle_s : 0.0}};
   for (const auto& r : rows) {
     const std::string tiny = no_tiny_shift ? std::string("-") : fmt_pair(r.mean[0], r.max[0]);
