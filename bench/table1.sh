@@ -68,6 +68,15 @@ if [ -n "$FULL" ]; then PER_CLASS=27; EDGE=; SIZES=all; OUT=out/table1-full; fi
 [ -n "$MAIN_ONLY" ] && SIZES=main
 [ -x "$VFIT" ] || { echo "table1.sh: $VFIT not built; run scripts/build.sh" >&2; exit 1; }
 start=$(date +%s)
+# Each stage's wall time, printed at the end.
+STAGES=()
+stage_from=$start
+stage_done() {  # $1: the stage that just ended
+  local now
+  now=$(date +%s)
+  STAGES+=("$1 $((now - stage_from)) s")
+  stage_from=$now
+}
 EDGE_OPT=()
 [ -n "$EDGE" ] && EDGE_OPT=(--edge-cm "$EDGE")
 
@@ -75,6 +84,7 @@ echo "== bodies ($PER_CLASS per class, $TEST_PER_CLASS of them test) =="
 if [ ! -f "$OUT/bodies/manifest.json" ]; then
   "$VFIT" bodies --per-class "$PER_CLASS" --test-per-class "$TEST_PER_CLASS" -o "$OUT/bodies" --no-sheet -q
 fi
+stage_done bodies
 
 if [ "$SIZES" = main ] && [ -z "$FIT_SIZES" ]; then
   GARMENTS=("tshirt XL" "dress M")
@@ -153,7 +163,7 @@ else
     drape_and_train "$1" "$2" "${JOBS[@]}"
   done
 fi
-echo "   (drapes and rules: $(($(date +%s) - start)) s since the start)"
+stage_done "drapes and rules"
 # The PBS noise floor of the two main rules (their drapes again on the test bodies nudged).
 NOISE_ARGS=()
 SENS=${SENS:-build/bench/bench_sensitivity}
@@ -171,9 +181,11 @@ if [ -x "$SENS" ]; then
     fi
     NOISE_ARGS+=(--noise-floor "$f")
   done
+  stage_done "noise floors"
 fi
 echo "== Table 1 =="
 "$VFIT" table1 "${RULE_ARGS[@]}" "${NOISE_ARGS[@]}" -o "$OUT"
+stage_done "Table 1"
 if [ -n "$FIT_SIZES" ] || [ "$SIZES" = all ]; then
   echo "== fit report: an example shopper (160 cm, bust 84, waist 66, hips 92) =="
   for g in tshirt dress; do
@@ -186,6 +198,8 @@ if [ -n "$FIT_SIZES" ] || [ "$SIZES" = all ]; then
       "$FITB" --rules "$OUT/rules" --drapes "$OUT/drapes" --garment "$g" --json "$OUT/fit_check_$g.json" | tail -4
     done
   fi
+  stage_done "fit reports and check"
 fi
 end=$(date +%s)
-echo "table1.sh: finished in $((end - start)) s; table in $OUT/table1.md, pictures $OUT/figure3.png and $OUT/error_map_*.png"
+summary=$(IFS=,; echo "${STAGES[*]}")
+echo "table1.sh: finished in $((end - start)) s (${summary//,/; }); table in $OUT/table1.md, pictures $OUT/figure3.png and $OUT/error_map_*.png"
