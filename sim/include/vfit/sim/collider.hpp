@@ -66,7 +66,11 @@ private:
 bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen::Vector3d& p, double max_distance,
                      Contact& out, int hint = -1);
 
-/// A closed triangle mesh (the body).
+/// A closed triangle mesh (the body): CGAL's AABB tree over its triangles (built from a table of
+/// their boxes), and a KD-tree of hints for closest-point queries that start from no hint of their
+/// own (query(), nearest_vertex()), built at the first such query — a collider answering hinted
+/// queries only (query_from() with a hint: the morph's intermediate stages) never builds it.
+/// Const queries are safe from several threads.
 class MeshCollider : public Collider {
 public:
   explicit MeshCollider(const TriMesh& mesh);
