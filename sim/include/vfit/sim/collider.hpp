@@ -70,7 +70,7 @@ bool nearest_contact(const std::vector<const Collider*>& colliders, const Eigen:
 /// their boxes), and a KD-tree of hints for closest-point queries that start from no hint of their
 /// own (query(), nearest_vertex()), built at the first such query — a collider answering hinted
 /// queries only (query_from() with a hint: the morph's intermediate stages) never builds it.
-/// Const queries are safe from several threads.
+/// (The hint tree is built under std::call_once, so that const queries may come from several threads.)
 class MeshCollider : public Collider {
 public:
   explicit MeshCollider(const TriMesh& mesh);
