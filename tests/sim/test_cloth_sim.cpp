@@ -267,6 +267,37 @@ TEST(Collider, AHintedQueryFindsTheSameClosestPointWhateverTheHint) {
   EXPECT_NEAR(c.distance, b.distance, 1e-12);
 }
 
+TEST(Collider, HintedQueriesBeforeItsHintTreeIsBuiltAreExactAndUnhintedOnesAfterAgree) {
+  // A morph stage's collider answers hinted queries only, so its hint tree is never built: its
+  // answers must still be the closest point over every triangle; and queries without a hint,
+  // which build the tree then, must give the same points.
+  const TriMesh m = unit_icosphere(4);
+  const MeshCollider mesh(m);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::uniform_int_distribution<int> face(0, m.num_faces() - 1);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Contact> hinted;
+  for (int k = 0; k < 100; ++k) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    Contact c;
+    ASSERT_TRUE(mesh.query_from(p, 10, c, face(rng)));
+    double best = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < m.num_faces(); ++f)
+      best = std::min(best, (closest_point_on_triangle(p, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
+                                                       m.V.row(m.F(f, 2)).transpose()) - p).norm());
+    EXPECT_NEAR((c.point - p).norm(), best, 1e-12) << k;
+    points.push_back(p);
+    hinted.push_back(c);
+  }
+  for (size_t k = 0; k < points.size(); ++k) {
+    Contact c;
+    ASSERT_TRUE(mesh.query(points[k], 10, c));
+    EXPECT_NEAR(c.distance, hinted[k].distance, 1e-12) << k;
+    EXPECT_LT((c.point - hinted[k].point).norm(), 1e-9) << k;
+  }
+}
+
 TEST(Collider, AColliderOfTheSameTopologySharesItsAdjacencyAndAnswersAsAFreshOne) {
   // A morph stage's body (the sphere scaled and moved) built with the previous stage's collider
   // shares its vertex adjacency (the same object) and answers every query as a collider built
