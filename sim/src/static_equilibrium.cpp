@@ -435,6 +435,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
     res.residual = rmax;
     res.mean_residual = rmean;
     if (o.on_iteration) o.on_iteration({res.iterations, &x, &residual, res.iterations ? E : 0.0, last_step, last_moved, mu});
+    last_step = last_moved = 0;  // until a step of this iteration is accepted
     if (rmax < o.tolerance) {
       res.converged = true;
       break;
@@ -486,7 +487,6 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
     std::copy(values.begin(), values.end(), A.valuePtr());
     if (!solver.factorize(A)) {
       mu *= 10;
-      last_step = last_moved = 0;
       continue;
     }
     Eigen::VectorXd rhs(3 * n);
@@ -495,7 +495,6 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
     const double slope = -rhs.dot(dx);  // ∇Π·Δx < 0
     if (!dx.allFinite() || !(slope < 0)) {
       mu *= 10;
-      last_step = last_moved = 0;
       continue;
     }
     const Eigen::Map<const RowMatrixX3d> D(dx.data(), n, 3);
@@ -506,6 +505,7 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
       auto ct = P.contacts(xt, &contacts, &x);
       const double Et = P.energy(xt, ct);
       if (Et <= E + 1e-4 * alpha * slope) {
+        last_step = alpha;
         if (o.on_iteration) last_moved = alpha * D.rowwise().norm().maxCoeff();
         x = xt;
         contacts = std::move(ct);
@@ -514,8 +514,6 @@ StaticResult static_equilibrium(const ClothModel& m, RowMatrixX3d& x, const std:
         break;
       }
     }
-    last_step = accepted ? alpha : 0.0;
-    if (!accepted) last_moved = 0;
     if (!accepted) {
       mu *= 10;
     } else if (alpha == 1) {

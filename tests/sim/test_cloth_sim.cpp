@@ -213,6 +213,15 @@ TriMesh unit_icosphere(int levels) {
   }
   return m;
 }
+
+/// The distance from p to the closest point over every triangle of m (brute force, no tree).
+double brute_force_distance(const TriMesh& m, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < m.num_faces(); ++f)
+    best = std::min(best, (closest_point_on_triangle(p, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
+                                                     m.V.row(m.F(f, 2)).transpose()) - p).norm());
+  return best;
+}
 }  // namespace
 
 TEST(Collider, SphereAndMeshSignedDistancesAgree) {
@@ -249,10 +258,7 @@ TEST(Collider, AHintedQueryFindsTheSameClosestPointWhateverTheHint) {
       EXPECT_LT((c->point - plain.point).norm(), 1e-9) << k;
     }
     // The tree's answer is the closest point over every triangle (brute force, no tree).
-    double best = std::numeric_limits<double>::infinity();
-    for (int f = 0; f < m.num_faces(); ++f)
-      best = std::min(best, (closest_point_on_triangle(p, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
-                                                       m.V.row(m.F(f, 2)).transpose()) - p).norm());
+    const double best = brute_force_distance(m, p);
     EXPECT_NEAR(std::abs(plain.distance), best, 1e-12) << k;
     EXPECT_NEAR((plain.point - p).norm(), best, 1e-12) << k;
   }
@@ -282,10 +288,7 @@ TEST(Collider, HintedQueriesBeforeItsHintTreeIsBuiltAreExactAndUnhintedOnesAfter
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));
     Contact c;
     ASSERT_TRUE(mesh.query_from(p, 10, c, face(rng)));
-    double best = std::numeric_limits<double>::infinity();
-    for (int f = 0; f < m.num_faces(); ++f)
-      best = std::min(best, (closest_point_on_triangle(p, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
-                                                       m.V.row(m.F(f, 2)).transpose()) - p).norm());
+    const double best = brute_force_distance(m, p);
     EXPECT_NEAR((c.point - p).norm(), best, 1e-12) << k;
     points.push_back(p);
     hinted.push_back(c);
